@@ -1,0 +1,26 @@
+# The offline pipeline: importers, analysis, database, export; and the `penmime` command.
+add_library(penmime_pipeline
+  src/import_error.cpp
+  src/content_hash.cpp
+  src/file_write.cpp
+  src/bvh_reader.cpp
+  src/bvh_writer.cpp
+  src/gltf_reader.cpp
+  src/joint_naming.cpp
+  src/world_frame.cpp
+  src/import.cpp
+  src/root_motion.cpp
+)
+target_include_directories(penmime_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(penmime_pipeline
+  PUBLIC penmime_runtime
+  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::stb SQLite::SQLite3)
+
+add_executable(penmime
+  cli/main.cpp
+  cli/import_options.cpp
+  cli/inspect_command.cpp
+  cli/fk_command.cpp
+)
+target_link_libraries(penmime PRIVATE penmime_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS penmime RUNTIME DESTINATION bin)

@@ -1,0 +1,119 @@
+// `penmime inspect FILE`: what a motion file holds and how penmime reads it.
+
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+
+namespace penmime::cli {
+namespace {
+
+struct InspectArgs {
+  std::string file;
+  bool json = false;
+  ImportOptions import;
+};
+
+const char* format_name(SourceFormat f) { return f == SourceFormat::bvh ? "bvh" : "gltf"; }
+
+struct MeshSummary {
+  size_t primitives = 0, skinned = 0, vertices = 0, triangles = 0;
+};
+
+MeshSummary summarise_meshes(const Asset& a) {
+  MeshSummary m;
+  m.primitives = a.meshes.size();
+  for (const MeshPrimitive& p : a.meshes) {
+    m.vertices += p.positions.size();
+    m.triangles += p.indices.size() / 3;
+    m.skinned += !p.joints.empty();
+  }
+  return m;
+}
+
+nlohmann::ordered_json inspect_json(const NormalisedAsset& n) {
+  const Asset& a = n.asset;
+  const Skeleton& s = a.skeleton();
+  nlohmann::ordered_json j;
+  j["file"] = a.path;
+  j["format"] = format_name(a.format);
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(a.content_hash));
+  j["content_hash"] = hash;
+  nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+  for (int k = 0; k < s.joint_count(); ++k)
+    joints.push_back({{"name", s.names[k]},
+                      {"parent", s.parents[k] < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(s.names[s.parents[k]])}});
+  j["joint_count"] = s.joint_count();
+  j["joints"] = joints;
+  nlohmann::ordered_json clips = nlohmann::ordered_json::array();
+  for (const Clip& c : a.clips)
+    clips.push_back({{"name", c.name}, {"frames", c.frame_count}, {"fps", c.fps()},
+                     {"duration_s", c.duration()}});
+  j["clips"] = clips;
+  j["units"] = {{"name", n.frame.units}, {"metres_per_unit", n.frame.metres_per_unit},
+                {"reason", n.frame.units_reason}};
+  j["axes"] = {{"up", axis_name(n.frame.up)}, {"forward", axis_name(n.frame.forward)},
+               {"reason", n.frame.axes_reason}};
+  j["standing_height_m"] = n.frame.standing_height_m;
+  if (a.format == SourceFormat::gltf) {
+    const MeshSummary m = summarise_meshes(a);
+    j["meshes"] = {{"primitives", m.primitives}, {"skinned_primitives", m.skinned},
+                   {"vertices", m.vertices}, {"triangles", m.triangles}};
+    j["skin_joints"] = a.inverse_bind_matrices.size();
+  }
+  return j;
+}
+
+void print_hierarchy(const Skeleton& s, int joint, int depth) {
+  std::cout << "  " << std::string(2 * depth, ' ') << s.names[joint] << "\n";
+  for (int c = joint + 1; c < s.joint_count(); ++c)
+    if (s.parents[c] == joint) print_hierarchy(s, c, depth + 1);
+}
+
+void print_text(const NormalisedAsset& n) {
+  const Asset& a = n.asset;
+  const Skeleton& s = a.skeleton();
+  std::printf("%s\n  format: %s\n", a.path.c_str(), format_name(a.format));
+  std::printf("  units: %s (%.6g m per unit) — %s\n", n.frame.units.c_str(), n.frame.metres_per_unit,
+              n.frame.units_reason.c_str());
+  std::printf("  axes: up %s, forward %s — %s\n", axis_name(n.frame.up).c_str(),
+              axis_name(n.frame.forward).c_str(), n.frame.axes_reason.c_str());
+  std::printf("  standing height: %.3f m\n", n.frame.standing_height_m);
+  std::printf("joints: %d\n", s.joint_count());
+  std::fflush(stdout);
+  print_hierarchy(s, 0, 0);
+  std::printf("clips: %zu\n", a.clips.size());
+  for (const Clip& c : a.clips)
+    std::printf("  %-24s %6d frames  %8.3f fps  %8.3f s\n", c.name.c_str(), c.frame_count, c.fps(),
+                c.duration());
+  if (a.format == SourceFormat::gltf) {
+    const MeshSummary m = summarise_meshes(a);
+    std::printf("meshes: %zu primitives (%zu skinned), %zu vertices, %zu triangles\n",
+                m.primitives, m.skinned, m.vertices, m.triangles);
+    std::printf("skin: %zu joints with inverse bind matrices\n", a.inverse_bind_matrices.size());
+  }
+}
+
+}  // namespace
+
+void add_inspect_command(CLI::App& app, CommandBody& body) {
+  auto args = std::make_shared<InspectArgs>();
+  CLI::App* cmd = app.add_subcommand("inspect", "skeleton, clips, fps, duration, height, units");
+  cmd->add_option("FILE", args->file, "a .bvh, .gltf or .glb file")->required();
+  cmd->add_flag("--json", args->json, "print JSON");
+  args->import.add_to(*cmd);
+  cmd->callback([args, &body] {
+    body = [args] {
+      const NormalisedAsset n = import_normalised(args->file, args->import, false);
+      if (args->json)
+        std::cout << inspect_json(n).dump(2) << "\n";
+      else
+        print_text(n);
+      return 0;
+    };
+  });
+}
+
+}  // namespace penmime::cli

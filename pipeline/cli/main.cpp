@@ -1,0 +1,39 @@
+// `penmime`: the command line of the pipeline (DESIGN §8). Exit 0 on success,
+// 1 when the work fails, 2 on bad usage or bad input, with one line on stderr.
+
+#include <cstdio>
+#include <iostream>
+
+#include "command.h"
+#include "penmime/pipeline/import_error.h"
+
+int main(int argc, char** argv) {
+  using namespace penmime::cli;
+  CLI::App app{"penmime: pen-controlled, example-based character motion"};
+  app.require_subcommand(1);
+  CommandBody body;
+  add_inspect_command(app, body);
+  add_fk_command(app, body);
+  try {
+    app.parse(argc, argv);
+    return body();
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    std::cout << app.help("", CLI::AppFormatMode::All);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "penmime: " << e.what() << " (see penmime --help)\n";
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "penmime: " << e.what() << "\n";
+    return 2;
+  } catch (const penmime::ImportError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "penmime: " << e.what() << "\n";
+    return 1;
+  }
+}

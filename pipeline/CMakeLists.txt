@@ -10,7 +10,15 @@ add_library(penmime_pipeline
   src/world_frame.cpp
   src/import.cpp
   src/root_motion.cpp
+  src/sqlite.cpp
+  src/motion_set_db.cpp
 )
+# The documented schema is the one executed: embed sql/schema.sql as kSchemaSql.
+file(READ sql/schema.sql PENMIME_SCHEMA_SQL)
+configure_file(sql/schema_sql.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/schema_sql.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS sql/schema.sql)
+target_include_directories(penmime_pipeline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(penmime_pipeline PRIVATE PENMIME_VERSION="${PROJECT_VERSION}")
 target_include_directories(penmime_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(penmime_pipeline
   PUBLIC penmime_runtime

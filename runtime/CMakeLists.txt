@@ -5,6 +5,7 @@ add_library(penmime_runtime
   src/clip.cpp
   src/forward_kinematics.cpp
   src/character_frame.cpp
+  src/motion_set.cpp
 )
 add_library(penmime::runtime ALIAS penmime_runtime)
 target_include_directories(penmime_runtime PUBLIC

@@ -22,4 +22,5 @@ penmime_test(import_test unit/shared_data_import_test.cpp unit/world_frame_test.
 penmime_test(gltf_test unit/gltf_reader_test.cpp)
 penmime_test(cli_test unit/cli_test.cpp unit/bad_input_test.cpp)
 
+add_subdirectory(tools)
 add_subdirectory(bench)

@@ -49,13 +49,15 @@ std::pair<int, int> parse_frame_range(const std::string& text, int frame_count) 
   const int a = number(colon == std::string::npos ? t : t.substr(0, colon), 0);
   const int b = colon == std::string::npos ? a : number(t.substr(colon + 1), frame_count - 1);
   if (a > b || b >= frame_count)
-    throw UsageError("--frames: " + text + " is outside the clip's frames 0:" +
-                     std::to_string(frame_count - 1));
+    throw UsageError("--frames: " + text +
+                     " is outside the clip's frames 0:" + std::to_string(frame_count - 1));
   return {a, b};
 }
 
 // Rounded to a micrometre (metres) so the output reads cleanly and diffs well.
-double rounded(float v) { return std::round(static_cast<double>(v) * 1e6) / 1e6; }
+double rounded(float v) {
+  return std::round(static_cast<double>(v) * 1e6) / 1e6;
+}
 
 int run_fk(const FkArgs& args) {
   const NormalisedAsset n = import_normalised(args.file, args.import, args.raw);

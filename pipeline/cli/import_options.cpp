@@ -1,5 +1,5 @@
-#include "penmime/pipeline/import.h"
 #include "command.h"
+#include "penmime/pipeline/import.h"
 
 namespace penmime::cli {
 
@@ -14,7 +14,9 @@ void ImportOptions::add_to(CLI::App& command) {
 static std::optional<Axis> axis_option(const std::optional<std::string>& text, const char* flag) {
   if (!text) return std::nullopt;
   const std::optional<Axis> axis = parse_axis(*text);
-  if (!axis) throw UsageError(std::string(flag) + ": expected +x, -x, +y, -y, +z or -z, got '" + *text + "'");
+  if (!axis)
+    throw UsageError(std::string(flag) + ": expected +x, -x, +y, -y, +z or -z, got '" + *text +
+                     "'");
   return axis;
 }
 

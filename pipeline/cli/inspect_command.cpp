@@ -15,7 +15,9 @@ struct InspectArgs {
   ImportOptions import;
 };
 
-const char* format_name(SourceFormat f) { return f == SourceFormat::bvh ? "bvh" : "gltf"; }
+const char* format_name(SourceFormat f) {
+  return f == SourceFormat::bvh ? "bvh" : "gltf";
+}
 
 struct MeshSummary {
   size_t primitives = 0, skinned = 0, vertices = 0, triangles = 0;
@@ -43,24 +45,32 @@ nlohmann::ordered_json inspect_json(const NormalisedAsset& n) {
   j["content_hash"] = hash;
   nlohmann::ordered_json joints = nlohmann::ordered_json::array();
   for (int k = 0; k < s.joint_count(); ++k)
-    joints.push_back({{"name", s.names[k]},
-                      {"parent", s.parents[k] < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(s.names[s.parents[k]])}});
+    joints.push_back(
+        {{"name", s.names[k]},
+         {"parent", s.parents[k] < 0 ? nlohmann::ordered_json()
+                                     : nlohmann::ordered_json(s.names[s.parents[k]])}});
   j["joint_count"] = s.joint_count();
   j["joints"] = joints;
   nlohmann::ordered_json clips = nlohmann::ordered_json::array();
   for (const Clip& c : a.clips)
-    clips.push_back({{"name", c.name}, {"frames", c.frame_count}, {"fps", c.fps()},
+    clips.push_back({{"name", c.name},
+                     {"frames", c.frame_count},
+                     {"fps", c.fps()},
                      {"duration_s", c.duration()}});
   j["clips"] = clips;
-  j["units"] = {{"name", n.frame.units}, {"metres_per_unit", n.frame.metres_per_unit},
+  j["units"] = {{"name", n.frame.units},
+                {"metres_per_unit", n.frame.metres_per_unit},
                 {"reason", n.frame.units_reason}};
-  j["axes"] = {{"up", axis_name(n.frame.up)}, {"forward", axis_name(n.frame.forward)},
+  j["axes"] = {{"up", axis_name(n.frame.up)},
+               {"forward", axis_name(n.frame.forward)},
                {"reason", n.frame.axes_reason}};
   j["standing_height_m"] = n.frame.standing_height_m;
   if (a.format == SourceFormat::gltf) {
     const MeshSummary m = summarise_meshes(a);
-    j["meshes"] = {{"primitives", m.primitives}, {"skinned_primitives", m.skinned},
-                   {"vertices", m.vertices}, {"triangles", m.triangles}};
+    j["meshes"] = {{"primitives", m.primitives},
+                   {"skinned_primitives", m.skinned},
+                   {"vertices", m.vertices},
+                   {"triangles", m.triangles}};
     j["skin_joints"] = a.inverse_bind_matrices.size();
   }
   return j;
@@ -76,8 +86,8 @@ void print_text(const NormalisedAsset& n) {
   const Asset& a = n.asset;
   const Skeleton& s = a.skeleton();
   std::printf("%s\n  format: %s\n", a.path.c_str(), format_name(a.format));
-  std::printf("  units: %s (%.6g m per unit) — %s\n", n.frame.units.c_str(), n.frame.metres_per_unit,
-              n.frame.units_reason.c_str());
+  std::printf("  units: %s (%.6g m per unit) — %s\n", n.frame.units.c_str(),
+              n.frame.metres_per_unit, n.frame.units_reason.c_str());
   std::printf("  axes: up %s, forward %s — %s\n", axis_name(n.frame.up).c_str(),
               axis_name(n.frame.forward).c_str(), n.frame.axes_reason.c_str());
   std::printf("  standing height: %.3f m\n", n.frame.standing_height_m);
@@ -90,8 +100,8 @@ void print_text(const NormalisedAsset& n) {
                 c.duration());
   if (a.format == SourceFormat::gltf) {
     const MeshSummary m = summarise_meshes(a);
-    std::printf("meshes: %zu primitives (%zu skinned), %zu vertices, %zu triangles\n",
-                m.primitives, m.skinned, m.vertices, m.triangles);
+    std::printf("meshes: %zu primitives (%zu skinned), %zu vertices, %zu triangles\n", m.primitives,
+                m.skinned, m.vertices, m.triangles);
     std::printf("skin: %zu joints with inverse bind matrices\n", a.inverse_bind_matrices.size());
   }
 }

@@ -30,8 +30,8 @@ enum class Channel : uint8_t {
 constexpr std::string_view kChannelNames[] = {"Xposition", "Yposition", "Zposition",
                                               "Xrotation", "Yrotation", "Zrotation"};
 
-std::string channel_name(Channel c) {
-  return std::string(kChannelNames[static_cast<int>(c)]);
+std::string_view channel_name(Channel c) {
+  return kChannelNames[static_cast<int>(c)];
 }
 
 struct BvhJoint {
@@ -41,6 +41,13 @@ struct BvhJoint {
   std::vector<Channel> channels;
   bool end_site = false;
 };
+
+// `s` in single quotes, as every message shows file text.
+std::string quoted(std::string_view s) {
+  std::string q(1, '\'');
+  q.append(s).push_back('\'');
+  return q;
+}
 
 enum class NumberError { none, not_a_number, non_finite, out_of_range };
 
@@ -62,14 +69,13 @@ NumberError parse_number(std::string_view token, double& value) {
 
 // The reason for an error about `token`, which should have been `what`.
 std::string number_problem(NumberError e, const std::string& what, std::string_view token) {
-  const std::string quoted = "'" + std::string(token) + "'";
   switch (e) {
     case NumberError::non_finite:
-      return "non-finite " + what + " " + quoted;
+      return "non-finite " + what + " " + quoted(token);
     case NumberError::out_of_range:
-      return what + " out of range: " + quoted;
+      return what + " out of range: " + quoted(token);
     default:
-      return what + " is not a number: " + quoted;
+      return what + " is not a number: " + quoted(token);
   }
 }
 
@@ -110,9 +116,9 @@ class Tokenizer {
   }
   // The next token must be `keyword`; `shown` is how the error message names it.
   void expect(std::string_view keyword, std::string_view shown = {}) {
-    const std::string name = "'" + std::string(shown.empty() ? keyword : shown) + "'";
+    const std::string name = quoted(shown.empty() ? keyword : shown);
     const std::string_view t = expect_token(name);
-    if (t != keyword) fail("expected " + name + ", found '" + std::string(t) + "'");
+    if (t != keyword) fail("expected " + name + ", found " + quoted(t));
   }
   float expect_number(const std::string& what) {
     const std::string_view t = expect_token(what);
@@ -124,7 +130,7 @@ class Tokenizer {
   // The current line must end here: the next token, if any, is on a later line.
   void expect_line_end(const std::string& after) {
     const int line = line_;
-    if (!at_end() && line_ == line) fail("unexpected '" + std::string(peek()) + "' after " + after);
+    if (!at_end() && line_ == line) fail("unexpected " + quoted(peek()) + " after " + after);
   }
   [[noreturn]] void fail(const std::string& reason) const { fail_at(line_, reason); }
   [[noreturn]] void fail_at(int line, const std::string& reason) const {
@@ -151,7 +157,7 @@ Channel parse_channel(Tokenizer& tok) {
   const std::string_view t = tok.expect_token("a channel name");
   for (size_t k = 0; k < std::size(kChannelNames); ++k)
     if (t == kChannelNames[k]) return static_cast<Channel>(k);
-  tok.fail("unknown channel '" + std::string(t) + "'");
+  tok.fail("unknown channel " + quoted(t));
 }
 
 bool is_channel_name(std::string_view t) {
@@ -174,7 +180,7 @@ void parse_channels(Tokenizer& tok, BvhJoint& joint) {
   const auto [end, ec] =
       std::from_chars(count_token.data(), count_token.data() + count_token.size(), count);
   if (ec != std::errc() || end != count_token.data() + count_token.size() || count < 0 || count > 6)
-    tok.fail("channel count must be 0 to 6, found '" + std::string(count_token) + "'");
+    tok.fail("channel count must be 0 to 6, found " + quoted(count_token));
   const std::string declared = "CHANNELS " + std::to_string(count);
   unsigned seen = 0;
   for (int k = 0; k < count; ++k) {
@@ -183,7 +189,7 @@ void parse_channels(Tokenizer& tok, BvhJoint& joint) {
                   declared + " lists " + std::to_string(k) + (k == 1 ? " channel" : " channels"));
     const Channel c = parse_channel(tok);
     if (seen & (1u << static_cast<int>(c)))
-      tok.fail("channel '" + channel_name(c) + "' listed twice");
+      tok.fail("channel " + quoted(channel_name(c)) + " listed twice");
     seen |= 1u << static_cast<int>(c);
     joint.channels.push_back(c);
   }
@@ -226,9 +232,9 @@ void parse_joint_body(Tokenizer& tok, std::vector<BvhJoint>& joints, int index,
     } else if (t == "ROOT") {
       tok.fail("ROOT inside a joint (missing '}'?)");
     } else {
-      tok.fail("unknown keyword '" + std::string(t) + "'");
+      tok.fail("unknown keyword " + quoted(t));
     }
-    if (!names.insert(child.name).second) tok.fail("duplicate joint name '" + child.name + "'");
+    if (!names.insert(child.name).second) tok.fail("duplicate joint name " + quoted(child.name));
     joints.push_back(std::move(child));
     parse_joint_body(tok, joints, static_cast<int>(joints.size()) - 1, names);
   }
@@ -245,7 +251,7 @@ std::vector<BvhJoint> parse_hierarchy(Tokenizer& tok) {
   if (tok.at_end()) tok.fail_at(tok.token_line(), "no MOTION section after the hierarchy");
   const std::string_view t = tok.next();
   if (t == "ROOT") tok.fail("multiple roots are not supported");
-  if (t != "MOTION") tok.fail("expected 'MOTION', found '" + std::string(t) + "'");
+  if (t != "MOTION") tok.fail("expected 'MOTION', found " + quoted(t));
   return joints;
 }
 
@@ -262,13 +268,13 @@ MotionHeader parse_motion_header(Tokenizer& tok) {
   const std::string_view n = tok.expect_token("a frame count");
   const auto [end, ec] = std::from_chars(n.data(), n.data() + n.size(), h.frames);
   if (ec != std::errc() || end != n.data() + n.size() || h.frames < 1)
-    tok.fail("frame count must be a positive integer, found '" + std::string(n) + "'");
+    tok.fail("frame count must be a positive integer, found " + quoted(n));
   tok.expect("Frame", "Frame Time:");
   tok.expect("Time:", "Frame Time:");
   const std::string_view ft = tok.expect_token("a frame time");
   if (const NumberError e = parse_number(ft, h.frame_time); e != NumberError::none)
     tok.fail(number_problem(e, "frame time", ft));
-  if (!(h.frame_time > 0)) tok.fail("frame time must be positive, found '" + std::string(ft) + "'");
+  if (!(h.frame_time > 0)) tok.fail("frame time must be positive, found " + quoted(ft));
   h.frame_time_line = tok.line();
   // Values there would otherwise be skipped silently, shifting every frame.
   tok.expect_line_end("the frame time");

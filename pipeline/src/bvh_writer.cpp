@@ -63,8 +63,9 @@ void write_joint(const Clip& clip, int j, const std::vector<bool>& animated, int
   }
   out += indent + (j == 0 ? "ROOT " : "JOINT ") + s.names[j] + "\n" + indent + "{\n";
   append(out, "%s\tOFFSET %.9g %.9g %.9g\n", indent.c_str(), o.x(), o.y(), o.z());
-  out += indent + (animated[j] ? "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-                               : "\tCHANNELS 3 Zrotation Xrotation Yrotation\n");
+  out += indent +
+         (animated[j] ? "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                      : "\tCHANNELS 3 Zrotation Xrotation Yrotation\n");
   for (int c = j + 1; c < s.joint_count(); ++c)
     if (s.parents[c] == j) write_joint(clip, c, animated, depth + 1, out);
   out += indent + "}\n";

@@ -23,6 +23,7 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -32,7 +33,7 @@
 #include <limits>
 #include <numeric>
 #include <optional>
-#include <span>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <unordered_set>
@@ -51,7 +52,9 @@ class Invalid : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-[[noreturn]] void fail(const std::string& reason) { throw Invalid(reason); }
+[[noreturn]] void fail(const std::string& reason) {
+  throw Invalid(reason);
+}
 
 // Values whose |s - 1| stays below this are rounding noise of an unscaled joint
 // (RobotExpressive's rest scales are 0.9999998 and alike).
@@ -80,7 +83,8 @@ std::vector<unsigned char> read_bytes(const std::string& path) {
 
 bool has_glb_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext == ".glb";
 }
 
@@ -94,7 +98,8 @@ uint32_t read_u32(const std::vector<unsigned char>& bytes, size_t offset) {
 // messages do not say what is wrong. Chunks: 8-byte header + payload.
 void check_glb_container(const std::vector<unsigned char>& bytes) {
   constexpr size_t kHeader = 12, kChunkHeader = 8;
-  if (bytes.size() < kHeader) fail("too short for a GLB header (" + std::to_string(bytes.size()) + " bytes)");
+  if (bytes.size() < kHeader)
+    fail("too short for a GLB header (" + std::to_string(bytes.size()) + " bytes)");
   if (std::memcmp(bytes.data(), "glTF", 4) != 0) fail("not a binary glTF file (bad magic)");
   if (const uint32_t version = read_u32(bytes, 4); version != 2)
     fail("GLB version " + std::to_string(version) + " is not supported (expected 2)");
@@ -103,7 +108,8 @@ void check_glb_container(const std::vector<unsigned char>& bytes) {
     fail("truncated GLB: the header says " + std::to_string(length) + " bytes, the file has " +
          std::to_string(bytes.size()));
   for (uint64_t offset = kHeader; offset < length;) {
-    if (length - offset < kChunkHeader) fail("truncated GLB chunk header at byte " + std::to_string(offset));
+    if (length - offset < kChunkHeader)
+      fail("truncated GLB chunk header at byte " + std::to_string(offset));
     const uint64_t chunk = read_u32(bytes, offset);
     if (chunk > length - offset - kChunkHeader)
       fail("GLB chunk at byte " + std::to_string(offset) + " declares " + std::to_string(chunk) +
@@ -112,10 +118,13 @@ void check_glb_container(const std::vector<unsigned char>& bytes) {
   }
 }
 
+// tinygltf's messages run over several lines and may quote a whole data URI.
 std::string first_line(const std::string& text) {
+  constexpr size_t kMaxLength = 160;
   const size_t start = text.find_first_not_of("\r\n \t");
   if (start == std::string::npos) return {};
-  return text.substr(start, text.find_first_of("\r\n", start) - start);
+  const std::string line = text.substr(start, text.find_first_of("\r\n", start) - start);
+  return line.size() > kMaxLength ? line.substr(0, kMaxLength) + "..." : line;
 }
 
 // Images are not needed (the preview draws untextured meshes), so they are not
@@ -148,7 +157,9 @@ tinygltf::Model parse_model(const std::vector<unsigned char>& bytes, const std::
   }
   if (!ok) {
     const std::string reason = first_line(err.empty() ? warn : err);
-    fail(reason.empty() ? "tinygltf could not parse the file" : reason);
+    // tinygltf says nothing when a property has the wrong JSON type.
+    fail(reason.empty() ? "tinygltf could not parse the file (a property has the wrong type?)"
+                        : reason);
   }
   return model;
 }
@@ -172,7 +183,8 @@ struct AccessorRule {
 };
 constexpr AccessorRule kKeyTimes{TINYGLTF_TYPE_SCALAR, kFloat};
 constexpr AccessorRule kVec3Values{TINYGLTF_TYPE_VEC3, kFloat};
-constexpr AccessorRule kRotationValues{TINYGLTF_TYPE_VEC4, kFloat | kByte | kUByte | kShort | kUShort};
+constexpr AccessorRule kRotationValues{TINYGLTF_TYPE_VEC4,
+                                       kFloat | kByte | kUByte | kShort | kUShort};
 constexpr AccessorRule kPositions{TINYGLTF_TYPE_VEC3, kFloat};
 constexpr AccessorRule kNormals{TINYGLTF_TYPE_VEC3, kFloat};
 constexpr AccessorRule kJoints{TINYGLTF_TYPE_VEC4, kUByte | kUShort};
@@ -192,13 +204,20 @@ struct Elements {
 
 std::string type_name(int type) {
   switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-    case TINYGLTF_TYPE_VEC2: return "VEC2";
-    case TINYGLTF_TYPE_VEC3: return "VEC3";
-    case TINYGLTF_TYPE_VEC4: return "VEC4";
-    case TINYGLTF_TYPE_MAT2: return "MAT2";
-    case TINYGLTF_TYPE_MAT3: return "MAT3";
-    case TINYGLTF_TYPE_MAT4: return "MAT4";
+    case TINYGLTF_TYPE_SCALAR:
+      return "SCALAR";
+    case TINYGLTF_TYPE_VEC2:
+      return "VEC2";
+    case TINYGLTF_TYPE_VEC3:
+      return "VEC3";
+    case TINYGLTF_TYPE_VEC4:
+      return "VEC4";
+    case TINYGLTF_TYPE_MAT2:
+      return "MAT2";
+    case TINYGLTF_TYPE_MAT3:
+      return "MAT3";
+    case TINYGLTF_TYPE_MAT4:
+      return "MAT4";
   }
   return std::to_string(type);
 }
@@ -216,8 +235,7 @@ const tinygltf::Accessor& checked_accessor(const tinygltf::Model& model, int ind
   const tinygltf::Accessor& accessor = model.accessors[index];
   const std::string name = role + ": accessor " + std::to_string(index);
   if (accessor.sparse.isSparse) fail(name + " is sparse, which penmime does not read");
-  if (accessor.bufferView < 0)
-    fail(name + " has no bufferView (compressed data is not supported)");
+  if (accessor.bufferView < 0) fail(name + " has no bufferView (compressed data is not supported)");
   if (accessor.type != rule.type)
     fail(name + " is " + type_name(accessor.type) + ", expected " + type_name(rule.type));
   if ((component_bit(accessor.componentType) & rule.component_types) == 0)
@@ -235,7 +253,8 @@ Elements locate_elements(const tinygltf::Model& model, int index, const Accessor
   const tinygltf::BufferView& view = model.bufferViews[accessor.bufferView];
   if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
     fail("bufferView " + std::to_string(accessor.bufferView) + " refers to buffer " +
-         std::to_string(view.buffer) + ", but the file has " + std::to_string(model.buffers.size()));
+         std::to_string(view.buffer) + ", but the file has " +
+         std::to_string(model.buffers.size()));
   const std::vector<unsigned char>& data = model.buffers[view.buffer].data;
   if (!range_inside(view.byteOffset, view.byteLength, data.size()))
     fail("bufferView " + std::to_string(accessor.bufferView) + " (" +
@@ -254,9 +273,10 @@ Elements locate_elements(const tinygltf::Model& model, int index, const Accessor
     fail("bufferView " + std::to_string(accessor.bufferView) + " has byteStride " +
          std::to_string(out.stride) + ", smaller than the " + std::to_string(element) +
          "-byte elements of accessor " + std::to_string(index));
-  const bool fits = out.count == 0 ||
-                    (range_inside(accessor.byteOffset, element, view.byteLength) &&
-                     out.count - 1 <= (view.byteLength - accessor.byteOffset - element) / out.stride);
+  const bool fits =
+      out.count == 0 ||
+      (range_inside(accessor.byteOffset, element, view.byteLength) &&
+       out.count - 1 <= (view.byteLength - accessor.byteOffset - element) / out.stride);
   if (!fits)
     fail(name + " (" + std::to_string(out.count) + " x " + std::to_string(element) +
          " bytes, stride " + std::to_string(out.stride) + ", offset " +
@@ -276,7 +296,8 @@ T load(const unsigned char* p) {
 // glTF's normalised-integer decoding (specification §3.11).
 float component_as_float(const unsigned char* p, int component_type, bool normalized) {
   switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return load<float>(p);
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return load<float>(p);
     case TINYGLTF_COMPONENT_TYPE_BYTE: {
       const float v = load<int8_t>(p);
       return normalized ? std::max(v / 127.0f, -1.0f) : v;
@@ -299,9 +320,12 @@ float component_as_float(const unsigned char* p, int component_type, bool normal
 
 uint32_t component_as_uint(const unsigned char* p, int component_type) {
   switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return load<uint8_t>(p);
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return load<uint16_t>(p);
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load<uint32_t>(p);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return load<uint8_t>(p);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return load<uint16_t>(p);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      return load<uint32_t>(p);
   }
   fail("component type " + std::to_string(component_type) + " cannot be read as an index");
 }
@@ -315,8 +339,10 @@ std::vector<float> read_floats(const tinygltf::Model& model, int index, const Ac
   out.reserve(e.count * e.components);
   for (size_t i = 0; i < e.count; ++i)
     for (int c = 0; c < e.components; ++c) {
-      const float v = component_as_float(e.first + i * e.stride + c * size, e.component_type, e.normalized);
-      if (!std::isfinite(v)) fail(role + ": accessor " + std::to_string(index) + " holds a NaN or infinity");
+      const float v =
+          component_as_float(e.first + i * e.stride + c * size, e.component_type, e.normalized);
+      if (!std::isfinite(v))
+        fail(role + ": accessor " + std::to_string(index) + " holds a NaN or infinity");
       out.push_back(v);
     }
   return out;
@@ -352,11 +378,12 @@ bool read_node_numbers(const std::vector<double>& values, size_t size, const cha
                        int node, float* out) {
   if (values.empty()) return false;
   if (values.size() != size)
-    fail("node " + std::to_string(node) + ": " + property + " has " + std::to_string(values.size()) +
-         " numbers, expected " + std::to_string(size));
+    fail("node " + std::to_string(node) + ": " + property + " has " +
+         std::to_string(values.size()) + " numbers, expected " + std::to_string(size));
   for (size_t i = 0; i < size; ++i) {
-    if (!std::isfinite(values[i]))
-      fail("node " + std::to_string(node) + ": " + property + " holds a NaN or infinity");
+    if (!(std::abs(values[i]) <= std::numeric_limits<float>::max()))  // also false for NaN
+      fail("node " + std::to_string(node) + ": " + property +
+           " holds a NaN or a number out of range");
     out[i] = static_cast<float>(values[i]);
   }
   return true;
@@ -389,7 +416,8 @@ Trs decompose(const Eigen::Affine3f& m) {
     trs.scale.x() = -trs.scale.x();
     r.col(0) = -r.col(0);
   }
-  trs.rotation = Eigen::Quaternionf(r).normalized();
+  // A zero scale leaves no rotation to recover; the identity is as good as any.
+  if (const Eigen::Quaternionf q(r); q.squaredNorm() > 1e-12f) trs.rotation = q.normalized();
   return trs;
 }
 
@@ -517,8 +545,9 @@ std::vector<int> parents_first(const std::vector<int>& skin_joints,
   std::vector<int> order;
   std::unordered_set<int> placed;
   for (size_t k = 0; k < skin_joints.size(); ++k) {
-    std::vector<int> chain;  // `k` and its not yet placed ancestor joints, bottom-up
-    for (int node = skin_joints[k]; node >= 0 && !placed.count(node); node = joint_parent_node[node])
+    std::vector<int> chain;  // the joint and its not yet placed ancestor joints, bottom-up
+    for (int node = skin_joints[k]; node >= 0 && !placed.count(node);
+         node = joint_parent_node[node])
       chain.push_back(node);
     for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
       order.push_back(*it);
@@ -542,7 +571,8 @@ int single_root(const tinygltf::Model& model, const std::vector<int>& skin_joint
 
 bool is_rigid(const Eigen::Affine3f& m) {
   const Eigen::Matrix3f l = m.linear();
-  return (l.transpose() * l - Eigen::Matrix3f::Identity()).cwiseAbs().maxCoeff() < kUnitScaleTolerance &&
+  return (l.transpose() * l - Eigen::Matrix3f::Identity()).cwiseAbs().maxCoeff() <
+             kUnitScaleTolerance &&
          l.determinant() > 0;
 }
 
@@ -560,7 +590,8 @@ Fold fold_between(const tinygltf::Model& model, const std::vector<int>& parent, 
 }
 
 // Node names, "node<index>" when unnamed, "_<index>" appended to repeats.
-std::vector<std::string> unique_joint_names(const tinygltf::Model& model, const std::vector<int>& nodes) {
+std::vector<std::string> unique_joint_names(const tinygltf::Model& model,
+                                            const std::vector<int>& nodes) {
   std::vector<std::string> names;
   std::unordered_set<std::string> used;
   for (int node : nodes) {
@@ -591,9 +622,11 @@ SkeletonLayout skeleton_layout(const tinygltf::Model& model, const std::vector<i
   for (int node : layout.nodes) {
     const int parent_node = joint_parent_node[node];
     layout.skeleton.parents.push_back(parent_node < 0 ? -1 : layout.joint_of_node[parent_node]);
-    layout.folds.push_back(parent_node < 0 ? Fold{} : fold_between(model, parent, node, parent_node));
+    layout.folds.push_back(parent_node < 0 ? Fold{}
+                                           : fold_between(model, parent, node, parent_node));
     layout.rest.push_back(node_trs(model, node));
-    layout.skeleton.rest_offsets.push_back(layout.folds.back().apply(layout.rest.back()).translation);
+    layout.skeleton.rest_offsets.push_back(
+        layout.folds.back().apply(layout.rest.back()).translation);
   }
   layout.root_parent = ancestors_transform(model, parent, root, -1);
   return layout;
@@ -639,6 +672,24 @@ void check_key_times(const std::vector<float>& times, const std::string& where) 
     if (times[k] < times[k - 1]) fail(where + ": key times decrease at key " + std::to_string(k));
 }
 
+// The `width` floats at element `element` of the track's values (w = 0 for VEC3).
+Eigen::Vector4f element(const Track& track, size_t element) {
+  Eigen::Vector4f v = Eigen::Vector4f::Zero();
+  for (int c = 0; c < track.width; ++c) v[c] = track.values[element * track.width + c];
+  return v;
+}
+
+Eigen::Vector4f value_at_key(const Track& track, size_t key) {
+  return element(track, track.interpolation == Interpolation::cubic ? 3 * key + 1 : key);
+}
+
+// Slerp and normalisation need non-zero key quaternions (tangents may be zero).
+void check_rotation_keys(const Track& track, const std::string& where) {
+  for (size_t k = 0; k < track.times.size(); ++k)
+    if (value_at_key(track, k).squaredNorm() < 1e-12f)
+      fail(where + ": rotation key " + std::to_string(k) + " is a zero quaternion");
+}
+
 void read_sampler(const tinygltf::Model& model, const tinygltf::AnimationSampler& sampler,
                   const std::string& where, Track& track) {
   track.interpolation = parse_interpolation(sampler.interpolation, where);
@@ -653,6 +704,7 @@ void read_sampler(const tinygltf::Model& model, const tinygltf::AnimationSampler
     fail(where + ": " + std::to_string(track.times.size()) + " key times but " +
          std::to_string(outputs) + " output values (expected " +
          std::to_string(track.times.size() * per_key) + ")");
+  if (track.path == Path::rotation) check_rotation_keys(track, where);
 }
 
 std::vector<Track> read_tracks(const tinygltf::Model& model, int animation,
@@ -721,22 +773,14 @@ Timing clip_timing(const std::vector<Track>& tracks, const std::string& name, in
   // measured rate 24.0000005 and alike.
   timing.rate = std::max(1.0, std::round(key_rate(tracks).value_or(kFallbackRate)));
   const double frames = std::round(timing.span.duration * timing.rate) + 1;
-  if (frames * joints > kMaxClipSamples)
-    fail(name + " would need " + std::to_string(frames) + " frames at " +
-         std::to_string(timing.rate) + " fps; it is too long to import");
+  if (frames * joints > kMaxClipSamples) {
+    std::ostringstream reason;
+    reason << name << " would need " << frames << " frames at " << timing.rate
+           << " fps; it is too long to import";
+    fail(reason.str());
+  }
   timing.frames = static_cast<int>(frames);
   return timing;
-}
-
-// The `width` floats at element `element` of the track's values (w = 0 for VEC3).
-Eigen::Vector4f element(const Track& track, size_t element) {
-  Eigen::Vector4f v = Eigen::Vector4f::Zero();
-  for (int c = 0; c < track.width; ++c) v[c] = track.values[element * track.width + c];
-  return v;
-}
-
-Eigen::Vector4f value_at_key(const Track& track, size_t key) {
-  return element(track, track.interpolation == Interpolation::cubic ? 3 * key + 1 : key);
 }
 
 Eigen::Quaternionf as_quaternion(const Eigen::Vector4f& xyzw) {
@@ -756,9 +800,12 @@ Eigen::Vector4f hermite(const Track& track, size_t k, float u, float dt) {
 
 Eigen::Vector4f interpolate(const Track& track, size_t k, float u, float dt) {
   switch (track.interpolation) {
-    case Interpolation::step: return value_at_key(track, k);
-    case Interpolation::cubic: return hermite(track, k, u, dt);
-    case Interpolation::linear: break;
+    case Interpolation::step:
+      return value_at_key(track, k);
+    case Interpolation::cubic:
+      return hermite(track, k, u, dt);
+    case Interpolation::linear:
+      break;
   }
   const Eigen::Vector4f v0 = value_at_key(track, k), v1 = value_at_key(track, k + 1);
   if (track.path != Path::rotation) return (1 - u) * v0 + u * v1;
@@ -777,12 +824,17 @@ Eigen::Vector4f sample_track(const Track& track, double t) {
 
 void apply_sample(const Track& track, const Eigen::Vector4f& value, Trs& trs) {
   switch (track.path) {
-    case Path::translation: trs.translation = value.head<3>(); break;
-    case Path::scale: trs.scale = value.head<3>(); break;
+    case Path::translation:
+      trs.translation = value.head<3>();
+      break;
+    case Path::scale:
+      trs.scale = value.head<3>();
+      break;
     case Path::rotation:
-      // A cubic segment may pass near zero; the key it leaves is then the best guess.
-      trs.rotation = value.squaredNorm() > 1e-12f ? as_quaternion(value).normalized()
-                                                  : as_quaternion(value_at_key(track, 0)).normalized();
+      // A cubic segment may pass through zero; any key (none is zero) is then a fair guess.
+      trs.rotation = value.squaredNorm() > 1e-12f
+                         ? as_quaternion(value).normalized()
+                         : as_quaternion(value_at_key(track, 0)).normalized();
       break;
   }
 }
@@ -794,7 +846,8 @@ bool all_unit(const std::vector<Eigen::Vector3f>& scales) {
 }
 
 // Resamples the tracks (read in local node space) into a clip of the skeleton.
-Clip make_clip(const std::string& name, const SkeletonLayout& layout, const std::vector<Track>& tracks) {
+Clip make_clip(const std::string& name, const SkeletonLayout& layout,
+               const std::vector<Track>& tracks) {
   Clip clip;
   clip.name = name;
   clip.skeleton = layout.skeleton;
@@ -806,7 +859,8 @@ Clip make_clip(const std::string& name, const SkeletonLayout& layout, const std:
   for (int f = 0; f < timing.frames; ++f) {
     std::vector<Trs> pose = layout.rest;  // unanimated properties keep their rest value
     const double t = timing.span.start + f * clip.frame_time;
-    for (const Track& track : tracks) apply_sample(track, sample_track(track, t), pose[track.joint]);
+    for (const Track& track : tracks)
+      apply_sample(track, sample_track(track, t), pose[track.joint]);
     for (int j = 0; j < joints; ++j) {
       const Trs folded = layout.folds[j].apply(pose[j]);
       const size_t i = size_t(f) * joints + j;
@@ -818,7 +872,6 @@ Clip make_clip(const std::string& name, const SkeletonLayout& layout, const std:
   if (all_unit(clip.scales)) clip.scales.clear();
   return clip;
 }
-
 
 std::string clip_name(const tinygltf::Model& model, int animation) {
   const std::string& name = model.animations[animation].name;
@@ -899,7 +952,8 @@ int attribute(const tinygltf::Primitive& primitive, const char* name) {
 template <int N>
 std::vector<Eigen::Matrix<float, N, 1>> as_vectors(const std::vector<float>& floats) {
   std::vector<Eigen::Matrix<float, N, 1>> out(floats.size() / N);
-  for (size_t i = 0; i < out.size(); ++i) out[i] = Eigen::Matrix<float, N, 1>::Map(floats.data() + N * i);
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i] = Eigen::Matrix<float, N, 1>::Map(floats.data() + N * i);
   return out;
 }
 
@@ -971,9 +1025,9 @@ void attach_rigid(const tinygltf::Model& model, const std::vector<int>& parent,
                              ? node
                              : nearest_joint_ancestor(parent, layout.joint_of_node, node);
   mesh.rigid_joint = joint_node < 0 ? -1 : layout.joint_of_node[joint_node];
-  mesh.bind = joint_node == node ? Eigen::Affine3f::Identity()
-                                 : ancestors_transform(model, parent, node, joint_node) *
-                                       node_local(model, node);
+  mesh.bind = joint_node == node
+                  ? Eigen::Affine3f::Identity()
+                  : ancestors_transform(model, parent, node, joint_node) * node_local(model, node);
 }
 
 std::string primitive_name(const tinygltf::Model& model, int mesh, size_t primitive) {
@@ -1001,7 +1055,8 @@ std::vector<MeshPrimitive> read_meshes(const tinygltf::Model& model, const std::
     const std::vector<tinygltf::Primitive>& primitives = model.meshes[n.mesh].primitives;
     for (size_t p = 0; p < primitives.size(); ++p) {
       if (primitives[p].mode != TINYGLTF_MODE_TRIANGLES) continue;
-      const std::string where = "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(p);
+      const std::string where =
+          "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(p);
       MeshPrimitive mesh = read_geometry(model, primitives[p], where);
       mesh.name = primitive_name(model, n.mesh, p);
       if (skin_map && attribute(primitives[p], "JOINTS_0") >= 0)
@@ -1031,7 +1086,8 @@ Asset build_asset(const tinygltf::Model& model, const std::string& path, uint64_
 
 // Names in the file end up in messages; a user sees one line whatever they hold.
 std::string one_line(std::string text) {
-  std::replace_if(text.begin(), text.end(), [](unsigned char c) { return c < 0x20; }, ' ');
+  std::replace_if(
+      text.begin(), text.end(), [](unsigned char c) { return c < 0x20; }, ' ');
   return text;
 }
 

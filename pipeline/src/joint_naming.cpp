@@ -22,8 +22,9 @@ std::vector<std::string> right_counterparts(const std::string& name) {
     out.push_back(name.substr(0, p) + "right" + name.substr(p + 4));
   for (const char sep : {'_', '.', ' '}) {
     for (size_t p = name.find(sep); p != std::string::npos; p = name.find(sep, p + 1)) {
-      const bool marker = p + 1 < name.size() && (name[p + 1] == 'L' || name[p + 1] == 'l') &&
-                          (p + 2 == name.size() || !std::isalpha(static_cast<unsigned char>(name[p + 2])));
+      const bool marker =
+          p + 1 < name.size() && (name[p + 1] == 'L' || name[p + 1] == 'l') &&
+          (p + 2 == name.size() || !std::isalpha(static_cast<unsigned char>(name[p + 2])));
       if (marker) {
         std::string r = name;
         r[p + 1] = name[p + 1] == 'L' ? 'R' : 'r';
@@ -50,7 +51,8 @@ std::vector<std::pair<int, int>> left_right_pairs(const Skeleton& skeleton) {
   return pairs;
 }
 
-std::vector<int> joints_named_like(const Skeleton& skeleton, const std::vector<std::string>& parts) {
+std::vector<int> joints_named_like(const Skeleton& skeleton,
+                                   const std::vector<std::string>& parts) {
   std::vector<int> out;
   for (int j = 0; j < skeleton.joint_count(); ++j) {
     const std::string n = lower(skeleton.names[j]);

@@ -9,7 +9,8 @@ namespace {
 // Horizontal facing of the figure in world space from its left/right pairs.
 Eigen::Vector3f facing_from_sides(const Skeleton& s, const std::vector<Eigen::Affine3f>& world) {
   Eigen::Vector3f lateral = Eigen::Vector3f::Zero();
-  for (const auto& [l, r] : left_right_pairs(s)) lateral += world[l].translation() - world[r].translation();
+  for (const auto& [l, r] : left_right_pairs(s))
+    lateral += world[l].translation() - world[r].translation();
   Eigen::Vector3f f = lateral.cross(Eigen::Vector3f::UnitY());
   f.y() = 0;
   return f.norm() > 1e-6f ? f.normalized() : Eigen::Vector3f::UnitZ();
@@ -29,7 +30,8 @@ RootMotion decompose_clip_root(const Clip& clip) {
     forward_kinematics(clip.skeleton, pose, clip.root_parent, world);
     const Eigen::Affine3f& pelvis = world[out.pelvis];
     if (f == 0)
-      out.facing_in_pelvis = (pelvis.linear().inverse() * facing_from_sides(clip.skeleton, world)).normalized();
+      out.facing_in_pelvis =
+          (pelvis.linear().inverse() * facing_from_sides(clip.skeleton, world)).normalized();
     out.frames.push_back(decompose_root(pelvis, out.facing_in_pelvis));
   }
   return out;

@@ -78,7 +78,8 @@ void posed_mesh_points(const Asset& asset, const std::vector<Eigen::Affine3f>& w
     const bool skinned = !m.joints.empty() && m.joints.size() == m.positions.size();
     for (size_t v = 0; v < m.positions.size(); ++v) {
       if (!skinned) {
-        const Eigen::Affine3f to_world = m.rigid_joint >= 0 ? world[m.rigid_joint] * m.bind : m.bind;
+        const Eigen::Affine3f to_world =
+            m.rigid_joint >= 0 ? world[m.rigid_joint] * m.bind : m.bind;
         out.push_back(to_world * m.positions[v]);
         continue;
       }
@@ -99,8 +100,9 @@ void posed_mesh_points(const Asset& asset, const std::vector<Eigen::Affine3f>& w
 // median ignores a crouched first frame or raised arms in a few frames.
 double standing_height(const Asset& asset, Axis up) {
   const Eigen::Vector3f u = axis_vector(up);
-  const bool use_mesh = !asset.meshes.empty() &&
-                        asset.inverse_bind_matrices.size() == static_cast<size_t>(asset.skeleton().joint_count());
+  const bool use_mesh =
+      !asset.meshes.empty() &&
+      asset.inverse_bind_matrices.size() == static_cast<size_t>(asset.skeleton().joint_count());
   std::vector<double> extents;
   std::vector<Eigen::Vector3f> points;
   for (const Clip& clip : asset.clips) {
@@ -235,7 +237,8 @@ WorldFrame detect_world_frame(const Asset& asset, const WorldFrameOptions& optio
   } else {
     detect_units(s, height, wf);
     if (wf.units.empty())
-      throw_import_error(asset.path, 0, wf.units_reason + "; give the scale with --units METRES_PER_UNIT");
+      throw_import_error(asset.path, 0,
+                         wf.units_reason + "; give the scale with --units METRES_PER_UNIT");
   }
   wf.standing_height_m = height * wf.metres_per_unit;
   wf.applied = Eigen::Affine3f::Identity();
@@ -259,7 +262,6 @@ float bake_root_parent(Clip& clip, const Eigen::Affine3f& to_world) {
   clip.root_parent = Eigen::Affine3f::Identity();
   return s;
 }
-
 
 void apply_world_frame(Asset& asset, const WorldFrame& frame) {
   float s = 1.0f;

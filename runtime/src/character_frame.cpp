@@ -15,7 +15,9 @@ Eigen::Affine3f CharacterFrame::to_world() const {
   return m;
 }
 
-float yaw_of(const Eigen::Vector3f& direction) { return std::atan2(direction.x(), direction.z()); }
+float yaw_of(const Eigen::Vector3f& direction) {
+  return std::atan2(direction.x(), direction.z());
+}
 
 RootDecomposition decompose_root(const Eigen::Affine3f& pelvis_world,
                                  const Eigen::Vector3f& facing_in_pelvis) {

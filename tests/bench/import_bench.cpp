@@ -58,6 +58,9 @@ void BM_ImportGltfRobot(benchmark::State& state) {
     benchmark::DoNotOptimize(asset.clips.data());
   }
 }
-BENCHMARK(BM_ImportGltfRobot)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly();
+BENCHMARK(BM_ImportGltfRobot)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly();
 
 }  // namespace

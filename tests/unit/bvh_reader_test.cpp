@@ -57,7 +57,7 @@ void check_channel_orders(const std::string& path) {
   expect_near(p1[1], {-9, 2, 3}, "A");
   expect_near(p1[2], {-9, 2, 13}, "B");
   expect_near(p1[3], {-9, 7, 13}, "B_end");
-  expect_near(p1[4], {1, 4, 3}, "C");    // (1,2,3) + Rz (2,0,0)
+  expect_near(p1[4], {1, 4, 3}, "C");  // (1,2,3) + Rz (2,0,0)
   expect_near(p1[5], {1, 4, 4}, "C_end");
 }
 
@@ -65,10 +65,13 @@ TEST(BvhReader, HonoursPerJointChannelOrderAndPositionChannels) {
   check_channel_orders(test::fixture("channel_orders.bvh"));
 }
 
-TEST(BvhReader, ReadsCrlfAndTabsLikeLf) { check_channel_orders(test::fixture("channel_orders_crlf.bvh")); }
+TEST(BvhReader, ReadsCrlfAndTabsLikeLf) {
+  check_channel_orders(test::fixture("channel_orders_crlf.bvh"));
+}
 
 TEST(BvhReader, ErrorNamesFileAndLine) {
-  const std::string text = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xrotation Yrotation Wrotation\n";
+  const std::string text =
+      "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xrotation Yrotation Wrotation\n";
   try {
     parse_bvh(text, "mem.bvh");
     FAIL() << "accepted an unknown channel";

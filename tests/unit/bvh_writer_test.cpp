@@ -19,7 +19,8 @@ void expect_same_clip(const Clip& a, const Clip& b) {
   float worst_angle = 0, worst_position = 0;
   for (size_t k = 0; k < a.rotations.size(); ++k) {
     worst_angle = std::max(worst_angle, a.rotations[k].angularDistance(b.rotations[k]));
-    worst_position = std::max(worst_position, (a.translations[k] - b.translations[k]).cwiseAbs().maxCoeff());
+    worst_position =
+        std::max(worst_position, (a.translations[k] - b.translations[k]).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst_angle, 1e-5f);
   EXPECT_LT(worst_position, 1e-5f * std::max(1.0f, a.translations[0].norm()));
@@ -31,7 +32,9 @@ void round_trip(const std::string& path) {
   expect_same_clip(original, again);
 }
 
-TEST(BvhWriter, RoundTripsHandWrittenFixture) { round_trip(test::fixture("channel_orders.bvh")); }
+TEST(BvhWriter, RoundTripsHandWrittenFixture) {
+  round_trip(test::fixture("channel_orders.bvh"));
+}
 
 TEST(BvhWriter, RoundTripsBandaiSixChannelFile) {
   PENMIME_SHARED_OR_SKIP(path, "mocap/bandai-1/dataset-1_walk_normal_001.bvh");
@@ -54,12 +57,14 @@ TEST(BvhWriter, RoundTripsGimbalLockedRotations) {
 
 TEST(BvhWriter, WriteReplacesFileAtomically) {
   const Clip clip = read_bvh(test::fixture("channel_orders.bvh")).clips[0];
-  const auto dir = std::filesystem::temp_directory_path() / ("penmime-writer-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("penmime-writer-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string out = (dir / "out.bvh").string();
   write_bvh(clip, out);
   write_bvh(clip, out);
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1) << "temporary file left behind";
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1)
+      << "temporary file left behind";
   expect_same_clip(clip, read_bvh(out).clips[0]);
   std::filesystem::remove_all(dir);
 }

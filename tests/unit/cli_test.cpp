@@ -28,7 +28,8 @@ void expect_position(const ordered_json& p, float x, float y, float z) {
 }
 
 TEST(Cli, FkPrintsOneJsonLinePerFrameInSkeletonOrder) {
-  const auto r = run_penmime("fk '" + test::fixture("channel_orders.bvh") + "' --units 0.01 --frames 1:1");
+  const auto r =
+      run_penmime("fk '" + test::fixture("channel_orders.bvh") + "' --units 0.01 --frames 1:1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = json_lines(r.out);
   ASSERT_EQ(lines.size(), 1u);
@@ -63,7 +64,8 @@ TEST(Cli, FkNormalisesSharedCmuToMetres) {
   const double s = 0.0254 / 0.45;
   for (const std::string joint : {"Hips", "LeftToe_end", "Head_end", "RThumb_end"})
     for (int k = 0; k < 3; ++k)
-      EXPECT_NEAR(metric[0]["joints"][joint][k].get<double>(), raw[0]["joints"][joint][k].get<double>() * s, 1e-4)
+      EXPECT_NEAR(metric[0]["joints"][joint][k].get<double>(),
+                  raw[0]["joints"][joint][k].get<double>() * s, 1e-4)
           << joint;
 }
 
@@ -93,11 +95,11 @@ TEST(Cli, InspectTextNamesUnitsAndHeight) {
 
 TEST(Cli, BadUsageExitsTwoWithOneLine) {
   const std::string fixture = "'" + test::fixture("channel_orders.bvh") + "'";
-  for (const std::string args : {std::string("fk ") + fixture + " --raw --frames 3:9",
-                                 std::string("fk ") + fixture + " --raw --clip nope",
-                                 std::string("fk ") + fixture + " --up sideways",
-                                 std::string("inspect /no/such/file.bvh"), std::string("nonsense"),
-                                 std::string("inspect")}) {
+  for (const std::string args :
+       {std::string("fk ") + fixture + " --raw --frames 3:9",
+        std::string("fk ") + fixture + " --raw --clip nope",
+        std::string("fk ") + fixture + " --up sideways", std::string("inspect /no/such/file.bvh"),
+        std::string("nonsense"), std::string("inspect")}) {
     SCOPED_TRACE(args);
     const auto r = run_penmime(args);
     EXPECT_EQ(r.exit_code, 2);

@@ -44,6 +44,12 @@ const Clip& clip_named(const Asset& asset, const std::string& name) {
   throw std::runtime_error("no clip " + name);
 }
 
+const MeshPrimitive& mesh_named(const Asset& asset, const std::string& name) {
+  for (const MeshPrimitive& mesh : asset.meshes)
+    if (mesh.name == name) return mesh;
+  throw std::runtime_error("no mesh " + name);
+}
+
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -82,7 +88,8 @@ TEST(GltfRobotExpressive, ClipsAreResampledAtTheirKeyRate) {
 
 TEST(GltfRobotExpressive, SkeletonIsTheFirstSkinRootedAtBone) {
   PENMIME_SHARED_OR_SKIP(path, "gltf/RobotExpressive.glb");
-  const Skeleton& s = read_gltf(path).skeleton();
+  const Asset asset = read_gltf(path);
+  const Skeleton& s = asset.skeleton();
   EXPECT_EQ(s.joint_count(), 43);
   EXPECT_TRUE(s.is_topologically_sorted());
   EXPECT_EQ(s.names[0], "Bone");
@@ -101,7 +108,8 @@ TEST(GltfRobotExpressive, NearUnitScalesAreDroppedAndRotationsAreUnit) {
 
 TEST(GltfRobotExpressive, RootParentIsTheArmatureTransform) {
   PENMIME_SHARED_OR_SKIP(path, "gltf/RobotExpressive.glb");
-  const Clip& clip = read_gltf(path).clips.front();
+  const Asset asset = read_gltf(path);
+  const Clip& clip = asset.clips.front();
   const Eigen::Matrix3f expected = 100.0f * about(-90, Vector3f::UnitX()).toRotationMatrix();
   EXPECT_TRUE(clip.root_parent.linear().isApprox(expected, 1e-5f)) << clip.root_parent.matrix();
   EXPECT_NEAR_VEC(clip.root_parent.translation(), Vector3f::Zero(), 1e-6f);
@@ -109,7 +117,8 @@ TEST(GltfRobotExpressive, RootParentIsTheArmatureTransform) {
 
 TEST(GltfRobotExpressive, IdleStandsThreeFileUnitsTallAlongY) {
   PENMIME_SHARED_OR_SKIP(path, "gltf/RobotExpressive.glb");
-  const Clip& idle = clip_named(read_gltf(path), "Idle");
+  const Asset asset = read_gltf(path);
+  const Clip& idle = clip_named(asset, "Idle");
   for (int f = 0; f < idle.frame_count; ++f) {
     const std::vector<Eigen::Affine3f> world = world_at(idle, f);
     float low = INFINITY, high = -INFINITY;
@@ -118,9 +127,10 @@ TEST(GltfRobotExpressive, IdleStandsThreeFileUnitsTallAlongY) {
       low = std::min(low, w.translation().y());
       high = std::max(high, w.translation().y());
     }
-    // Feet on the ground, the Head joint 3.0 units up (the head mesh goes higher).
+    // Feet on the ground, the Head joint 2.93 to 3.01 units up as the robot breathes
+    // (the head mesh goes higher).
     EXPECT_NEAR(low, 0.0f, 0.05f) << "frame " << f;
-    EXPECT_GT(high - low, 2.95f) << "frame " << f;
+    EXPECT_GT(high - low, 2.9f) << "frame " << f;
     EXPECT_LT(high - low, 3.05f) << "frame " << f;
     EXPECT_FLOAT_EQ(world[idle.skeleton.find("Head")].translation().y(), high) << "frame " << f;
   }
@@ -197,17 +207,20 @@ TEST(GltfCesiumMan, PerJointAnimationsMergeIntoOneClip) {
 
 TEST(GltfCesiumMan, RootParentTurnsTheZUpFigureYUp) {
   PENMIME_SHARED_OR_SKIP(path, "gltf/CesiumMan.glb");
-  const Clip& clip = read_gltf(path).clips.front();
+  const Asset asset = read_gltf(path);
+  const Clip& clip = asset.clips.front();
   const Skeleton& s = clip.skeleton;
   for (int f = 0; f < clip.frame_count; ++f) {
     const std::vector<Eigen::Affine3f> world = world_at(clip, f);
     for (const Eigen::Affine3f& w : world) ASSERT_TRUE(w.matrix().allFinite()) << "frame " << f;
     // node20 ends the spine (the head), node6 and node10 end the legs (the feet).
-    const float head = world[s.find("node20")].translation().y();
-    const float feet = std::max(world[s.find("node6")].translation().y(),
-                                world[s.find("node10")].translation().y());
-    EXPECT_GT(head - feet, 1.0f) << "frame " << f;
-    EXPECT_LT(head - feet, 1.3f) << "frame " << f;
+    const Vector3f head = world[s.find("node20")].translation();
+    const Vector3f feet =
+        (world[s.find("node6")].translation() + world[s.find("node10")].translation()) / 2;
+    const Vector3f up = head - feet;
+    EXPECT_GT(up.y(), 0.8f) << "frame " << f;
+    EXPECT_LT(up.y(), 1.2f) << "frame " << f;
+    EXPECT_GT(up.normalized().y(), 0.95f) << "frame " << f;
   }
 }
 
@@ -240,9 +253,15 @@ TEST(GltfCesiumMan, MeshIsSkinnedToTheSkeleton) {
 // The densest sampler has 4 keys per second, so frames are 0.25 s apart.
 
 // Cubic Hermite basis of the glTF specification (Appendix C).
-float h00(float u) { return 2 * u * u * u - 3 * u * u + 1; }
-float h10(float u) { return u * u * u - 2 * u * u + u; }
-float h01(float u) { return -2 * u * u * u + 3 * u * u; }
+float h00(float u) {
+  return 2 * u * u * u - 3 * u * u + 1;
+}
+float h10(float u) {
+  return u * u * u - 2 * u * u + u;
+}
+float h01(float u) {
+  return -2 * u * u * u + 3 * u * u;
+}
 
 // Root rotation at time t: with zero tangents p(u) = h00 q0 + h01 q1, normalised.
 Eigen::Quaternionf expected_root(float t) {
@@ -269,7 +288,8 @@ TEST(GltfCubicSpline, ResamplesAtTheDensestKeyRate) {
 }
 
 TEST(GltfCubicSpline, WorldPositionsFollowTheHermiteCurves) {
-  const Clip& clip = read_gltf(test::fixture("cubic_rotation.gltf")).clips.front();
+  const Asset asset = read_gltf(test::fixture("cubic_rotation.gltf"));
+  const Clip& clip = asset.clips.front();
   const Vector3f origin(10, 0, 0);
   struct Expected {
     int frame;
@@ -289,7 +309,8 @@ TEST(GltfCubicSpline, WorldPositionsFollowTheHermiteCurves) {
 }
 
 TEST(GltfCubicSpline, SplineIsNotSlerpNorLinear) {
-  const Clip& clip = read_gltf(test::fixture("cubic_rotation.gltf")).clips.front();
+  const Asset asset = read_gltf(test::fixture("cubic_rotation.gltf"));
+  const Clip& clip = asset.clips.front();
   // Smoothstep at u = 0.25 turns the root 13.2 deg where slerp would give 22.5.
   EXPECT_NEAR(clip.rotation(1, 0).angularDistance(Eigen::Quaternionf::Identity()) * 180 / M_PI,
               13.2, 0.1);
@@ -346,7 +367,8 @@ TEST(GltfFolding, FoldedTransformAppliesToAnimatedValues) {
 // a non-joint node 0.5 along X under the first Arm. No animation.
 
 TEST(GltfSkinning, SkeletonPutsParentsFirstAndNamesJointsUniquely) {
-  const Skeleton& s = read_gltf(test::fixture("skinned_mesh.gltf")).skeleton();
+  const Asset asset = read_gltf(test::fixture("skinned_mesh.gltf"));
+  const Skeleton& s = asset.skeleton();
   EXPECT_EQ(s.names, (std::vector<std::string>{"node0", "Arm", "Arm_2"}));
   EXPECT_EQ(s.parents, (std::vector<int>{-1, 0, 0}));
 }
@@ -372,8 +394,7 @@ TEST(GltfSkinning, InverseBindMatricesFollowSkeletonOrder) {
 TEST(GltfSkinning, JointsAreRemappedAndWeightsNormalised) {
   const Asset asset = read_gltf(test::fixture("skinned_mesh.gltf"));
   ASSERT_EQ(asset.meshes.size(), 2u);  // Hand's LINES primitive is not a triangle mesh
-  const MeshPrimitive& body = asset.meshes[0];
-  EXPECT_EQ(body.name, "Body");
+  const MeshPrimitive& body = mesh_named(asset, "Body");
   EXPECT_EQ(body.indices, (std::vector<uint32_t>{0, 1, 2}));  // generated: no indices in the file
   EXPECT_TRUE(body.normals.empty());
   ASSERT_EQ(body.joints.size(), 3u);
@@ -389,9 +410,7 @@ TEST(GltfSkinning, JointsAreRemappedAndWeightsNormalised) {
 
 TEST(GltfSkinning, RigidMeshFollowsItsNearestJoint) {
   const Asset asset = read_gltf(test::fixture("skinned_mesh.gltf"));
-  ASSERT_EQ(asset.meshes.size(), 2u);
-  const MeshPrimitive& hand = asset.meshes[1];
-  EXPECT_EQ(hand.name, "Hand.0");
+  const MeshPrimitive& hand = mesh_named(asset, "Hand.0");  // the mesh's first primitive
   EXPECT_EQ(hand.rigid_joint, 1);
   EXPECT_TRUE(hand.joints.empty());
   EXPECT_TRUE(hand.bind.isApprox(Eigen::Affine3f(Eigen::Translation3f(0.5f, 0, 0))));
@@ -454,8 +473,8 @@ TEST(GltfBadFiles, MissingFileNamesThePathAndTheReason) {
 TEST(GltfBadFiles, TruncatedRealFileIsRefused) {
   PENMIME_SHARED_OR_SKIP(path, "gltf/CesiumMan.glb");
   const std::string bytes = read_file(path);
-  const std::filesystem::path cut =
-      std::filesystem::temp_directory_path() / ("penmime-gltf-cut-" + std::to_string(::getpid()) + ".glb");
+  const std::filesystem::path cut = std::filesystem::temp_directory_path() /
+                                    ("penmime-gltf-cut-" + std::to_string(::getpid()) + ".glb");
   for (size_t size : {size_t(0), size_t(11), size_t(20), size_t(1000), bytes.size() / 2,
                       bytes.size() - 4, bytes.size() - 1}) {
     std::ofstream(cut, std::ios::binary).write(bytes.data(), std::streamsize(size));

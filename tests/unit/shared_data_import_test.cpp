@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "penmime/pipeline/import.h"
+#include "penmime/pipeline/joint_naming.h"
 #include "penmime/pipeline/root_motion.h"
 #include "penmime/pipeline/world_frame.h"
 #include "test_support.h"
@@ -42,13 +43,25 @@ std::pair<int, double> bvh_header(const std::string& path) {
   ss << in.rdbuf();
   const std::string text = ss.str();
   std::smatch m;
-  EXPECT_TRUE(std::regex_search(text, m, std::regex(R"(Frames:\s*(\d+)\s+Frame Time:\s*([0-9.eE+-]+))")));
+  EXPECT_TRUE(
+      std::regex_search(text, m, std::regex(R"(Frames:\s*(\d+)\s+Frame Time:\s*([0-9.eE+-]+))")));
   return {std::stoi(m[1]), std::stod(m[2])};
 }
 
 float lowest_height(const Clip& clip) {
   float lowest = INFINITY;
   for (const auto& p : world_positions(clip)) lowest = std::min(lowest, p.y());
+  return lowest;
+}
+
+// The lowest of the joints named like a foot, over the clip.
+float lowest_foot_height(const Clip& clip) {
+  const std::vector<int> feet = joints_named_like(clip.skeleton, {"foot"});
+  const std::vector<Eigen::Vector3f> positions = world_positions(clip);
+  float lowest = INFINITY;
+  for (size_t i = 0; i < positions.size(); ++i)
+    if (std::count(feet.begin(), feet.end(), int(i % clip.joint_count())))
+      lowest = std::min(lowest, positions[i].y());
   return lowest;
 }
 
@@ -96,13 +109,16 @@ TEST(SharedData, BandaiIsCentimetresYUpFacingZ) {
 // Walks move forward (+Z) at walking speed; runs of the same style are faster.
 TEST(SharedData, BandaiWalksMoveForwardAndRunsAreFaster) {
   const auto files = shared_files("mocap/bandai-1", ".bvh");
-  if (files.empty()) GTEST_SKIP() << "shared test data not found: " PENMIME_SHARED_DATA "/mocap/bandai-1";
+  if (files.empty())
+    GTEST_SKIP() << "shared test data not found: " PENMIME_SHARED_DATA "/mocap/bandai-1";
   int checked = 0;
   for (const std::string style : {"normal", "feminine", "old", "childish", "tired", "active"}) {
     SCOPED_TRACE(style);
     const fs::path dir = fs::path(files.front()).parent_path();
-    const Eigen::Vector2f walk = mean_velocity(import_normalised((dir / ("dataset-1_walk_" + style + "_001.bvh")).string()).clips[0]);
-    const Eigen::Vector2f run = mean_velocity(import_normalised((dir / ("dataset-1_run_" + style + "_001.bvh")).string()).clips[0]);
+    const Eigen::Vector2f walk = mean_velocity(
+        import_normalised((dir / ("dataset-1_walk_" + style + "_001.bvh")).string()).clips[0]);
+    const Eigen::Vector2f run = mean_velocity(
+        import_normalised((dir / ("dataset-1_run_" + style + "_001.bvh")).string()).clips[0]);
     // ground_position is (x, z). The "old" style walks at 0.66 m/s, so the
     // issue's 0.8-2.0 m/s band is checked on the normal walk below.
     EXPECT_GT(walk.y(), 0.5f);
@@ -129,13 +145,16 @@ TEST(SharedData, RobotExpressiveListsItsAnimationsByName) {
   const Asset asset = import_normalised(path);
   std::vector<std::string> names;
   for (const Clip& c : asset.clips) names.push_back(c.name);
-  EXPECT_THAT(names, ::testing::UnorderedElementsAre("Dance", "Death", "Idle", "Jump", "No", "Punch",
-                                                     "Running", "Sitting", "Standing", "ThumbsUp",
-                                                     "Walking", "WalkJump", "Wave", "Yes"));
+  EXPECT_THAT(names, ::testing::UnorderedElementsAre(
+                         "Dance", "Death", "Idle", "Jump", "No", "Punch", "Running", "Sitting",
+                         "Standing", "ThumbsUp", "Walking", "WalkJump", "Wave", "Yes"));
   for (const Clip& c : asset.clips) {
     SCOPED_TRACE(c.name);
     EXPECT_NEAR(c.fps(), 24.0, 1e-3);
-    EXPECT_NEAR(lowest_height(c), 0.0f, 0.08f);
+    // The robot's fingers reach 0.15-0.19 m below its feet in Jump, Running and
+    // WalkJump (the file's own data: tests/tools/independent_fk.py gives the
+    // same positions), so the ground is checked on the feet.
+    EXPECT_NEAR(lowest_foot_height(c), 0.0f, 0.08f);
   }
 }
 
@@ -149,7 +168,8 @@ TEST(SharedData, EveryGltfImportsStandingOnTheGround) {
     const WorldFrame wf = detect_world_frame(raw, {});
     EXPECT_EQ(wf.units, "m");
     EXPECT_EQ(wf.up, Axis::pos_y);
-    // CesiumMan is a person; the robot is a 3 m tall cartoon, so only the person gets the human band.
+    // CesiumMan is a person; the robot is a 3 m tall cartoon, so only the person gets the human
+    // band.
     if (path.find("CesiumMan") != std::string::npos) {
       EXPECT_GE(wf.standing_height_m, 1.2);
       EXPECT_LE(wf.standing_height_m, 2.0);

@@ -25,12 +25,13 @@ static std::string slurp(const std::filesystem::path& p) {
 }
 
 CommandResult run_penmime(const std::string& args) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("penmime-test-" + std::to_string(::getpid()) + "-" +
-                    std::to_string(reinterpret_cast<uintptr_t>(&args)));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("penmime-test-" + std::to_string(::getpid()) + "-" +
+                                                std::to_string(reinterpret_cast<uintptr_t>(&args)));
   std::filesystem::create_directories(dir);
   const std::string cmd = std::string("'") + PENMIME_CLI + "' " + args + " >'" +
-                          (dir / "out").string() + "' 2>'" + (dir / "err").string() + "' </dev/null";
+                          (dir / "out").string() + "' 2>'" + (dir / "err").string() +
+                          "' </dev/null";
   const int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -23,7 +23,6 @@ CommandResult run_penmime(const std::string& args);
 
 }  // namespace penmime::test
 
-#define PENMIME_SHARED_OR_SKIP(var, relative)                                      \
-  std::string var = ::penmime::test::shared_data(relative);                        \
-  if (var.empty()) GTEST_SKIP() << "shared test data not found: " PENMIME_SHARED_DATA \
-                                   "/" relative
+#define PENMIME_SHARED_OR_SKIP(var, relative)               \
+  std::string var = ::penmime::test::shared_data(relative); \
+  if (var.empty()) GTEST_SKIP() << "shared test data not found: " PENMIME_SHARED_DATA "/" relative

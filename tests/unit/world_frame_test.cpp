@@ -26,15 +26,33 @@ std::string figure_bvh(float height, const Eigen::Matrix3f& to_file) {
   };
   return "HIERARCHY\nROOT Hips\n{\n" + offset(0, 0.5f, 0) +
          "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
-         "JOINT Spine\n{\n" + offset(0, 0.3f, 0) + "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
-         "JOINT Head\n{\n" + offset(0, 0.2f, 0) + "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
-         "End Site\n{\n" + offset(0, 0, 0) + "\n}\n}\n}\n"
-         "JOINT LeftUpLeg\n{\n" + offset(0.1f, 0, 0) + "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
-         "JOINT LeftFoot\n{\n" + offset(0, -0.5f, 0) + "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
-         "End Site\n{\n" + offset(0, 0, 0.05f) + "\n}\n}\n}\n"
-         "JOINT RightUpLeg\n{\n" + offset(-0.1f, 0, 0) + "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
-         "JOINT RightFoot\n{\n" + offset(0, -0.5f, 0) + "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
-         "End Site\n{\n" + offset(0, 0, 0.05f) + "\n}\n}\n}\n"
+         "JOINT Spine\n{\n" +
+         offset(0, 0.3f, 0) +
+         "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
+         "JOINT Head\n{\n" +
+         offset(0, 0.2f, 0) +
+         "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
+         "End Site\n{\n" +
+         offset(0, 0, 0) +
+         "\n}\n}\n}\n"
+         "JOINT LeftUpLeg\n{\n" +
+         offset(0.1f, 0, 0) +
+         "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
+         "JOINT LeftFoot\n{\n" +
+         offset(0, -0.5f, 0) +
+         "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
+         "End Site\n{\n" +
+         offset(0, 0, 0.05f) +
+         "\n}\n}\n}\n"
+         "JOINT RightUpLeg\n{\n" +
+         offset(-0.1f, 0, 0) +
+         "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
+         "JOINT RightFoot\n{\n" +
+         offset(0, -0.5f, 0) +
+         "\nCHANNELS 3 Zrotation Xrotation Yrotation\n"
+         "End Site\n{\n" +
+         offset(0, 0, 0.05f) +
+         "\n}\n}\n}\n"
          "}\nMOTION\nFrames: 1\nFrame Time: 0.04\n"
          "0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n";
 }

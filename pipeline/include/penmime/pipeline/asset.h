@@ -23,9 +23,10 @@ struct MeshPrimitive {
   std::vector<uint32_t> indices;                      // triangles
   std::vector<Eigen::Matrix<uint16_t, 4, 1>> joints;  // skeleton joint indices; empty when rigid
   std::vector<Eigen::Vector4f> weights;               // empty when rigid
-  int rigid_joint = -1;   // for an unskinned mesh: skeleton joint it follows, -1 for none
-  Eigen::Affine3f bind = Eigen::Affine3f::Identity();  // mesh node transform relative to rigid_joint
-                                                       // (or to the world when rigid_joint < 0)
+  int rigid_joint = -1;  // for an unskinned mesh: skeleton joint it follows, -1 for none
+  Eigen::Affine3f bind =
+      Eigen::Affine3f::Identity();  // mesh node transform relative to rigid_joint
+                                    // (or to the world when rigid_joint < 0)
 };
 
 struct Asset {

@@ -11,8 +11,8 @@
 namespace penmime {
 
 struct RootMotion {
-  int pelvis = 0;                       // joint whose world transform is decomposed
-  Eigen::Vector3f facing_in_pelvis;     // the facing direction in the pelvis's local space
+  int pelvis = 0;                    // joint whose world transform is decomposed
+  Eigen::Vector3f facing_in_pelvis;  // the facing direction in the pelvis's local space
   std::vector<RootDecomposition> frames;
 };
 

@@ -1,0 +1,86 @@
+#pragma once
+// A thin RAII layer over SQLite: a connection, prepared statements, and
+// transactions that roll back unless committed. Errors throw DatabaseError
+// with SQLite's message and the file name.
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace penmime {
+
+class DatabaseError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Statement {
+ public:
+  Statement(sqlite3* db, std::string_view sql, const std::string& path);
+  Statement(Statement&&) noexcept;
+  Statement(const Statement&) = delete;
+  ~Statement();
+
+  // Binds parameters 1..n in order; returns *this for chaining.
+  Statement& bind(int index, int64_t value);
+  Statement& bind(int index, double value);
+  Statement& bind(int index, std::string_view text);
+  Statement& bind_blob(int index, const void* data, size_t size);
+  Statement& bind_null(int index);
+
+  bool step();  // true while a row is available
+  void run();   // steps once, expecting no row
+  void reset();
+
+  int64_t integer(int column) const;
+  double real(int column) const;
+  std::string text(int column) const;
+  std::vector<uint8_t> blob(int column) const;
+  bool is_null(int column) const;
+
+ private:
+  sqlite3_stmt* stmt_ = nullptr;
+  sqlite3* db_ = nullptr;
+  const std::string* path_ = nullptr;
+};
+
+class Database {
+ public:
+  enum class Mode { read_only, read_write, create };
+  Database(const std::string& path, Mode mode);
+  Database(const Database&) = delete;
+  ~Database();
+
+  const std::string& path() const { return path_; }
+  void exec(std::string_view sql);
+  Statement prepare(std::string_view sql);
+  int64_t last_insert_id() const;
+  // Rows changed by the last statement.
+  int changes() const;
+
+ private:
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+// BEGIN IMMEDIATE ... COMMIT; rolls back when destroyed uncommitted (an
+// exception, a refused edit), so an edit is applied whole or not at all.
+class Transaction {
+ public:
+  explicit Transaction(Database& db);
+  Transaction(const Transaction&) = delete;
+  ~Transaction();
+  void commit();
+
+ private:
+  Database& db_;
+  bool done_ = false;
+};
+
+}  // namespace penmime

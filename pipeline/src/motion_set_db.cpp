@@ -1,0 +1,394 @@
+#include "penmime/pipeline/motion_set_db.h"
+
+#include <bit>
+#include <cstring>
+#include <filesystem>
+
+#include "schema_sql.h"  // generated from pipeline/sql/schema.sql: kSchemaSql
+
+namespace penmime {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "clip BLOBs are little-endian float32 copied as they are");
+
+constexpr int kFloatsPerJointFrame = 7;  // rotation w x y z, translation x y z
+
+// Forward migrations: kMigrations[v] takes a file from version v to v + 1.
+// Version 0 is an empty file; version 1 is schema.sql.
+const char* const kMigrations[] = {kSchemaSql};
+static_assert(std::size(kMigrations) == kSchemaVersion);
+
+std::vector<float> pack_frames(const Clip& clip) {
+  std::vector<float> out;
+  out.reserve(clip.rotations.size() * kFloatsPerJointFrame);
+  for (size_t k = 0; k < clip.rotations.size(); ++k) {
+    const Eigen::Quaternionf& q = clip.rotations[k];
+    const Eigen::Vector3f& t = clip.translations[k];
+    out.insert(out.end(), {q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z()});
+  }
+  return out;
+}
+
+template <typename T>
+std::vector<T> floats_of(const std::vector<uint8_t>& bytes) {
+  std::vector<T> out(bytes.size() / sizeof(T));
+  std::memcpy(out.data(), bytes.data(), out.size() * sizeof(T));
+  return out;
+}
+
+const char* foot_name(Foot f) {
+  return f == Foot::left ? "left" : "right";
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, float InterfaceConfig::*>> interface_config_fields() {
+  return {{"filter_alpha", &InterfaceConfig::filter_alpha},
+          {"responsive_alpha", &InterfaceConfig::responsive_alpha},
+          {"speed_gain", &InterfaceConfig::speed_gain},
+          {"move_threshold", &InterfaceConfig::move_threshold},
+          {"jump_threshold", &InterfaceConfig::jump_threshold},
+          {"jump_gain", &InterfaceConfig::jump_gain},
+          {"duck_gain", &InterfaceConfig::duck_gain},
+          {"tilt_gain", &InterfaceConfig::tilt_gain},
+          {"turn_angle_threshold", &InterfaceConfig::turn_angle_threshold}};
+}
+
+MotionSetDb MotionSetDb::create(const std::string& path, const std::string& name) {
+  if (std::filesystem::exists(path)) throw DatabaseError(path + ": already exists");
+  // Built under a temporary name and renamed, so a crash leaves no half-made set.
+  const std::string temp = path + ".tmp-new";
+  std::filesystem::remove(temp);
+  {
+    Database db(temp, Database::Mode::create);
+    Transaction t(db);
+    db.exec(kMigrations[0]);
+    db.prepare(
+          "INSERT INTO meta(key, value) VALUES ('schema_version', ?), ('name', ?), ('created_by', "
+          "?)")
+        .bind(1, std::to_string(kSchemaVersion))
+        .bind(2, name)
+        .bind(3, "penmime " PENMIME_VERSION)
+        .run();
+    t.commit();
+    db.exec("PRAGMA wal_checkpoint(TRUNCATE)");
+  }
+  std::filesystem::rename(temp, path);
+  std::filesystem::remove(temp + "-wal");
+  std::filesystem::remove(temp + "-shm");
+  return open(path, true);
+}
+
+MotionSetDb MotionSetDb::open(const std::string& path, bool writable) {
+  if (!std::filesystem::is_regular_file(path)) throw DatabaseError(path + ": no such motion set");
+  MotionSetDb set(std::make_unique<Database>(
+      path, writable ? Database::Mode::read_write : Database::Mode::read_only));
+  set.check_schema(writable);
+  return set;
+}
+
+void MotionSetDb::check_schema(bool writable) {
+  int version = 0;
+  try {
+    Statement s = db_->prepare("SELECT value FROM meta WHERE key = 'schema_version'");
+    if (s.step()) version = std::stoi(s.text(0));
+  } catch (const std::exception&) {
+    throw DatabaseError(path() + ": not a penmime motion set");
+  }
+  if (version < 1) throw DatabaseError(path() + ": not a penmime motion set (no schema_version)");
+  if (version > kSchemaVersion)
+    throw DatabaseError(path() + ": schema version " + std::to_string(version) +
+                        " is newer than this penmime understands (" +
+                        std::to_string(kSchemaVersion) + "); update penmime");
+  if (version == kSchemaVersion) return;
+  if (!writable)
+    throw DatabaseError(path() + ": schema version " + std::to_string(version) +
+                        " needs migrating; open it with a command that writes");
+  Transaction t(*db_);
+  for (int v = version; v < kSchemaVersion; ++v) db_->exec(kMigrations[v]);
+  db_->prepare("UPDATE meta SET value = ? WHERE key = 'schema_version'")
+      .bind(1, std::to_string(kSchemaVersion))
+      .run();
+  t.commit();
+}
+
+std::string MotionSetDb::name() {
+  Statement s = db_->prepare("SELECT value FROM meta WHERE key = 'name'");
+  return s.step() ? s.text(0) : std::string();
+}
+
+Skeleton MotionSetDb::skeleton() {
+  Skeleton sk;
+  Statement s =
+      db_->prepare("SELECT name, parent, offset_x, offset_y, offset_z FROM joint ORDER BY idx");
+  while (s.step()) {
+    sk.names.push_back(s.text(0));
+    sk.parents.push_back(s.is_null(1) ? -1 : static_cast<int>(s.integer(1)));
+    sk.rest_offsets.emplace_back(s.real(2), s.real(3), s.real(4));
+  }
+  return sk;
+}
+
+std::string MotionSetDb::skeleton_mismatch(const Skeleton& s) {
+  const Skeleton set = skeleton();
+  if (set.names.empty()) return "";
+  const int n = std::min(set.joint_count(), s.joint_count());
+  for (int j = 0; j < n; ++j) {
+    if (s.names[j] != set.names[j])
+      return "joint " + std::to_string(j) + " is '" + s.names[j] + "', the set's is '" +
+             set.names[j] + "'";
+    if (s.parents[j] != set.parents[j])
+      return "joint '" + s.names[j] + "' has another parent than in the set";
+    // Bone lengths may differ by a few millimetres between takes (Bandai's
+    // files differ by 0.4 mm); End Site markers may differ freely.
+    const bool end_site = s.names[j].ends_with("_end");
+    if (!end_site && (s.rest_offsets[j] - set.rest_offsets[j]).norm() > 0.01f)
+      return "joint '" + s.names[j] + "' has a rest offset more than 1 cm from the set's";
+  }
+  if (s.joint_count() != set.joint_count())
+    return "it has " + std::to_string(s.joint_count()) + " joints, the set has " +
+           std::to_string(set.joint_count()) +
+           (s.joint_count() > n ? " (first extra joint '" + s.names[n] + "')"
+                                : " (first missing joint '" + set.names[n] + "')");
+  return "";
+}
+
+static ClipRecord clip_record(const Statement& s) {
+  return {s.integer(0), s.text(1), s.text(2), s.text(3), s.real(4), static_cast<int>(s.integer(5))};
+}
+
+static constexpr const char* kClipColumns =
+    "SELECT id, name, source_path, content_hash, frame_time, frame_count FROM clip ";
+
+std::optional<ClipRecord> MotionSetDb::find_clip(const std::string& content_hash,
+                                                 const std::string& name) {
+  Statement s = db_->prepare(std::string(kClipColumns) + "WHERE content_hash = ? AND name = ?");
+  s.bind(1, content_hash).bind(2, name);
+  if (!s.step()) return std::nullopt;
+  return clip_record(s);
+}
+
+std::optional<ClipRecord> MotionSetDb::find_clip(const std::string& name_or_id) {
+  Statement s = db_->prepare(std::string(kClipColumns) +
+                             "WHERE name = ? OR CAST(id AS TEXT) = ? ORDER BY id");
+  s.bind(1, name_or_id).bind(2, name_or_id);
+  if (!s.step()) return std::nullopt;
+  return clip_record(s);
+}
+
+int64_t MotionSetDb::insert_clip(const Clip& clip, const std::string& source_path,
+                                 const std::string& content_hash,
+                                 const std::string& world_frame_json) {
+  if (skeleton().names.empty()) {
+    Statement s = db_->prepare(
+        "INSERT INTO joint(idx, name, parent, offset_x, offset_y, offset_z) VALUES (?, ?, ?, ?, ?, "
+        "?)");
+    const Skeleton& sk = clip.skeleton;
+    for (int j = 0; j < sk.joint_count(); ++j) {
+      s.bind(1, int64_t{j}).bind(2, sk.names[j]);
+      if (sk.parents[j] < 0)
+        s.bind_null(3);
+      else
+        s.bind(3, int64_t{sk.parents[j]});
+      s.bind(4, double(sk.rest_offsets[j].x())).bind(5, double(sk.rest_offsets[j].y()));
+      s.bind(6, double(sk.rest_offsets[j].z())).run();
+    }
+  }
+  const std::vector<float> frames = pack_frames(clip);
+  Statement s = db_->prepare(
+      "INSERT INTO clip(name, source_path, content_hash, frame_time, frame_count, frames, scales, "
+      "world_frame) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  s.bind(1, clip.name).bind(2, source_path).bind(3, content_hash).bind(4, clip.frame_time);
+  s.bind(5, int64_t{clip.frame_count}).bind_blob(6, frames.data(), frames.size() * sizeof(float));
+  if (clip.has_scales())
+    s.bind_blob(7, clip.scales.data(), clip.scales.size() * sizeof(Eigen::Vector3f));
+  else
+    s.bind_null(7);
+  s.bind(8, world_frame_json).run();
+  return db_->last_insert_id();
+}
+
+std::vector<ClipRecord> MotionSetDb::clips() {
+  std::vector<ClipRecord> out;
+  Statement s = db_->prepare(std::string(kClipColumns) + "ORDER BY id");
+  while (s.step()) out.push_back(clip_record(s));
+  return out;
+}
+
+Clip MotionSetDb::load_clip(int64_t clip_id) {
+  Statement s =
+      db_->prepare("SELECT name, frame_time, frame_count, frames, scales FROM clip WHERE id = ?");
+  s.bind(1, clip_id);
+  if (!s.step()) throw DatabaseError(path() + ": no clip " + std::to_string(clip_id));
+  Clip clip;
+  clip.name = s.text(0);
+  clip.skeleton = skeleton();
+  clip.frame_time = s.real(1);
+  const int frames = static_cast<int>(s.integer(2));
+  clip.allocate(frames, !s.is_null(4));
+  const std::vector<float> packed = floats_of<float>(s.blob(3));
+  if (packed.size() != clip.rotations.size() * kFloatsPerJointFrame)
+    throw DatabaseError(path() + ": clip " + std::to_string(clip_id) +
+                        " has a damaged frames BLOB");
+  for (size_t k = 0; k < clip.rotations.size(); ++k) {
+    const float* v = &packed[k * kFloatsPerJointFrame];
+    clip.rotations[k] = Eigen::Quaternionf(v[0], v[1], v[2], v[3]);
+    clip.translations[k] = Eigen::Vector3f(v[4], v[5], v[6]);
+  }
+  if (clip.has_scales()) {
+    const std::vector<uint8_t> bytes = s.blob(4);
+    if (bytes.size() != clip.scales.size() * sizeof(Eigen::Vector3f))
+      throw DatabaseError(path() + ": clip " + std::to_string(clip_id) +
+                          " has a damaged scales BLOB");
+    std::memcpy(clip.scales.data(), bytes.data(), bytes.size());
+  }
+  return clip;
+}
+
+int64_t MotionSetDb::module_id(ModuleKind kind) {
+  const std::string name(module_name(kind));
+  db_->prepare("INSERT OR IGNORE INTO module(kind) VALUES (?)").bind(1, name).run();
+  Statement s = db_->prepare("SELECT id FROM module WHERE kind = ?");
+  s.bind(1, name);
+  s.step();
+  return s.integer(0);
+}
+
+std::vector<ModuleKind> MotionSetDb::modules() {
+  std::vector<ModuleKind> out;
+  Statement s = db_->prepare("SELECT kind FROM module ORDER BY id");
+  while (s.step()) out.push_back(*parse_module(s.text(0)));
+  return out;
+}
+
+int64_t MotionSetDb::insert_example(const std::string& name, ModuleKind module, int64_t clip_id,
+                                    int first_frame, int last_frame) {
+  const int64_t module_row = module_id(module);
+  db_->prepare(
+         "INSERT INTO example(name, module_id, clip_id, first_frame, last_frame) VALUES (?, ?, ?, "
+         "?, ?)")
+      .bind(1, name)
+      .bind(2, module_row)
+      .bind(3, clip_id)
+      .bind(4, int64_t{first_frame})
+      .bind(5, int64_t{last_frame})
+      .run();
+  return db_->last_insert_id();
+}
+
+static constexpr const char* kExampleColumns =
+    "SELECT e.id, e.name, m.kind, e.clip_id, e.first_frame, e.last_frame FROM example e "
+    "JOIN module m ON m.id = e.module_id ";
+
+static ExampleRecord example_record(const Statement& s) {
+  return {s.integer(0),
+          s.text(1),
+          *parse_module(s.text(2)),
+          s.integer(3),
+          static_cast<int>(s.integer(4)),
+          static_cast<int>(s.integer(5))};
+}
+
+std::vector<ExampleRecord> MotionSetDb::examples() {
+  std::vector<ExampleRecord> out;
+  Statement s = db_->prepare(std::string(kExampleColumns) + "ORDER BY m.id, e.id");
+  while (s.step()) out.push_back(example_record(s));
+  return out;
+}
+
+std::optional<ExampleRecord> MotionSetDb::find_example(const std::string& name) {
+  Statement s = db_->prepare(std::string(kExampleColumns) + "WHERE e.name = ?");
+  s.bind(1, name);
+  if (!s.step()) return std::nullopt;
+  return example_record(s);
+}
+
+std::vector<ClipKeyframe> MotionSetDb::keyframes(int64_t example_id) {
+  std::vector<ClipKeyframe> out;
+  Statement s = db_->prepare("SELECT frame, kind FROM keyframe WHERE example_id = ? ORDER BY idx");
+  s.bind(1, example_id);
+  while (s.step()) out.push_back({s.real(0), *parse_keyframe(s.text(1))});
+  return out;
+}
+
+void MotionSetDb::replace_keyframes(int64_t example_id,
+                                    const std::vector<ClipKeyframe>& keyframes) {
+  db_->prepare("DELETE FROM keyframe WHERE example_id = ?").bind(1, example_id).run();
+  Statement s =
+      db_->prepare("INSERT INTO keyframe(example_id, idx, frame, kind) VALUES (?, ?, ?, ?)");
+  for (size_t k = 0; k < keyframes.size(); ++k)
+    s.bind(1, example_id)
+        .bind(2, static_cast<int64_t>(k))
+        .bind(3, keyframes[k].frame)
+        .bind(4, keyframe_name(keyframes[k].kind))
+        .run();
+}
+
+std::vector<ParameterRecord> MotionSetDb::parameters(int64_t example_id) {
+  std::vector<ParameterRecord> out;
+  Statement s =
+      db_->prepare("SELECT name, value, source FROM parameter WHERE example_id = ? ORDER BY name");
+  s.bind(1, example_id);
+  while (s.step()) out.push_back({*parse_parameter(s.text(0)), s.real(1), s.text(2) == "manual"});
+  return out;
+}
+
+void MotionSetDb::set_parameter(int64_t example_id, Parameter name, double value, bool manual) {
+  const char* sql =
+      manual
+          ? "INSERT INTO parameter(example_id, name, value, source) VALUES (?, ?, ?, 'manual') "
+            "ON CONFLICT DO UPDATE SET value = excluded.value, source = 'manual'"
+          : "INSERT INTO parameter(example_id, name, value, source) VALUES (?, ?, ?, 'computed') "
+            "ON CONFLICT DO UPDATE SET value = excluded.value WHERE source = 'computed'";
+  db_->prepare(sql).bind(1, example_id).bind(2, parameter_name(name)).bind(3, value).run();
+}
+
+std::vector<FootContact> MotionSetDb::contacts(int64_t clip_id) {
+  std::vector<FootContact> out;
+  Statement s = db_->prepare(
+      "SELECT foot, first_frame, last_frame FROM contact WHERE clip_id = ? ORDER BY first_frame, "
+      "foot");
+  s.bind(1, clip_id);
+  while (s.step())
+    out.push_back({s.text(0) == "left" ? Foot::left : Foot::right, static_cast<int>(s.integer(1)),
+                   static_cast<int>(s.integer(2))});
+  return out;
+}
+
+void MotionSetDb::replace_contacts(int64_t clip_id, const std::vector<FootContact>& contacts) {
+  db_->prepare("DELETE FROM contact WHERE clip_id = ?").bind(1, clip_id).run();
+  Statement s = db_->prepare(
+      "INSERT INTO contact(clip_id, foot, first_frame, last_frame) VALUES (?, ?, ?, ?)");
+  for (const FootContact& c : contacts)
+    s.bind(1, clip_id)
+        .bind(2, foot_name(c.foot))
+        .bind(3, int64_t{c.first_frame})
+        .bind(4, int64_t{c.last_frame})
+        .run();
+}
+
+InterfaceConfig MotionSetDb::config() {
+  InterfaceConfig config;
+  const auto fields = interface_config_fields();
+  Statement s = db_->prepare("SELECT key, value FROM config");
+  while (s.step())
+    for (const auto& [key, member] : fields)
+      if (key == s.text(0)) config.*member = static_cast<float>(s.real(1));
+  return config;
+}
+
+bool MotionSetDb::set_config(const std::string& key, double value) {
+  const auto fields = interface_config_fields();
+  if (std::none_of(fields.begin(), fields.end(), [&](const auto& f) { return f.first == key; }))
+    return false;
+  db_->prepare(
+         "INSERT INTO config(key, value) VALUES (?, ?) ON CONFLICT DO UPDATE SET value = "
+         "excluded.value")
+      .bind(1, key)
+      .bind(2, value)
+      .run();
+  return true;
+}
+
+}  // namespace penmime

@@ -1,0 +1,131 @@
+#pragma once
+// What a runtime package holds (DESIGN §5): the skeleton, the modules with
+// their examples, the blending coefficients and the interface configuration.
+// Immutable after loading; many figures share one MotionSet.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "penmime/clip.h"
+#include "penmime/skeleton.h"
+
+namespace penmime {
+
+// The nine modules of DESIGN §4 (the paper's Table 2).
+enum class ModuleKind : uint8_t {
+  locomotion,
+  standing,
+  jump,
+  standing_jump,
+  turn_left,
+  turn_right,
+  step_left,
+  step_right,
+  step_back,
+};
+inline constexpr int kModuleKindCount = 9;
+
+// Example parameters (DESIGN §4). `angle` is the turning rate for locomotion
+// (degrees per second) and the turn / step direction angle (degrees) otherwise.
+enum class Parameter : uint8_t { speed, angle, tilt, bend_stretch, duck, height };
+inline constexpr int kParameterCount = 6;
+
+enum class KeyframeKind : uint8_t { left_down, left_up, right_down, right_up, takeoff, landing };
+inline constexpr int kKeyframeKindCount = 6;
+
+enum class Foot : uint8_t { left, right };
+
+std::string_view module_name(ModuleKind kind);
+std::string_view parameter_name(Parameter p);
+std::string_view keyframe_name(KeyframeKind kind);
+std::optional<ModuleKind> parse_module(std::string_view name);
+std::optional<Parameter> parse_parameter(std::string_view name);
+std::optional<KeyframeKind> parse_keyframe(std::string_view name);
+// The parameters a module's examples are blended over (DESIGN §4 table).
+const std::vector<Parameter>& module_parameters(ModuleKind kind);
+
+// A foot is on the ground from `start` to `end` (seconds from the example's first frame).
+struct ContactInterval {
+  Foot foot = Foot::left;
+  float start = 0, end = 0;
+};
+
+struct Keyframe {
+  KeyframeKind kind = KeyframeKind::left_down;
+  float time = 0;  // seconds from the example's first frame
+};
+
+struct Example {
+  std::string name;
+  Clip motion;  // the example's frames only, DESIGN §2 world frame
+  std::vector<Keyframe> keyframes;
+  std::vector<ContactInterval> contacts;
+  std::vector<float> parameters;  // one value per module parameter, in module_parameters() order
+};
+
+// Cardinal radial basis (DESIGN §6): for a normalised parameter vector q,
+// w_i(q) = sum_k linear(i,k) * [q;1]_k + sum_j radial(i,j) * B(|q - point_j| / radius_j),
+// with B the cubic B-spline of support 2. Fitted offline (pipeline), evaluated at run time.
+struct BlendBasis {
+  int dims = 0;
+  int examples = 0;
+  std::vector<float> offset, scale;  // q_k = (p_k - offset_k) * scale_k
+  std::vector<float> points;         // examples * dims, normalised
+  std::vector<float> radius;         // examples
+  std::vector<float> linear;         // examples * (dims + 1), row-major
+  std::vector<float> radial;         // examples * examples, row-major
+};
+
+struct Module {
+  ModuleKind kind = ModuleKind::locomotion;
+  std::vector<Parameter> parameters;
+  std::vector<KeyframeKind> keyframe_sequence;  // shared by every example
+  std::vector<int> exit_keyframes;  // indices into the sequence where a transition may start
+  std::vector<Example> examples;
+  BlendBasis basis;
+};
+
+// Pen interface configuration (DESIGN §7): gains, thresholds and filters.
+struct InterfaceConfig {
+  float filter_alpha = 0.1f;      // Eq. 1 of the paper
+  float responsive_alpha = 0.5f;  // the responsive pressure filter
+  float speed_gain = 0.02f;       // figure m/s per pen mm/s
+  float move_threshold = 10.0f;   // pen mm/s below which the figure stands
+  float jump_threshold = 0.05f;   // high-passed pressure that makes a release a jump
+  float jump_gain = 1.0f;         // metres of jump height per unit of high-passed pressure
+  float duck_gain = 0.4f;         // metres of pelvis drop at full pressure
+  float tilt_gain = 1.0f;         // lean degrees per pen tilt degree
+  float turn_angle_threshold =
+      120.0f;  // degrees between facing and pen: turn around / turn in place
+};
+
+struct Provenance {
+  uint64_t source_hash = 0;  // content hash of the motion-set database's data
+  int64_t build_time = 0;    // seconds since 1970 (SOURCE_DATE_EPOCH when set)
+  std::string tool_version;
+  std::string set_name;
+};
+
+// The feet, for contacts and IK: each leg's hip, knee, ankle and toe joints.
+struct Leg {
+  int hip = -1, knee = -1, ankle = -1, toe = -1;
+};
+
+struct MotionSet {
+  Skeleton skeleton;
+  int pelvis = 0;
+  Eigen::Vector3f facing_in_pelvis = Eigen::Vector3f::UnitZ();
+  std::array<Leg, 2> legs;  // indexed by Foot
+  std::vector<Module> modules;
+  InterfaceConfig config;
+  Provenance provenance;
+
+  const Module* find(ModuleKind kind) const;
+};
+
+}  // namespace penmime

@@ -1,0 +1,66 @@
+#include "penmime/motion_set.h"
+
+#include <algorithm>
+
+namespace penmime {
+namespace {
+
+constexpr std::string_view kModuleNames[kModuleKindCount] = {
+    "locomotion", "standing",  "jump",       "standing_jump", "turn_left",
+    "turn_right", "step_left", "step_right", "step_back"};
+constexpr std::string_view kParameterNames[kParameterCount] = {"speed",        "angle", "tilt",
+                                                               "bend_stretch", "duck",  "height"};
+constexpr std::string_view kKeyframeNames[kKeyframeKindCount] = {
+    "left_down", "left_up", "right_down", "right_up", "takeoff", "landing"};
+
+template <typename Enum, size_t N>
+std::optional<Enum> parse_name(std::string_view name, const std::string_view (&names)[N]) {
+  const auto it = std::find(std::begin(names), std::end(names), name);
+  if (it == std::end(names)) return std::nullopt;
+  return static_cast<Enum>(it - std::begin(names));
+}
+
+}  // namespace
+
+std::string_view module_name(ModuleKind kind) {
+  return kModuleNames[static_cast<int>(kind)];
+}
+std::string_view parameter_name(Parameter p) {
+  return kParameterNames[static_cast<int>(p)];
+}
+std::string_view keyframe_name(KeyframeKind kind) {
+  return kKeyframeNames[static_cast<int>(kind)];
+}
+
+std::optional<ModuleKind> parse_module(std::string_view name) {
+  return parse_name<ModuleKind>(name, kModuleNames);
+}
+std::optional<Parameter> parse_parameter(std::string_view name) {
+  return parse_name<Parameter>(name, kParameterNames);
+}
+std::optional<KeyframeKind> parse_keyframe(std::string_view name) {
+  return parse_name<KeyframeKind>(name, kKeyframeNames);
+}
+
+const std::vector<Parameter>& module_parameters(ModuleKind kind) {
+  using P = Parameter;
+  static const std::vector<Parameter> table[kModuleKindCount] = {
+      {P::speed, P::angle, P::tilt, P::bend_stretch, P::duck},  // locomotion
+      {P::tilt, P::bend_stretch, P::duck},                      // standing
+      {P::speed, P::height},                                    // jump
+      {P::height},                                              // standing_jump
+      {P::angle},
+      {P::angle},  // turn_left, turn_right
+      {P::angle},
+      {P::angle},
+      {P::angle}};  // step_left, step_right, step_back
+  return table[static_cast<int>(kind)];
+}
+
+const Module* MotionSet::find(ModuleKind kind) const {
+  for (const Module& m : modules)
+    if (m.kind == kind) return &m;
+  return nullptr;
+}
+
+}  // namespace penmime

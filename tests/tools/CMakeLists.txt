@@ -1,0 +1,32 @@
+# `penmime fk` against an independent forward kinematics (tests/tools/independent_fk.py,
+# Python standard library only): every fixture, every shared mocap and glTF file.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+function(penmime_fk_check name file)
+  add_test(NAME independent_fk/${name}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/independent_fk.py
+                   $<TARGET_FILE:penmime> ${file} ${ARGN})
+endfunction()
+
+penmime_fk_check(stick_figure ${PENMIME_FIXTURES}/stick_figure.bvh)
+penmime_fk_check(channel_orders ${PENMIME_FIXTURES}/channel_orders.bvh --units 0.01)
+penmime_fk_check(channel_orders_crlf ${PENMIME_FIXTURES}/channel_orders_crlf.bvh --units 0.01)
+penmime_fk_check(cubic_rotation ${PENMIME_FIXTURES}/cubic_rotation.gltf)
+penmime_fk_check(folded_node ${PENMIME_FIXTURES}/folded_node.gltf)
+penmime_fk_check(skinned_mesh ${PENMIME_FIXTURES}/skinned_mesh.gltf)
+
+file(GLOB shared_files ${PENMIME_SHARED_DATA}/mocap/*/*.bvh ${PENMIME_SHARED_DATA}/gltf/*.glb)
+if(shared_files)
+  foreach(file IN LISTS shared_files)
+    get_filename_component(folder ${file} DIRECTORY)
+    get_filename_component(folder ${folder} NAME)
+    get_filename_component(stem ${file} NAME_WE)
+    # Every 5th frame keeps the 77 files to seconds; fixtures check every frame.
+    penmime_fk_check(${folder}/${stem} ${file} --every 5)
+  endforeach()
+else()
+  # Visible in the CTest summary as skipped, never silently absent.
+  add_test(NAME independent_fk/shared_data
+           COMMAND ${CMAKE_COMMAND} -E echo "skipped: no shared data in ${PENMIME_SHARED_DATA}")
+  set_tests_properties(independent_fk/shared_data PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+endif()

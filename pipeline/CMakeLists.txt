@@ -10,8 +10,20 @@ add_library(penmime_pipeline
   src/world_frame.cpp
   src/import.cpp
   src/root_motion.cpp
+  src/leg_joints.cpp
+  src/foot_contacts.cpp
+  src/keyframes.cpp
+  src/segmentation.cpp
+  src/example_parameters.cpp
+  src/blend_basis_fit.cpp
+  src/leave_one_out.cpp
+  src/package_writer.cpp
   src/sqlite.cpp
   src/motion_set_db.cpp
+  src/set_edits.cpp
+  src/set_assembly.cpp
+  src/set_validation.cpp
+  src/recipe.cpp
 )
 # The documented schema is the one executed: embed sql/schema.sql as kSchemaSql.
 file(READ sql/schema.sql PENMIME_SCHEMA_SQL)
@@ -29,6 +41,10 @@ add_executable(penmime
   cli/import_options.cpp
   cli/inspect_command.cpp
   cli/fk_command.cpp
+  cli/set_command.cpp
+  cli/export_command.cpp
+  cli/build_command.cpp
+  cli/progress_bar.cpp
 )
 target_link_libraries(penmime PRIVATE penmime_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS penmime RUNTIME DESTINATION bin)

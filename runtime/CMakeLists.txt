@@ -6,6 +6,8 @@ add_library(penmime_runtime
   src/forward_kinematics.cpp
   src/character_frame.cpp
   src/motion_set.cpp
+  src/blend_weights.cpp
+  src/package_reader.cpp
 )
 add_library(penmime::runtime ALIAS penmime_runtime)
 target_include_directories(penmime_runtime PUBLIC

@@ -12,6 +12,7 @@ function(penmime_test name)
   target_compile_definitions(${name} PRIVATE
     PENMIME_SHARED_DATA="${PENMIME_SHARED_DATA}"
     PENMIME_FIXTURES="${PENMIME_FIXTURES}"
+    PENMIME_RECIPES="${CMAKE_CURRENT_SOURCE_DIR}/recipes"
     PENMIME_CLI="$<TARGET_FILE:penmime>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -21,6 +22,10 @@ penmime_test(bvh_test unit/bvh_reader_test.cpp unit/bvh_writer_test.cpp)
 penmime_test(import_test unit/shared_data_import_test.cpp unit/world_frame_test.cpp)
 penmime_test(gltf_test unit/gltf_reader_test.cpp)
 penmime_test(cli_test unit/cli_test.cpp unit/bad_input_test.cpp)
+penmime_test(package_test unit/package_test.cpp)
+penmime_test(analysis_test unit/analysis_test.cpp)
+penmime_test(motion_set_db_test unit/motion_set_db_test.cpp unit/durability_test.cpp)
+target_link_libraries(motion_set_db_test PRIVATE SQLite::SQLite3)
 
 add_subdirectory(tools)
 add_subdirectory(bench)

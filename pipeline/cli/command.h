@@ -40,5 +40,8 @@ using CommandBody = std::function<int()>;
 
 void add_inspect_command(CLI::App& app, CommandBody& body);
 void add_fk_command(CLI::App& app, CommandBody& body);
+void add_set_command(CLI::App& app, CommandBody& body);
+void add_export_command(CLI::App& app, CommandBody& body);
+void add_build_command(CLI::App& app, CommandBody& body);
 
 }  // namespace penmime::cli

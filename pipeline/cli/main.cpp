@@ -6,6 +6,7 @@
 
 #include "command.h"
 #include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/set_edits.h"
 
 int main(int argc, char** argv) {
   using namespace penmime::cli;
@@ -14,6 +15,9 @@ int main(int argc, char** argv) {
   CommandBody body;
   add_inspect_command(app, body);
   add_fk_command(app, body);
+  add_set_command(app, body);
+  add_export_command(app, body);
+  add_build_command(app, body);
   try {
     app.parse(argc, argv);
     return body();
@@ -27,6 +31,9 @@ int main(int argc, char** argv) {
     std::cerr << "penmime: " << e.what() << " (see penmime --help)\n";
     return 2;
   } catch (const UsageError& e) {
+    std::cerr << "penmime: " << e.what() << "\n";
+    return 2;
+  } catch (const penmime::SetEditError& e) {
     std::cerr << "penmime: " << e.what() << "\n";
     return 2;
   } catch (const penmime::ImportError& e) {

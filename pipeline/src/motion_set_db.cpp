@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "penmime/pipeline/import_error.h"
 #include "schema_sql.h"  // generated from pipeline/sql/schema.sql: kSchemaSql
 
 namespace penmime {
@@ -43,20 +44,8 @@ const char* foot_name(Foot f) {
 
 }  // namespace
 
-std::vector<std::pair<std::string, float InterfaceConfig::*>> interface_config_fields() {
-  return {{"filter_alpha", &InterfaceConfig::filter_alpha},
-          {"responsive_alpha", &InterfaceConfig::responsive_alpha},
-          {"speed_gain", &InterfaceConfig::speed_gain},
-          {"move_threshold", &InterfaceConfig::move_threshold},
-          {"jump_threshold", &InterfaceConfig::jump_threshold},
-          {"jump_gain", &InterfaceConfig::jump_gain},
-          {"duck_gain", &InterfaceConfig::duck_gain},
-          {"tilt_gain", &InterfaceConfig::tilt_gain},
-          {"turn_angle_threshold", &InterfaceConfig::turn_angle_threshold}};
-}
-
 MotionSetDb MotionSetDb::create(const std::string& path, const std::string& name) {
-  if (std::filesystem::exists(path)) throw DatabaseError(path + ": already exists");
+  if (std::filesystem::exists(path)) throw ImportError(path + ": already exists");
   // Built under a temporary name and renamed, so a crash leaves no half-made set.
   const std::string temp = path + ".tmp-new";
   std::filesystem::remove(temp);
@@ -81,7 +70,7 @@ MotionSetDb MotionSetDb::create(const std::string& path, const std::string& name
 }
 
 MotionSetDb MotionSetDb::open(const std::string& path, bool writable) {
-  if (!std::filesystem::is_regular_file(path)) throw DatabaseError(path + ": no such motion set");
+  if (!std::filesystem::is_regular_file(path)) throw ImportError(path + ": no such motion set");
   MotionSetDb set(std::make_unique<Database>(
       path, writable ? Database::Mode::read_write : Database::Mode::read_only));
   set.check_schema(writable);
@@ -94,13 +83,13 @@ void MotionSetDb::check_schema(bool writable) {
     Statement s = db_->prepare("SELECT value FROM meta WHERE key = 'schema_version'");
     if (s.step()) version = std::stoi(s.text(0));
   } catch (const std::exception&) {
-    throw DatabaseError(path() + ": not a penmime motion set");
+    throw ImportError(path() + ": not a penmime motion set");
   }
-  if (version < 1) throw DatabaseError(path() + ": not a penmime motion set (no schema_version)");
+  if (version < 1) throw ImportError(path() + ": not a penmime motion set (no schema_version)");
   if (version > kSchemaVersion)
-    throw DatabaseError(path() + ": schema version " + std::to_string(version) +
-                        " is newer than this penmime understands (" +
-                        std::to_string(kSchemaVersion) + "); update penmime");
+    throw ImportError(path() + ": schema version " + std::to_string(version) +
+                      " is newer than this penmime understands (" + std::to_string(kSchemaVersion) +
+                      "); update penmime");
   if (version == kSchemaVersion) return;
   if (!writable)
     throw DatabaseError(path() + ": schema version " + std::to_string(version) +
@@ -132,7 +121,11 @@ Skeleton MotionSetDb::skeleton() {
 
 std::string MotionSetDb::skeleton_mismatch(const Skeleton& s) {
   const Skeleton set = skeleton();
-  if (set.names.empty()) return "";
+  return set.names.empty() ? "" : skeleton_difference(set, s);
+}
+
+std::string skeleton_difference(const Skeleton& set, const Skeleton& s,
+                                const std::vector<bool>& animated_translation) {
   const int n = std::min(set.joint_count(), s.joint_count());
   for (int j = 0; j < n; ++j) {
     if (s.names[j] != set.names[j])
@@ -141,9 +134,11 @@ std::string MotionSetDb::skeleton_mismatch(const Skeleton& s) {
     if (s.parents[j] != set.parents[j])
       return "joint '" + s.names[j] + "' has another parent than in the set";
     // Bone lengths may differ by a few millimetres between takes (Bandai's
-    // files differ by 0.4 mm); End Site markers may differ freely.
-    const bool end_site = s.names[j].ends_with("_end");
-    if (!end_site && (s.rest_offsets[j] - set.rest_offsets[j]).norm() > 0.01f)
+    // files differ by 0.4 mm); End Site markers may differ freely, and so may
+    // the offset of a joint whose animated translation replaces it.
+    const bool free = s.names[j].ends_with("_end") ||
+                      (size_t(j) < animated_translation.size() && animated_translation[j]);
+    if (!free && (s.rest_offsets[j] - set.rest_offsets[j]).norm() > 0.01f)
       return "joint '" + s.names[j] + "' has a rest offset more than 1 cm from the set's";
   }
   if (s.joint_count() != set.joint_count())
@@ -370,17 +365,16 @@ void MotionSetDb::replace_contacts(int64_t clip_id, const std::vector<FootContac
 
 InterfaceConfig MotionSetDb::config() {
   InterfaceConfig config;
-  const auto fields = interface_config_fields();
   Statement s = db_->prepare("SELECT key, value FROM config");
   while (s.step())
-    for (const auto& [key, member] : fields)
+    for (const auto& [key, member] : kInterfaceConfigFields)
       if (key == s.text(0)) config.*member = static_cast<float>(s.real(1));
   return config;
 }
 
 bool MotionSetDb::set_config(const std::string& key, double value) {
-  const auto fields = interface_config_fields();
-  if (std::none_of(fields.begin(), fields.end(), [&](const auto& f) { return f.first == key; }))
+  if (std::none_of(std::begin(kInterfaceConfigFields), std::end(kInterfaceConfigFields),
+                   [&](const InterfaceConfigField& f) { return f.name == key; }))
     return false;
   db_->prepare(
          "INSERT INTO config(key, value) VALUES (?, ?) ON CONFLICT DO UPDATE SET value = "

@@ -92,16 +92,35 @@ struct Module {
 
 // Pen interface configuration (DESIGN §7): gains, thresholds and filters.
 struct InterfaceConfig {
-  float filter_alpha = 0.1f;      // Eq. 1 of the paper
-  float responsive_alpha = 0.5f;  // the responsive pressure filter
-  float speed_gain = 0.02f;       // figure m/s per pen mm/s
-  float move_threshold = 10.0f;   // pen mm/s below which the figure stands
-  float jump_threshold = 0.05f;   // high-passed pressure that makes a release a jump
-  float jump_gain = 1.0f;         // metres of jump height per unit of high-passed pressure
-  float duck_gain = 0.4f;         // metres of pelvis drop at full pressure
-  float tilt_gain = 1.0f;         // lean degrees per pen tilt degree
-  float turn_angle_threshold =
-      120.0f;  // degrees between facing and pen: turn around / turn in place
+  float filter_alpha = 0.1f;            // Eq. 1 of the paper
+  float responsive_alpha = 0.5f;        // the responsive pressure filter
+  float speed_gain = 0.02f;             // figure m/s per pen mm/s
+  float move_threshold = 10.0f;         // pen mm/s below which the figure stands
+  float jump_threshold = 0.05f;         // high-passed pressure that makes a release a jump
+  float jump_gain = 1.0f;               // metres of jump height per unit of high-passed pressure
+  float duck_gain = 0.4f;               // metres of pelvis drop at full pressure
+  float tilt_gain = 1.0f;               // lean degrees per pen tilt degree
+  float turn_angle_threshold = 120.0f;  // degrees between facing and pen that turn a walk around
+  float turn_gain = 1.5f;  // locomotion turning rate, deg/s per degree between facing and pen
+};
+
+struct InterfaceConfigField {
+  std::string_view name;
+  float InterfaceConfig::*member;
+};
+// Every InterfaceConfig field by name: the database's config table, recipes
+// and the package's config section all use these names.
+inline constexpr InterfaceConfigField kInterfaceConfigFields[] = {
+    {"filter_alpha", &InterfaceConfig::filter_alpha},
+    {"responsive_alpha", &InterfaceConfig::responsive_alpha},
+    {"speed_gain", &InterfaceConfig::speed_gain},
+    {"move_threshold", &InterfaceConfig::move_threshold},
+    {"jump_threshold", &InterfaceConfig::jump_threshold},
+    {"jump_gain", &InterfaceConfig::jump_gain},
+    {"duck_gain", &InterfaceConfig::duck_gain},
+    {"tilt_gain", &InterfaceConfig::tilt_gain},
+    {"turn_angle_threshold", &InterfaceConfig::turn_angle_threshold},
+    {"turn_gain", &InterfaceConfig::turn_gain},
 };
 
 struct Provenance {

@@ -93,7 +93,11 @@ class MotionSetDb {
   std::unique_ptr<Database> db_;
 };
 
-// The InterfaceConfig fields by name, for the config table and recipes.
-std::vector<std::pair<std::string, float InterfaceConfig::*>> interface_config_fields();
+// Why `s` differs from `reference` ("joint 3 is 'Spine1', the set's is 'Spine'"),
+// or "" when a clip of `s` can join a set of `reference`: same names and
+// parents, rest offsets within 1 cm (End Site markers, and joints marked in
+// `animated_translation`, may differ freely).
+std::string skeleton_difference(const Skeleton& reference, const Skeleton& s,
+                                const std::vector<bool>& animated_translation = {});
 
 }  // namespace penmime

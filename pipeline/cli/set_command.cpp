@@ -1,0 +1,365 @@
+// `penmime set new|add|mark|analyze|validate|info|param|config`: motion-set
+// database work (DESIGN §4, §8). Each subcommand is one edit of the set.
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "penmime/pipeline/set_edits.h"
+#include "penmime/pipeline/set_validation.h"
+#include "progress_bar.h"
+
+namespace penmime::cli {
+namespace {
+
+ModuleKind module_option(const std::string& name) {
+  const std::optional<ModuleKind> m = parse_module(name);
+  if (!m)
+    throw UsageError("--module: unknown module '" + name +
+                     "' (locomotion, standing, jump, standing_jump, turn_left, turn_right, "
+                     "step_left, step_right, step_back)");
+  return *m;
+}
+
+// "left_down:12,right_up:20.5" as keyframes.
+std::vector<ClipKeyframe> keyframes_option(const std::string& text) {
+  std::vector<ClipKeyframe> out;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    const size_t colon = item.find(':');
+    const std::optional<KeyframeKind> kind = parse_keyframe(item.substr(0, colon));
+    char* end = nullptr;
+    const double frame =
+        colon == std::string::npos ? NAN : std::strtod(item.c_str() + colon + 1, &end);
+    if (!kind || std::isnan(frame) || *end != '\0')
+      throw UsageError("--keyframes: '" + item +
+                       "' is not KIND:FRAME (kinds: left_down, left_up, right_down, right_up, "
+                       "takeoff, landing)");
+    out.push_back({frame, *kind});
+    start = comma + 1;
+  }
+  return out;
+}
+
+void print_list(const char* label, const std::vector<std::string>& items) {
+  if (items.empty()) return;
+  std::printf("%s (%zu):", label, items.size());
+  for (const std::string& i : items) std::printf(" %s", i.c_str());
+  std::printf("\n");
+}
+
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+}
+
+std::string keyframe_sequence_text(const std::vector<KeyframeKind>& sequence) {
+  std::string s;
+  for (KeyframeKind k : sequence) s += (s.empty() ? "" : " ") + std::string(keyframe_name(k));
+  return s.empty() ? "(none)" : s;
+}
+
+std::string problem_text(const SetProblem& p) {
+  std::string s = p.example.empty() ? "" : p.example + ": ";
+  if (p.frame >= 0) {
+    char frame[32];
+    std::snprintf(frame, sizeof frame, "frame %g: ", p.frame);
+    s += frame;
+  }
+  return s + p.message;
+}
+
+nlohmann::ordered_json validation_json(const Validation& v) {
+  nlohmann::ordered_json problems = nlohmann::ordered_json::array();
+  for (const SetProblem& p : v.problems)
+    problems.push_back({{"example", p.example},
+                        {"frame", p.frame >= 0 ? nlohmann::ordered_json(p.frame) : nullptr},
+                        {"message", p.message}});
+  nlohmann::ordered_json loo = nlohmann::ordered_json::object();
+  for (const ModuleCheck& m : v.modules) {
+    nlohmann::ordered_json errors = nlohmann::ordered_json::object();
+    for (const auto& [example, error] : m.leave_one_out)
+      errors[example] = std::isfinite(error) ? nlohmann::ordered_json(error) : nullptr;
+    loo[std::string(module_name(m.module))] = errors;
+  }
+  return {{"ok", v.ok()}, {"problems", problems}, {"leave_one_out_m", loo}};
+}
+
+nlohmann::ordered_json info_json(MotionSetDb& set, const Validation& v) {
+  nlohmann::ordered_json j;
+  j["name"] = set.name();
+  j["file"] = set.path();
+  j["joints"] = set.skeleton().joint_count();
+  nlohmann::ordered_json clips = nlohmann::ordered_json::array();
+  for (const ClipRecord& c : set.clips()) {
+    nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
+    for (const FootContact& f : set.contacts(c.id))
+      contacts.push_back({f.foot == Foot::left ? "left" : "right", f.first_frame, f.last_frame});
+    clips.push_back({{"id", c.id},
+                     {"name", c.name},
+                     {"source", c.source_path},
+                     {"frames", c.frame_count},
+                     {"fps", 1.0 / c.frame_time},
+                     {"contacts", contacts}});
+  }
+  j["clips"] = clips;
+  nlohmann::ordered_json modules = nlohmann::ordered_json::array();
+  const std::vector<ExampleRecord> examples = set.examples();
+  for (const ModuleCheck& m : v.modules) {
+    nlohmann::ordered_json module;
+    module["module"] = module_name(m.module);
+    nlohmann::ordered_json names = nlohmann::ordered_json::array();
+    for (Parameter p : module_parameters(m.module)) names.push_back(parameter_name(p));
+    module["parameters"] = names;
+    nlohmann::ordered_json sequence = nlohmann::ordered_json::array();
+    for (KeyframeKind k : m.sequence) sequence.push_back(keyframe_name(k));
+    module["keyframe_sequence"] = sequence;
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const ExampleRecord& e : examples) {
+      if (e.module != m.module) continue;
+      nlohmann::ordered_json keys = nlohmann::ordered_json::array();
+      for (const ClipKeyframe& k : set.keyframes(e.id))
+        keys.push_back({keyframe_name(k.kind), k.frame});
+      nlohmann::ordered_json params = nlohmann::ordered_json::object();
+      for (const ParameterRecord& p : set.parameters(e.id))
+        params[std::string(parameter_name(p.name))] = {
+            {"value", p.value}, {"source", p.manual ? "manual" : "computed"}};
+      list.push_back({{"name", e.name},
+                      {"clip_id", e.clip_id},
+                      {"frames", {e.first_frame, e.last_frame}},
+                      {"keyframes", keys},
+                      {"parameters", params}});
+    }
+    module["examples"] = list;
+    modules.push_back(module);
+  }
+  j["modules"] = modules;
+  nlohmann::ordered_json config = nlohmann::ordered_json::object();
+  const InterfaceConfig c = set.config();
+  for (const auto& [key, field] : kInterfaceConfigFields) config[std::string(key)] = c.*field;
+  j["config"] = config;
+  nlohmann::ordered_json warnings = nlohmann::ordered_json::array();
+  for (const SetProblem& p : v.problems) warnings.push_back(problem_text(p));
+  j["warnings"] = warnings;
+  return j;
+}
+
+void print_info(MotionSetDb& set, const Validation& v) {
+  std::printf("%s: motion set '%s', %d joints, %zu clips\n", set.path().c_str(), set.name().c_str(),
+              set.skeleton().joint_count(), set.clips().size());
+  const std::vector<ExampleRecord> examples = set.examples();
+  for (const ModuleCheck& m : v.modules) {
+    std::printf("module %s\n  keyframe sequence: %s\n", std::string(module_name(m.module)).c_str(),
+                keyframe_sequence_text(m.sequence).c_str());
+    for (const ExampleRecord& e : examples) {
+      if (e.module != m.module) continue;
+      std::printf("  %-32s frames %d:%d ", e.name.c_str(), e.first_frame, e.last_frame);
+      for (const ParameterRecord& p : set.parameters(e.id))
+        std::printf(" %s=%.3f%s", std::string(parameter_name(p.name)).c_str(), p.value,
+                    p.manual ? "(manual)" : "");
+      std::printf("\n");
+    }
+  }
+  for (const SetProblem& p : v.problems) std::printf("warning: %s\n", problem_text(p).c_str());
+}
+
+struct SetArgs {
+  std::string set, name, clip, module, range, cycles, example, keyframes, parameter, key;
+  std::vector<std::string> files;
+  double value = NAN;
+  bool auto_mark = false, json = false, clear = false;
+  ImportOptions import;
+};
+
+void add_new(CLI::App& set_cmd, CommandBody& body) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd = set_cmd.add_subcommand("new", "create an empty motion set");
+  cmd->add_option("SET", a->set, "the new .pmset.sqlite file")->required();
+  cmd->add_option("--name", a->name, "the set's name")->required();
+  cmd->callback([a, &body] {
+    body = [a] {
+      MotionSetDb::create(a->set, a->name);
+      std::printf("created %s ('%s')\n", a->set.c_str(), a->name.c_str());
+      return 0;
+    };
+  });
+}
+
+void add_add(CLI::App& set_cmd, CommandBody& body) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd = set_cmd.add_subcommand("add", "import clips, and make examples of a module");
+  cmd->add_option("SET", a->set)->required();
+  cmd->add_option("FILE", a->files, ".bvh, .gltf or .glb files")->required();
+  cmd->add_option("--clip", a->clip, "only this clip of each file");
+  cmd->add_option("--module", a->module, "make examples of this module");
+  cmd->add_option("--range", a->range, "example frames FIRST:LAST (inclusive; default all)");
+  cmd->add_option("--cycles", a->cycles, "examples of one gait cycle: every | middle")
+      ->check(CLI::IsMember({"every", "middle"}));
+  cmd->add_option("--name", a->name, "the example's name (default: from the clip)");
+  a->import.add_to(*cmd);
+  cmd->callback([a, &body] {
+    body = [a] {
+      AddRequest r;
+      r.files = a->files;
+      r.world = a->import.world_frame_options();
+      if (!a->clip.empty()) r.clip = a->clip;
+      if (!a->module.empty()) r.module = module_option(a->module);
+      if (!a->range.empty()) r.range = parse_frame_range(a->range);
+      if (!a->cycles.empty())
+        r.cycles = a->cycles == "every" ? CycleSplit::every_cycle : CycleSplit::middle_cycle;
+      if (!a->name.empty()) r.name = a->name;
+      MotionSetDb set = MotionSetDb::open(a->set, true);
+      const AddReport report = add_to_set(set, r, terminal_progress("importing"));
+      print_list("added clips", report.clips_added);
+      for (const std::string& c : report.clips_present)
+        std::printf("clip %s is already in the set (no change)\n", c.c_str());
+      print_list("added examples", report.examples_added);
+      print_warnings(report.warnings);
+      return 0;
+    };
+  });
+}
+
+void add_mark(CLI::App& set_cmd, CommandBody& body) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd = set_cmd.add_subcommand("mark", "set keyframes: --auto from contacts, or by hand");
+  cmd->add_option("SET", a->set)->required();
+  cmd->add_flag("--auto", a->auto_mark, "propose keyframes from the foot contacts");
+  cmd->add_option("--example", a->example, "only this example");
+  cmd->add_option("--keyframes", a->keyframes, "KIND:FRAME,... (clip frames) for --example");
+  cmd->callback([a, &body] {
+    body = [a] {
+      if (a->auto_mark == !a->keyframes.empty())
+        throw UsageError("set mark: give either --auto or --example E --keyframes KIND:FRAME,...");
+      MotionSetDb set = MotionSetDb::open(a->set, true);
+      if (a->auto_mark) {
+        const std::optional<std::string> only =
+            a->example.empty() ? std::nullopt : std::optional(a->example);
+        print_list("marked", mark_keyframes_from_contacts(set, only));
+        return 0;
+      }
+      if (a->example.empty()) throw UsageError("set mark: --keyframes needs --example");
+      set_keyframes(set, a->example, keyframes_option(a->keyframes));
+      std::printf("set the keyframes of %s\n", a->example.c_str());
+      return 0;
+    };
+  });
+}
+
+void add_analyze(CLI::App& set_cmd, CommandBody& body) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd = set_cmd.add_subcommand("analyze", "contacts, keyframes and parameters");
+  cmd->add_option("SET", a->set)->required();
+  cmd->callback([a, &body] {
+    body = [a] {
+      MotionSetDb set = MotionSetDb::open(a->set, true);
+      const AnalyzeReport r = analyze_set(set, terminal_progress("analysing"));
+      std::printf("analysed %d clips and %d examples; proposed keyframes for %d\n", r.clips,
+                  r.examples, r.examples_marked);
+      print_warnings(r.warnings);
+      return 0;
+    };
+  });
+}
+
+void add_validate(CLI::App& set_cmd, CommandBody& body) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd = set_cmd.add_subcommand("validate", "every problem; exit 1 when there is one");
+  cmd->add_option("SET", a->set)->required();
+  cmd->add_flag("--json", a->json, "print JSON");
+  cmd->callback([a, &body] {
+    body = [a] {
+      MotionSetDb set = MotionSetDb::open(a->set, false);
+      const Validation v = validate_set(set);
+      if (a->json) {
+        std::cout << validation_json(v).dump(2) << "\n";
+      } else {
+        for (const SetProblem& p : v.problems) std::printf("%s\n", problem_text(p).c_str());
+        for (const ModuleCheck& m : v.modules)
+          for (const auto& [example, error] : m.leave_one_out)
+            if (std::isfinite(error))
+              std::printf("%s: leave-one-out error %.1f cm\n", example.c_str(), 100 * error);
+        std::printf("%s: %s\n", a->set.c_str(),
+                    v.ok() ? "valid" : (std::to_string(v.problems.size()) + " problems").c_str());
+      }
+      return v.ok() ? 0 : 1;
+    };
+  });
+}
+
+void add_info(CLI::App& set_cmd, CommandBody& body) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd =
+      set_cmd.add_subcommand("info", "modules, examples, parameters, sequences, warnings");
+  cmd->add_option("SET", a->set)->required();
+  cmd->add_flag("--json", a->json, "print JSON");
+  cmd->callback([a, &body] {
+    body = [a] {
+      MotionSetDb set = MotionSetDb::open(a->set, false);
+      const Validation v = validate_set(set);
+      if (a->json)
+        std::cout << info_json(set, v).dump(2) << "\n";
+      else
+        print_info(set, v);
+      return 0;
+    };
+  });
+}
+
+void add_param(CLI::App& set_cmd, CommandBody& body) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd =
+      set_cmd.add_subcommand("param", "set an example's parameter by hand (or --clear)");
+  cmd->add_option("SET", a->set)->required();
+  cmd->add_option("EXAMPLE", a->example)->required();
+  cmd->add_option("NAME", a->parameter, "speed, angle, tilt, bend_stretch, duck or height")
+      ->required();
+  cmd->add_option("VALUE", a->value, "the manual value");
+  cmd->add_flag("--clear", a->clear, "forget the manual value; analysis computes it again");
+  cmd->callback([a, &body] {
+    body = [a] {
+      if (a->clear == !std::isnan(a->value)) throw UsageError("set param: give a VALUE or --clear");
+      MotionSetDb set = MotionSetDb::open(a->set, true);
+      if (a->clear)
+        clear_manual_parameter(set, a->example, a->parameter);
+      else
+        set_manual_parameter(set, a->example, a->parameter, a->value);
+      return 0;
+    };
+  });
+}
+
+void add_config(CLI::App& set_cmd, CommandBody& body) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd = set_cmd.add_subcommand("config", "set a pen-interface gain or threshold");
+  cmd->add_option("SET", a->set)->required();
+  cmd->add_option("KEY", a->key)->required();
+  cmd->add_option("VALUE", a->value)->required();
+  cmd->callback([a, &body] {
+    body = [a] {
+      MotionSetDb set = MotionSetDb::open(a->set, true);
+      set_config_value(set, a->key, a->value);
+      return 0;
+    };
+  });
+}
+
+}  // namespace
+
+void add_set_command(CLI::App& app, CommandBody& body) {
+  CLI::App* set_cmd = app.add_subcommand("set", "motion-set database work");
+  set_cmd->require_subcommand(1);
+  add_new(*set_cmd, body);
+  add_add(*set_cmd, body);
+  add_mark(*set_cmd, body);
+  add_analyze(*set_cmd, body);
+  add_validate(*set_cmd, body);
+  add_info(*set_cmd, body);
+  add_param(*set_cmd, body);
+  add_config(*set_cmd, body);
+}
+
+}  // namespace penmime::cli

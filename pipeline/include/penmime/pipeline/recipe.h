@@ -1,0 +1,51 @@
+#pragma once
+// A recipe (`penmime build RECIPE.json --data DIR -o SET.pmset.sqlite`): a
+// whole motion set described in JSON, built from mocap a user downloads.
+//
+//   {
+//     "name": "bandai-normal",
+//     "config": {"speed_gain": 0.02},
+//     "examples": [
+//       {"file": "bandai-1/dataset-1_walk_normal_001.bvh",   relative to --data
+//        "module": "locomotion",
+//        "segment": "cycle",          optional: "cycle" (the middle gait cycle),
+//                                     "cycles" (every cycle); or
+//        "range": [10, 80],           optional: inclusive frames (default: the whole clip)
+//        "clip": "Walking",           optional: one clip of a file holding several
+//        "name": "walk",              optional: the example's name
+//        "parameters": {"tilt": 0},   optional: manual values
+//        "units": 0.01, "up": "+y", "forward": "+z"}   optional: override detection
+//     ]
+//   }
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "penmime/pipeline/set_edits.h"
+
+namespace penmime {
+
+struct RecipeExample {
+  std::string file;  // relative to the data folder
+  AddRequest add;    // everything but the file's full path
+  std::map<std::string, double> parameters;
+};
+
+struct Recipe {
+  std::string name;
+  std::map<std::string, double> config;
+  std::vector<RecipeExample> examples;
+};
+
+// Throws ImportError: "path:line: reason" for JSON syntax, "path: examples[2].module:
+// unknown module 'walk' (...)" for content.
+Recipe read_recipe(const std::string& path);
+
+// Builds the set under a temporary name and renames it to `output` when
+// complete, so a failure or a kill leaves no partial set. Refuses an existing
+// `output` unless `replace`.
+void build_set(const Recipe& recipe, const std::string& data_dir, const std::string& output,
+               bool replace, const Progress& progress = {});
+
+}  // namespace penmime

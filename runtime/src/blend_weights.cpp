@@ -1,0 +1,75 @@
+#include "penmime/blend_weights.h"
+
+#include <algorithm>
+#include <cassert>
+
+namespace penmime {
+namespace {
+
+// Normalised parameters; a dimension with scale 0 is 0.
+void normalise(const BlendBasis& basis, const float* params, float* q) {
+  for (int k = 0; k < basis.dims; ++k) q[k] = (params[k] - basis.offset[k]) * basis.scale[k];
+}
+
+// Clamps q to the box plus margin; returns how far into the margin it was
+// (0 inside the examples' box, 1 at or beyond the margin's edge).
+float clamp_to_box(int dims, float* q) {
+  constexpr float limit = kBlendExampleHalfWidth + kBlendMargin;
+  float excess = 0;
+  for (int k = 0; k < dims; ++k) {
+    q[k] = std::clamp(q[k], -limit, limit);
+    excess = std::max(excess, std::abs(q[k]) - kBlendExampleHalfWidth);
+  }
+  return excess / kBlendMargin;
+}
+
+void cardinal_weights(const BlendBasis& basis, const float* q, float* weights_out) {
+  const int n = basis.examples, d = basis.dims;
+  float radial[kMaxBlendExamples];
+  for (int j = 0; j < n; ++j) {
+    const float* point = &basis.points[static_cast<size_t>(j) * d];
+    float distance2 = 0;
+    for (int k = 0; k < d; ++k) distance2 += (q[k] - point[k]) * (q[k] - point[k]);
+    radial[j] = cubic_bspline(std::sqrt(distance2) / basis.radius[j]);
+  }
+  for (int i = 0; i < n; ++i) {
+    const float* linear = &basis.linear[static_cast<size_t>(i) * (d + 1)];
+    float w = linear[d];
+    for (int k = 0; k < d; ++k) w += linear[k] * q[k];
+    const float* coefficients = &basis.radial[static_cast<size_t>(i) * n];
+    for (int j = 0; j < n; ++j) w += coefficients[j] * radial[j];
+    weights_out[i] = w;
+  }
+}
+
+// weights := (1 - t) * weights + t * convex(weights).
+void fade_to_convex(int n, float t, float* weights) {
+  float positive = 0;
+  for (int i = 0; i < n; ++i) positive += std::max(weights[i], 0.0f);
+  // The weights sum to 1, so the positive ones sum to at least ~1; only a
+  // degenerate basis has nothing positive, and then all examples count alike.
+  for (int i = 0; i < n; ++i) {
+    const float convex = positive > 0 ? std::max(weights[i], 0.0f) / positive : 1.0f / n;
+    weights[i] += t * (convex - weights[i]);
+  }
+}
+
+}  // namespace
+
+void blend_weights_unclamped(const BlendBasis& basis, const float* params, float* weights_out) {
+  assert(basis.dims <= kMaxBlendDims && basis.examples <= kMaxBlendExamples);
+  float q[kMaxBlendDims] = {};
+  normalise(basis, params, q);
+  cardinal_weights(basis, q, weights_out);
+}
+
+void blend_weights(const BlendBasis& basis, const float* params, float* weights_out) {
+  assert(basis.dims <= kMaxBlendDims && basis.examples <= kMaxBlendExamples);
+  float q[kMaxBlendDims] = {};
+  normalise(basis, params, q);
+  const float fade = clamp_to_box(basis.dims, q);
+  cardinal_weights(basis, q, weights_out);
+  if (fade > 0) fade_to_convex(basis.examples, fade, weights_out);
+}
+
+}  // namespace penmime

@@ -1,0 +1,460 @@
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <new>
+#include <string_view>
+#include <vector>
+
+#include "penmime/blend_weights.h"
+#include "penmime/package.h"
+
+namespace penmime {
+namespace {
+
+// Thrown inside the reader only; load_package turns it into the result's error.
+struct PackageError {
+  std::string message;
+};
+
+// Names come from the file: control characters would break the one-line error.
+[[noreturn]] void fail(std::string what) {
+  for (char& c : what)
+    if (static_cast<unsigned char>(c) < 0x20) c = '?';
+  throw PackageError{"package: " + what};
+}
+
+std::string_view section_name(uint32_t id) {
+  switch (static_cast<PackageSection>(id)) {
+    case PackageSection::provenance:
+      return "provenance";
+    case PackageSection::skeleton:
+      return "skeleton";
+    case PackageSection::rig:
+      return "rig";
+    case PackageSection::modules:
+      return "modules";
+    case PackageSection::bases:
+      return "bases";
+    case PackageSection::config:
+      return "config";
+  }
+  return "unknown";
+}
+
+uint32_t load_u32(const uint8_t* p) {
+  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+}
+uint64_t load_u64(const uint8_t* p) {
+  return load_u32(p) | uint64_t(load_u32(p + 4)) << 32;
+}
+
+// Bounds-checked little-endian reads over one section [begin, end) of the file.
+class Reader {
+ public:
+  Reader(const uint8_t* file, size_t begin, size_t end, std::string_view section)
+      : file_(file), pos_(begin), end_(end), section_(section) {}
+
+  [[noreturn]] void fail_here(const std::string& what) const {
+    fail("section '" + std::string(section_) + "' at offset " + std::to_string(pos_) + ": " + what);
+  }
+
+  // Reserves `count` elements of `size` bytes each, refusing what the section cannot hold.
+  void need(uint64_t count, size_t size, std::string_view what) const {
+    if (size != 0 && count > (end_ - pos_) / size)
+      fail_here(std::to_string(count) + " " + std::string(what) + " of " + std::to_string(size) +
+                " bytes overrun the section (" + std::to_string(end_ - pos_) + " bytes left)");
+  }
+  uint32_t count(size_t element_size, std::string_view what) {
+    const uint32_t n = u32();
+    need(n, element_size, what);
+    return n;
+  }
+
+  uint8_t u8() { return *take(1); }
+  uint32_t u32() { return load_u32(take(4)); }
+  int32_t i32() { return static_cast<int32_t>(u32()); }
+  uint64_t u64() { return load_u64(take(8)); }
+  int64_t i64() { return static_cast<int64_t>(u64()); }
+  float f32() { return std::bit_cast<float>(u32()); }
+  double f64() { return std::bit_cast<double>(u64()); }
+  float finite_f32(std::string_view what) {
+    const float v = f32();
+    if (!std::isfinite(v)) fail_here(std::string(what) + " is not finite");
+    return v;
+  }
+  std::string string(std::string_view what) {
+    const uint32_t n = count(1, what);
+    const uint8_t* p = take(n);
+    return std::string(reinterpret_cast<const char*>(p), n);
+  }
+  // `n` floats straight into `out` (the caller reserved them with need()).
+  void floats(float* out, size_t n) {
+    const uint8_t* p = take(n * 4);
+    if constexpr (std::endian::native == std::endian::little)
+      std::memcpy(out, p, n * 4);
+    else
+      for (size_t i = 0; i < n; ++i) out[i] = std::bit_cast<float>(load_u32(p + 4 * i));
+  }
+  void expect_end() const {
+    if (pos_ != end_) fail_here(std::to_string(end_ - pos_) + " unread bytes at the end");
+  }
+
+ private:
+  const uint8_t* take(size_t n) {
+    if (n > end_ - pos_)
+      fail_here("reading " + std::to_string(n) + " bytes overruns the section (" +
+                std::to_string(end_ - pos_) + " bytes left)");
+    const uint8_t* p = file_ + pos_;
+    pos_ += n;
+    return p;
+  }
+
+  const uint8_t* file_;
+  size_t pos_, end_;
+  std::string_view section_;
+};
+
+template <typename Enum>
+Enum read_enum(Reader& in, int count, std::string_view what) {
+  const uint8_t v = in.u8();
+  if (v >= count) in.fail_here(std::string(what) + " " + std::to_string(v) + " is out of range");
+  return static_cast<Enum>(v);
+}
+
+void read_provenance(Reader& in, Provenance& p) {
+  p.source_hash = in.u64();
+  p.build_time = in.i64();
+  p.tool_version = in.string("tool version bytes");
+  p.set_name = in.string("set name bytes");
+}
+
+void read_skeleton(Reader& in, Skeleton& s) {
+  constexpr size_t kMinJointBytes = 4 + 4 + 12;
+  const uint32_t joints = in.count(kMinJointBytes, "joints");
+  if (joints == 0) in.fail_here("the skeleton has no joints");
+  s.names.resize(joints);
+  s.parents.resize(joints);
+  s.rest_offsets.resize(joints);
+  for (uint32_t j = 0; j < joints; ++j) {
+    s.names[j] = in.string("joint name bytes");
+    s.parents[j] = in.i32();
+    const bool parent_ok = j == 0 ? s.parents[j] == -1 : s.parents[j] >= 0 && s.parents[j] < int(j);
+    if (!parent_ok)
+      in.fail_here("joint " + std::to_string(j) + " has parent " + std::to_string(s.parents[j]) +
+                   " (parents must precede their children, joint 0 is the only root)");
+    for (int k = 0; k < 3; ++k) s.rest_offsets[j][k] = in.finite_f32("a rest offset");
+  }
+}
+
+int read_joint(Reader& in, int joints, bool optional, std::string_view what) {
+  const int j = in.i32();
+  if (j >= joints || j < (optional ? -1 : 0))
+    in.fail_here(std::string(what) + " joint " + std::to_string(j) + " is not a joint of the " +
+                 std::to_string(joints) + "-joint skeleton");
+  return j;
+}
+
+void read_rig(Reader& in, MotionSet& set) {
+  const int joints = set.skeleton.joint_count();
+  set.pelvis = read_joint(in, joints, false, "pelvis");
+  for (int k = 0; k < 3; ++k) set.facing_in_pelvis[k] = in.finite_f32("facing");
+  if (set.facing_in_pelvis.squaredNorm() < 1e-12f) in.fail_here("facing is the zero vector");
+  for (Leg& leg : set.legs) {
+    leg.hip = read_joint(in, joints, true, "hip");
+    leg.knee = read_joint(in, joints, true, "knee");
+    leg.ankle = read_joint(in, joints, true, "ankle");
+    leg.toe = read_joint(in, joints, true, "toe");
+  }
+}
+
+void read_root_parent(Reader& in, Eigen::Affine3f& m) {
+  m.setIdentity();
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 3; ++r) m.matrix()(r, c) = in.finite_f32("root_parent");
+}
+
+void read_keyframes(Reader& in, Example& e) {
+  e.keyframes.resize(in.count(5, "keyframes"));
+  float previous = 0;
+  for (Keyframe& k : e.keyframes) {
+    k.kind = read_enum<KeyframeKind>(in, kKeyframeKindCount, "keyframe kind");
+    k.time = in.finite_f32("keyframe time");
+    if (k.time < previous) in.fail_here("keyframe times of '" + e.name + "' decrease");
+    previous = k.time;
+  }
+}
+
+void read_contacts(Reader& in, Example& e) {
+  e.contacts.resize(in.count(9, "contacts"));
+  for (ContactInterval& c : e.contacts) {
+    c.foot = read_enum<Foot>(in, 2, "foot");
+    c.start = in.finite_f32("contact start");
+    c.end = in.finite_f32("contact end");
+    if (c.end < c.start) in.fail_here("a contact of '" + e.name + "' ends before it starts");
+  }
+}
+
+void read_rotations(Reader& in, std::vector<Eigen::Quaternionf>& out, size_t n) {
+  in.need(n, 16, "rotations");
+  out.resize(n);
+  for (Eigen::Quaternionf& q : out) {
+    in.floats(q.coeffs().data(), 4);  // x, y, z, w: Eigen's storage order
+    const float norm2 = q.squaredNorm();
+    if (!std::isfinite(norm2) || std::abs(norm2 - 1.0f) > 1e-3f)
+      in.fail_here("a rotation is not a finite unit quaternion");
+  }
+}
+
+void read_vectors(Reader& in, std::vector<Eigen::Vector3f>& out, size_t n, std::string_view what) {
+  in.need(n, 12, what);
+  out.resize(n);
+  for (Eigen::Vector3f& v : out) {
+    in.floats(v.data(), 3);
+    if (!v.allFinite()) in.fail_here(std::string(what) + " are not finite");
+  }
+}
+
+void read_frames(Reader& in, const Skeleton& skeleton, Example& e) {
+  Clip& clip = e.motion;
+  clip.skeleton = skeleton;
+  clip.frame_time = in.f64();
+  if (!(std::isfinite(clip.frame_time) && clip.frame_time > 0))
+    in.fail_here("frame time of '" + e.name + "' is not a positive number");
+  const uint32_t frames = in.u32();
+  if (frames == 0) in.fail_here("example '" + e.name + "' has no frames");
+  const uint8_t flags = in.u8();
+  if (flags > 1) in.fail_here("unknown example flags " + std::to_string(flags));
+  read_root_parent(in, clip.root_parent);
+  // One check for the whole frame block, before any of it is allocated.
+  const size_t per_frame =
+      static_cast<size_t>(skeleton.joint_count()) * (16 + 12 + (flags ? 12 : 0));
+  in.need(frames, per_frame, "frames");
+  clip.frame_count = static_cast<int>(frames);
+  const size_t n = static_cast<size_t>(frames) * skeleton.joint_count();
+  read_rotations(in, clip.rotations, n);
+  read_vectors(in, clip.translations, n, "translations");
+  if (flags) read_vectors(in, clip.scales, n, "scales");
+}
+
+void read_example(Reader& in, const Skeleton& skeleton, const Module& m, Example& e) {
+  e.name = in.string("example name bytes");
+  e.motion.name = in.string("clip name bytes");
+  read_keyframes(in, e);
+  if (e.keyframes.size() != m.keyframe_sequence.size())
+    in.fail_here("example '" + e.name + "' has " + std::to_string(e.keyframes.size()) +
+                 " keyframes, its module's sequence " + std::to_string(m.keyframe_sequence.size()));
+  for (size_t k = 0; k < e.keyframes.size(); ++k)
+    if (e.keyframes[k].kind != m.keyframe_sequence[k])
+      in.fail_here("keyframe " + std::to_string(k) + " of '" + e.name +
+                   "' differs from its module's sequence");
+  read_contacts(in, e);
+  e.parameters.resize(in.count(4, "parameters"));
+  if (e.parameters.size() != m.parameters.size())
+    in.fail_here("example '" + e.name + "' has " + std::to_string(e.parameters.size()) +
+                 " parameters, its module " + std::to_string(m.parameters.size()));
+  for (float& p : e.parameters) p = in.finite_f32("a parameter");
+  read_frames(in, skeleton, e);
+}
+
+void read_module(Reader& in, const Skeleton& skeleton, Module& m) {
+  m.kind = read_enum<ModuleKind>(in, kModuleKindCount, "module kind");
+  const uint32_t parameters = in.count(1, "parameters");
+  if (parameters > static_cast<uint32_t>(kMaxBlendDims))
+    in.fail_here(std::to_string(parameters) + " parameters, at most " +
+                 std::to_string(kMaxBlendDims));
+  m.parameters.resize(parameters);
+  for (Parameter& p : m.parameters) p = read_enum<Parameter>(in, kParameterCount, "parameter");
+  m.keyframe_sequence.resize(in.count(1, "sequence keyframes"));
+  for (KeyframeKind& k : m.keyframe_sequence)
+    k = read_enum<KeyframeKind>(in, kKeyframeKindCount, "keyframe kind");
+  m.exit_keyframes.resize(in.count(4, "exit keyframes"));
+  for (int& k : m.exit_keyframes) {
+    k = in.i32();
+    if (k < 0 || k >= static_cast<int>(m.keyframe_sequence.size()))
+      in.fail_here("exit keyframe " + std::to_string(k) + " is not in the sequence");
+  }
+  constexpr size_t kMinExampleBytes = 4 + 4 + 4 + 4 + 4 + 8 + 4 + 1 + 48;
+  const uint32_t examples = in.count(kMinExampleBytes, "examples");
+  if (examples > static_cast<uint32_t>(kMaxBlendExamples))
+    in.fail_here(std::to_string(examples) + " examples, at most " +
+                 std::to_string(kMaxBlendExamples));
+  m.examples.resize(examples);
+  for (Example& e : m.examples) read_example(in, skeleton, m, e);
+}
+
+void read_modules(Reader& in, MotionSet& set) {
+  set.modules.resize(in.count(1 + 4 * 4, "modules"));
+  for (size_t i = 0; i < set.modules.size(); ++i) {
+    read_module(in, set.skeleton, set.modules[i]);
+    for (size_t k = 0; k < i; ++k)
+      if (set.modules[k].kind == set.modules[i].kind)
+        in.fail_here("module '" + std::string(module_name(set.modules[i].kind)) +
+                     "' appears twice");
+  }
+}
+
+void read_float_array(Reader& in, std::vector<float>& out, size_t n, std::string_view what) {
+  in.need(n, 4, what);
+  out.resize(n);
+  for (float& v : out) v = in.finite_f32(what);
+}
+
+void read_basis(Reader& in, const Module& m, BlendBasis& b) {
+  b.dims = static_cast<int>(in.u32());
+  b.examples = static_cast<int>(in.u32());
+  if (b.dims != static_cast<int>(m.parameters.size()) ||
+      b.examples != static_cast<int>(m.examples.size()))
+    in.fail_here("the basis of '" + std::string(module_name(m.kind)) + "' is for " +
+                 std::to_string(b.dims) + " parameters and " + std::to_string(b.examples) +
+                 " examples, the module has " + std::to_string(m.parameters.size()) + " and " +
+                 std::to_string(m.examples.size()));
+  const size_t d = b.dims, n = b.examples;
+  read_float_array(in, b.offset, d, "offsets");
+  read_float_array(in, b.scale, d, "scales");
+  read_float_array(in, b.points, n * d, "points");
+  read_float_array(in, b.radius, n, "radii");
+  for (float r : b.radius)
+    if (!(r > 0)) in.fail_here("a radius is not positive");
+  read_float_array(in, b.linear, n * (d + 1), "linear coefficients");
+  read_float_array(in, b.radial, n * n, "radial coefficients");
+}
+
+void read_bases(Reader& in, MotionSet& set) {
+  const uint32_t n = in.u32();
+  if (n != set.modules.size())
+    in.fail_here(std::to_string(n) + " bases for " + std::to_string(set.modules.size()) +
+                 " modules");
+  for (Module& m : set.modules) read_basis(in, m, m.basis);
+}
+
+// Named fields: a field this runtime does not know (a newer writer) is
+// skipped; one the package lacks (an older writer) keeps its default.
+void read_config(Reader& in, InterfaceConfig& config) {
+  const uint32_t n = in.count(4 + 4, "config fields");
+  for (uint32_t i = 0; i < n; ++i) {
+    const std::string name = in.string("config name bytes");
+    const float value = in.finite_f32("config '" + name + "'");
+    for (const InterfaceConfigField& f : kInterfaceConfigFields)
+      if (f.name == name) config.*f.member = value;
+  }
+}
+
+struct SectionEntry {
+  uint64_t offset = 0, size = 0;
+  bool present = false;
+};
+constexpr int kSectionIds = 7;  // ids 1..6 known
+
+void read_section_table(const uint8_t* data, size_t size, SectionEntry (&sections)[kSectionIds]) {
+  const uint32_t count = load_u32(data + 12);
+  if (count > (size - kPackageHeaderSize) / kPackageSectionEntrySize)
+    fail("section table of " + std::to_string(count) + " entries overruns the file (" +
+         std::to_string(size) + " bytes)");
+  const size_t table_end = kPackageHeaderSize + count * kPackageSectionEntrySize;
+  for (uint32_t i = 0; i < count; ++i) {
+    const uint8_t* e = data + kPackageHeaderSize + i * kPackageSectionEntrySize;
+    const uint32_t id = load_u32(e);
+    const uint64_t offset = load_u64(e + 8), length = load_u64(e + 16);
+    const std::string name(section_name(id));
+    if (offset < table_end || offset > size || length > size - offset)
+      fail("section '" + name + "' at " + std::to_string(offset) + " (" + std::to_string(length) +
+           " bytes) overruns the file (" + std::to_string(size) + " bytes)");
+    if (id == 0 || id >= kSectionIds) continue;  // a newer writer's section
+    if (sections[id].present) fail("section '" + name + "' appears twice");
+    sections[id] = {offset, length, true};
+  }
+}
+
+void check_header(const uint8_t* data, size_t size) {
+  if (size < kPackageHeaderSize)
+    fail(std::to_string(size) + " bytes, shorter than the " + std::to_string(kPackageHeaderSize) +
+         "-byte header");
+  if (std::memcmp(data, kPackageMagic, sizeof kPackageMagic) != 0)
+    fail("not a penmime package (bad magic)");
+  const uint32_t version = load_u32(data + 8);
+  if (version != kPackageFormatVersion)
+    fail("format version " + std::to_string(version) + ", this runtime reads version " +
+         std::to_string(kPackageFormatVersion));
+  const uint64_t declared = load_u64(data + 16);
+  if (declared != size)
+    fail("the header says " + std::to_string(declared) + " bytes, the file has " +
+         std::to_string(size) + (declared > size ? " (truncated)" : ""));
+  if (load_u64(data + kPackageChecksumOffset) != package_checksum(data, size))
+    fail("checksum mismatch (the file is corrupt)");
+}
+
+MotionSet parse(const uint8_t* data, size_t size) {
+  check_header(data, size);
+  SectionEntry sections[kSectionIds];
+  read_section_table(data, size, sections);
+  const auto section = [&](PackageSection id) {
+    const SectionEntry& s = sections[static_cast<uint32_t>(id)];
+    if (!s.present) fail("section '" + std::string(section_name(uint32_t(id))) + "' is missing");
+    return Reader(data, s.offset, s.offset + s.size, section_name(uint32_t(id)));
+  };
+  MotionSet set;
+  const auto read = [&](PackageSection id, auto&& body) {
+    Reader in = section(id);
+    body(in);
+    in.expect_end();
+  };
+  read(PackageSection::provenance, [&](Reader& in) { read_provenance(in, set.provenance); });
+  read(PackageSection::skeleton, [&](Reader& in) { read_skeleton(in, set.skeleton); });
+  read(PackageSection::rig, [&](Reader& in) { read_rig(in, set); });
+  read(PackageSection::modules, [&](Reader& in) { read_modules(in, set); });
+  read(PackageSection::bases, [&](Reader& in) { read_bases(in, set); });
+  read(PackageSection::config, [&](Reader& in) { read_config(in, set.config); });
+  return set;
+}
+
+}  // namespace
+
+// FNV-1a 64 on little-endian 64-bit words in four interleaved lanes: byte-wise
+// FNV runs at under 1 GB/s, this at several. Each step is a bijection of its
+// lane, so a change within one word (any single bit flip) always shows.
+uint64_t package_checksum(const uint8_t* data, size_t size) {
+  constexpr uint64_t kPrime = 0x100000001b3ull, kBasis = 0xcbf29ce484222325ull;
+  uint64_t lanes[4] = {kBasis, kBasis, kBasis, kBasis};
+  const size_t words = size / 8;
+  for (size_t i = 0; i < words; ++i) {
+    const uint64_t w = i * 8 == kPackageChecksumOffset ? 0 : load_u64(data + i * 8);
+    lanes[i % 4] = (lanes[i % 4] ^ w) * kPrime;
+  }
+  uint8_t tail[8] = {};
+  std::memcpy(tail, data + words * 8, size % 8);
+  uint64_t h = kBasis;
+  const auto mix = [&h](uint64_t v) {
+    for (int b = 0; b < 8; ++b) h = (h ^ ((v >> (8 * b)) & 0xff)) * kPrime;
+  };
+  for (uint64_t lane : lanes) mix(lane);
+  mix(load_u64(tail));
+  mix(size);
+  return h;
+}
+
+PackageLoadResult load_package(const uint8_t* data, size_t size) {
+  PackageLoadResult result;
+  try {
+    result.set = parse(data, size);
+  } catch (const PackageError& e) {
+    result.error = e.message;
+  } catch (const std::bad_alloc&) {
+    result.error = "package: out of memory while loading";
+  }
+  return result;
+}
+
+PackageLoadResult load_package_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {std::nullopt, path + ": cannot open the package"};
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
+  if (in.bad()) return {std::nullopt, path + ": cannot read the package"};
+  PackageLoadResult result = load_package(bytes.data(), bytes.size());
+  if (!result.set) result.error = path + ": " + result.error;
+  return result;
+}
+
+}  // namespace penmime

@@ -1,0 +1,323 @@
+// The motion-set database through the `penmime set`, `build` and `export`
+// commands a user runs: a real set built from Bandai mocap, what analysis puts
+// in it, the package it exports, and what bad requests leave behind (nothing).
+
+#include <gmock/gmock.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "penmime/package.h"
+#include "test_support.h"
+
+namespace penmime {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string in_quotes(const std::string& s) {
+  return "'" + s + "'";
+}
+std::string in_quotes(const char* s) {
+  return in_quotes(std::string(s));
+}
+
+std::string file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string bandai(const std::string& name) {
+  return test::shared_data("mocap/bandai-1/dataset-1_" + name + "_001.bvh");
+}
+
+// Each test works in a folder of its own.
+class MotionSetCommands : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (test::shared_data("mocap/bandai-1").empty())
+      GTEST_SKIP() << "shared test data not found: " PENMIME_SHARED_DATA "/mocap/bandai-1";
+    dir_ = fs::temp_directory_path() /
+           ("penmime-set-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  test::CommandResult run(const std::string& args) { return test::run_penmime(args); }
+
+  // A set with one walk cycle as a locomotion example.
+  std::string walk_set() {
+    const std::string set = path("walk.pmset.sqlite");
+    EXPECT_EQ(run("set new " + in_quotes(set) + " --name walk").exit_code, 0);
+    const auto r = run("set add " + in_quotes(set) + " " + in_quotes(bandai("walk_feminine")) +
+                       " --module locomotion --cycles middle --name walk");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return set;
+  }
+
+  std::string build_recipe(const std::string& output) {
+    const auto r = run("build " + in_quotes(PENMIME_RECIPES "/bandai_feminine.json") + " --data " +
+                       in_quotes(PENMIME_SHARED_DATA "/mocap") + " -o " + in_quotes(output));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return output;
+  }
+
+  json info(const std::string& set) {
+    const auto r = run("set info --json " + in_quotes(set));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return json::parse(r.out);
+  }
+
+  fs::path dir_;
+};
+
+const json& example_named(const json& info, const std::string& name) {
+  for (const json& m : info["modules"])
+    for (const json& e : m["examples"])
+      if (e["name"] == name) return e;
+  throw std::runtime_error("no example " + name);
+}
+
+double parameter(const json& info, const std::string& example, const std::string& name) {
+  return example_named(info, example)["parameters"][name]["value"].get<double>();
+}
+
+TEST_F(MotionSetCommands, BandaiRecipeBuildsAValidSetWithOrderedSpeedsAndStepAngles) {
+  const std::string set = build_recipe(path("bandai.pmset.sqlite"));
+  const auto validate = run("set validate " + in_quotes(set));
+  EXPECT_EQ(validate.exit_code, 0) << validate.out;
+  const json j = info(set);
+  EXPECT_LT(parameter(j, "walk", "speed"), parameter(j, "run", "speed"));
+  EXPECT_LT(parameter(j, "run", "speed"), parameter(j, "dash", "speed"));
+  // walk-back keeps facing forward while it moves backwards. (walk-left and
+  // walk-right are turned walks in this data, the pelvis turned 51-79° toward
+  // the travel, so their step angles are not ±90°: see the analysis tests.)
+  EXPECT_GT(std::abs(parameter(j, "step_back", "angle")), 155.0);
+  // Contacts of every walking clip alternate: sorted by start, the feet take turns.
+  for (const json& clip : j["clips"]) {
+    SCOPED_TRACE(clip["name"].get<std::string>());
+    const json& contacts = clip["contacts"];
+    ASSERT_GE(contacts.size(), 4u);
+    for (size_t k = 1; k < contacts.size(); ++k) EXPECT_NE(contacts[k][0], contacts[k - 1][0]);
+  }
+  // Every example of a module has the module's sequence, which is not empty.
+  for (const json& m : j["modules"]) {
+    EXPECT_FALSE(m["keyframe_sequence"].empty()) << m["module"];
+    for (const json& e : m["examples"]) {
+      std::vector<std::string> kinds;
+      for (const json& k : e["keyframes"]) kinds.push_back(k[0]);
+      EXPECT_EQ(json(kinds), m["keyframe_sequence"]) << e["name"];
+    }
+  }
+  EXPECT_TRUE(j["warnings"].empty()) << j["warnings"];
+}
+
+TEST_F(MotionSetCommands, ExportedPackageHoldsWhatTheDatabaseHolds) {
+  const std::string set = build_recipe(path("bandai.pmset.sqlite"));
+  const std::string package = path("bandai.pmpkg");
+  const auto r = run("export " + in_quotes(set) + " -o " + in_quotes(package));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const PackageLoadResult loaded = load_package_file(package);
+  ASSERT_TRUE(loaded) << loaded.error;
+  const MotionSet& m = *loaded.set;
+  const json j = info(set);
+  EXPECT_EQ(m.provenance.set_name, "bandai-feminine");
+  EXPECT_EQ(m.skeleton.joint_count(), j["joints"].get<int>());
+  size_t examples = 0;
+  for (const json& module : j["modules"]) {
+    const Module* loaded_module = m.find(*parse_module(module["module"].get<std::string>()));
+    ASSERT_NE(loaded_module, nullptr) << module["module"];
+    ASSERT_EQ(loaded_module->examples.size(), module["examples"].size());
+    for (size_t i = 0; i < loaded_module->examples.size(); ++i) {
+      const Example& e = loaded_module->examples[i];
+      const json& stored = module["examples"][i];
+      SCOPED_TRACE(e.name);
+      EXPECT_EQ(e.name, stored["name"]);
+      EXPECT_EQ(e.motion.frame_count,
+                stored["frames"][1].get<int>() - stored["frames"][0].get<int>() + 1);
+      ASSERT_EQ(e.keyframes.size(), stored["keyframes"].size());
+      for (size_t k = 0; k < e.keyframes.size(); ++k) {
+        EXPECT_EQ(keyframe_name(e.keyframes[k].kind), stored["keyframes"][k][0].get<std::string>());
+        const double frames =
+            stored["keyframes"][k][1].get<double>() - stored["frames"][0].get<int>();
+        EXPECT_NEAR(e.keyframes[k].time, frames * e.motion.frame_time, 1e-5);
+      }
+      for (size_t p = 0; p < loaded_module->parameters.size(); ++p)
+        EXPECT_NEAR(
+            e.parameters[p],
+            stored["parameters"][std::string(parameter_name(loaded_module->parameters[p]))]["value"]
+                .get<double>(),
+            1e-5);
+      ++examples;
+    }
+  }
+  EXPECT_EQ(examples, 6u);
+  EXPECT_NEAR(m.config.speed_gain, j["config"]["speed_gain"].get<double>(), 1e-7);
+}
+
+// Reproducible builds: SOURCE_DATE_EPOCH fixes the one time in a package.
+TEST_F(MotionSetCommands, SameRecipeGivesByteIdenticalPackages) {
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  std::string packages[2];
+  for (int i = 0; i < 2; ++i) {
+    const std::string set = build_recipe(path("set" + std::to_string(i) + ".pmset.sqlite"));
+    packages[i] = path("set" + std::to_string(i) + ".pmpkg");
+    const auto r = run("export " + in_quotes(set) + " -o " + in_quotes(packages[i]));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
+  unsetenv("SOURCE_DATE_EPOCH");
+  EXPECT_FALSE(file_bytes(packages[0]).empty());
+  EXPECT_EQ(file_bytes(packages[0]), file_bytes(packages[1]));
+  EXPECT_EQ(load_package_file(packages[0]).set->provenance.build_time, 1700000000);
+}
+
+TEST_F(MotionSetCommands, ReAddingTheSameFileChangesNothingAndSaysSo) {
+  const std::string set = walk_set();
+  const std::string before = file_bytes(set);
+  const auto r = run("set add " + in_quotes(set) + " " + in_quotes(bandai("walk_feminine")));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, ::testing::HasSubstr("already in the set (no change)"));
+  EXPECT_EQ(info(set)["clips"].size(), 1u);
+  EXPECT_EQ(file_bytes(set), before);
+}
+
+TEST_F(MotionSetCommands, AnotherSkeletonIsRefusedNamingTheFirstDifferingJoint) {
+  const std::string set = walk_set();
+  const std::string cmu = test::shared_data("mocap/cmu/131_02.bvh");
+  if (cmu.empty()) GTEST_SKIP() << "no CMU data";
+  const std::string before = file_bytes(set);
+  const auto r = run("set add " + in_quotes(set) + " " + in_quotes(cmu));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "penmime: " + cmu +
+                ": clip '131_02' has another skeleton than the set: joint 0 is 'Hips', the set's "
+                "is 'joint_Root'\n");
+  EXPECT_EQ(file_bytes(set), before);
+}
+
+// Each bad request gives one line, exit code 2, and leaves the file as it was.
+TEST_F(MotionSetCommands, BadRequestsChangeNothing) {
+  const std::string set = walk_set();
+  const std::string walk = in_quotes(bandai("walk_feminine"));
+  const std::string before = file_bytes(set);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"set add " + in_quotes(set) + " " + in_quotes(path("missing.bvh")),
+       path("missing.bvh") + ": no such file"},
+      {"set add " + in_quotes(set) + " " + walk + " --module walking",
+       "penmime: --module: unknown module 'walking' (locomotion, standing, jump, standing_jump, "
+       "turn_left, turn_right, step_left, step_right, step_back)"},
+      {"set add " + in_quotes(set) + " " + walk + " --module locomotion --range 100:150",
+       "penmime: frames 100:150 of clip 'dataset-1_walk_feminine_001' overlap example 'walk' of "
+       "module locomotion"},
+      {"set add " + in_quotes(set) + " " + walk + " --module locomotion --range 50:20",
+       "penmime: range '50:20': expected FIRST:LAST frames with FIRST < LAST"},
+      {"set param " + in_quotes(set) + " walk speed fast",
+       "penmime: Could not convert: VALUE = fast (see penmime --help)"},
+      {"set param " + in_quotes(set) + " walk height 1",
+       "penmime: 'height' is no parameter of module locomotion (its parameters: speed, angle, "
+       "tilt, "
+       "bend_stretch, duck)"},
+      {"set param " + in_quotes(set) + " nobody speed 1",
+       "penmime: no example named 'nobody' in " + set},
+      {"set config " + in_quotes(set) + " speed_gian 1",
+       "penmime: 'speed_gian' is no config key (keys: filter_alpha, responsive_alpha, speed_gain, "
+       "move_threshold, jump_threshold, jump_gain, duck_gain, tilt_gain, turn_angle_threshold, "
+       "turn_gain)"},
+      {"set mark " + in_quotes(set) + " --example walk --keyframes right_down:1,left_down:x",
+       "penmime: --keyframes: 'left_down:x' is not KIND:FRAME (kinds: left_down, left_up, "
+       "right_down, right_up, takeoff, landing)"},
+  };
+  for (const auto& [args, line] : cases) {
+    SCOPED_TRACE(args);
+    const auto r = run(args);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, line + "\n");
+    EXPECT_EQ(file_bytes(set), before);
+  }
+}
+
+TEST_F(MotionSetCommands, ManualParameterWinsOverAnalysisUntilCleared) {
+  const std::string set = walk_set();
+  const double computed = parameter(info(set), "walk", "speed");
+  ASSERT_EQ(run("set param " + in_quotes(set) + " walk speed 1.5").exit_code, 0);
+  ASSERT_EQ(run("set analyze " + in_quotes(set)).exit_code, 0);
+  json j = info(set);
+  EXPECT_EQ(parameter(j, "walk", "speed"), 1.5);
+  EXPECT_EQ(example_named(j, "walk")["parameters"]["speed"]["source"], "manual");
+  ASSERT_EQ(run("set param " + in_quotes(set) + " walk speed --clear").exit_code, 0);
+  j = info(set);
+  EXPECT_NEAR(parameter(j, "walk", "speed"), computed, 1e-9);
+  EXPECT_EQ(example_named(j, "walk")["parameters"]["speed"]["source"], "computed");
+}
+
+TEST_F(MotionSetCommands, ValidateListsEveryProblemAndFails) {
+  const std::string set = walk_set();
+  ASSERT_EQ(run("set add " + in_quotes(set) + " " + in_quotes(bandai("run_feminine")) +
+                " --module locomotion --cycles middle --name run")
+                .exit_code,
+            0);
+  // Drop the run's middle keyframe by hand: its sequence no longer matches the walk's.
+  const json j = info(set);
+  const json& keys = example_named(j, "run")["keyframes"];
+  ASSERT_EQ(keys.size(), 3u);
+  const std::string edited = "right_down:" + std::to_string(keys[0][1].get<double>()) +
+                             ",right_down:" + std::to_string(keys[2][1].get<double>());
+  ASSERT_EQ(run("set mark " + in_quotes(set) + " --example run --keyframes " + edited).exit_code,
+            0);
+  const auto r = run("set validate --json " + in_quotes(set));
+  EXPECT_EQ(r.exit_code, 1);
+  const json v = json::parse(r.out);
+  ASSERT_EQ(v["problems"].size(), 1u) << v;
+  EXPECT_EQ(v["problems"][0]["example"], "run");
+  EXPECT_EQ(v["problems"][0]["frame"].get<double>(), keys[2][1].get<double>());
+  EXPECT_THAT(v["problems"][0]["message"].get<std::string>(),
+              ::testing::HasSubstr("expected left_down, found right_down"));
+  // Export refuses the same set.
+  EXPECT_EQ(run("export " + in_quotes(set) + " -o " + in_quotes(path("x.pmpkg"))).exit_code, 2);
+  EXPECT_FALSE(fs::exists(path("x.pmpkg")));
+}
+
+TEST_F(MotionSetCommands, NewerSchemaIsRefusedWithAClearMessage) {
+  const std::string set = walk_set();
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(set.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE meta SET value = '99' WHERE key = 'schema_version'", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  const auto r = run("set info " + in_quotes(set));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(
+      r.err,
+      set + ": schema version 99 is newer than this penmime understands (1); update penmime\n");
+}
+
+TEST_F(MotionSetCommands, RecipeErrorsNameTheLineOrTheElement) {
+  const std::string recipe = path("bad.json");
+  std::ofstream(recipe)
+      << "{\n  \"name\": \"x\",\n  \"examples\": [\n    {\"file\": \"a.bvh\",}\n  ]\n}\n";
+  auto r = run("build " + in_quotes(recipe) + " --data " + in_quotes(dir_.string()) + " -o " +
+               in_quotes(path("out.pmset.sqlite")));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::StartsWith(recipe + ":4: syntax error"));
+  std::ofstream(recipe) << R"({"examples": [{"file": "a.bvh", "module": "walk"}]})";
+  r = run("build " + in_quotes(recipe) + " --data " + in_quotes(dir_.string()) + " -o " +
+          in_quotes(path("out.pmset.sqlite")));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, ::testing::StartsWith(recipe + ": examples[0].module: unknown module 'walk'"));
+  EXPECT_FALSE(fs::exists(path("out.pmset.sqlite")));
+}
+
+}  // namespace
+}  // namespace penmime

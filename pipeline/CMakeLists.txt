@@ -24,6 +24,8 @@ add_library(penmime_pipeline
   src/set_assembly.cpp
   src/set_validation.cpp
   src/recipe.cpp
+  src/gltf_writer.cpp
+  src/studio_rig.cpp src/studio_animation.cpp src/studio_gait.cpp src/studio_in_place.cpp src/studio_motions.cpp
 )
 # The documented schema is the one executed: embed sql/schema.sql as kSchemaSql.
 file(READ sql/schema.sql PENMIME_SCHEMA_SQL)
@@ -44,7 +46,14 @@ add_executable(penmime
   cli/set_command.cpp
   cli/export_command.cpp
   cli/build_command.cpp
+  cli/synth_command.cpp
   cli/progress_bar.cpp
+  cli/run_command.cpp
+  cli/tablet_command.cpp
 )
 target_link_libraries(penmime PRIVATE penmime_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(PENMIME_TABLET)
+  target_link_libraries(penmime PRIVATE penmime_tablet)
+  target_compile_definitions(penmime PRIVATE PENMIME_HAS_TABLET)
+endif()
 install(TARGETS penmime RUNTIME DESTINATION bin)

@@ -8,6 +8,16 @@ add_library(penmime_runtime
   src/motion_set.cpp
   src/blend_weights.cpp
   src/package_reader.cpp
+  src/timewarp.cpp
+  src/pose_blend.cpp
+  src/leg_ik.cpp
+  src/foot_constraints.cpp
+  src/posture_layer.cpp
+  src/motion_engine.cpp
+  src/pen_trace.cpp
+  src/pen_interface.cpp
+  src/figure.cpp
+  src/c_api.cpp
 )
 add_library(penmime::runtime ALIAS penmime_runtime)
 target_include_directories(penmime_runtime PUBLIC
@@ -15,3 +25,24 @@ target_include_directories(penmime_runtime PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(penmime_runtime PUBLIC Eigen3::Eigen)
 set_target_properties(penmime_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(penmime_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME penmime)
+
+# Installed: the library, its headers, a CMake package (find_package(penmime)
+# gives penmime::runtime) and a pkg-config file.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS penmime_runtime EXPORT penmimeTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(penmime_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/penmime)
+install(EXPORT penmimeTargets NAMESPACE penmime:: DESTINATION ${penmime_cmake_dir})
+configure_package_config_file(penmimeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/penmimeConfig.cmake
+                              INSTALL_DESTINATION ${penmime_cmake_dir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/penmimeConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/penmimeConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/penmimeConfigVersion.cmake
+        DESTINATION ${penmime_cmake_dir})
+configure_file(penmime.pc.in ${CMAKE_CURRENT_BINARY_DIR}/penmime.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/penmime.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -43,5 +43,8 @@ void add_fk_command(CLI::App& app, CommandBody& body);
 void add_set_command(CLI::App& app, CommandBody& body);
 void add_export_command(CLI::App& app, CommandBody& body);
 void add_build_command(CLI::App& app, CommandBody& body);
+void add_run_command(CLI::App& app, CommandBody& body);
+void add_synth_command(CLI::App& app, CommandBody& body);
+void add_tablet_command(CLI::App& app, CommandBody& body);
 
 }  // namespace penmime::cli

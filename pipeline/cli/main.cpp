@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
   add_set_command(app, body);
   add_export_command(app, body);
   add_build_command(app, body);
+  add_run_command(app, body);
+  add_synth_command(app, body);
+  add_tablet_command(app, body);
   try {
     app.parse(argc, argv);
     return body();

@@ -115,6 +115,11 @@ double step_angle(const Measure& m) {
 
 double angle(const Measure& m, ModuleKind module) {
   switch (module) {
+    case ModuleKind::step_back: {
+      // Backward steps straddle ±180°: measured in [0, 360) they blend without a seam.
+      const double a = step_angle(m);
+      return a < 0 ? a + 360.0 : a;
+    }
     case ModuleKind::locomotion:
       return m.yaw_change() * kDegrees / m.duration();
     case ModuleKind::turn_left:

@@ -1,5 +1,5 @@
 # `penmime-bench`: every benchmark in one Google Benchmark program
 # (run with --benchmark_format=json). Built by the default build.
-add_executable(penmime-bench import_bench.cpp package_bench.cpp)
+add_executable(penmime-bench import_bench.cpp package_bench.cpp engine_bench.cpp)
 target_link_libraries(penmime-bench PRIVATE penmime_pipeline benchmark::benchmark_main)
 target_compile_definitions(penmime-bench PRIVATE PENMIME_SHARED_DATA="${PENMIME_SHARED_DATA}")

@@ -30,3 +30,9 @@ else()
            COMMAND ${CMAKE_COMMAND} -E echo "skipped: no shared data in ${PENMIME_SHARED_DATA}")
   set_tests_properties(independent_fk/shared_data PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
 endif()
+
+# The embedding examples built against an installed tree (issue: Figure and C API).
+add_test(NAME installed_examples
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/installed_examples.sh ${CMAKE_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../traces/slow_stroke.pen.csv)

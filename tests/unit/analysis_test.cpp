@@ -258,7 +258,7 @@ TEST(Parameters, StepAnglesFollowTheFacing) {
     const Clip back = import_bandai(bandai("walk-back", style));
     const double a = parameter(
         compute_parameters(back, ModuleKind::step_back, 0, back.frame_count - 1), Parameter::angle);
-    EXPECT_GT(std::abs(a), 155.0);
+    EXPECT_NEAR(a, 180.0, 25.0);  // step_back angles are in [0, 360)
     for (const std::string side : {"walk-left", "walk-right"}) {
       const Clip clip = import_bandai(bandai(side, style));
       EXPECT_LT(std::abs(parameter(

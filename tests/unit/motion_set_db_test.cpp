@@ -103,7 +103,7 @@ TEST_F(MotionSetCommands, BandaiRecipeBuildsAValidSetWithOrderedSpeedsAndStepAng
   // walk-back keeps facing forward while it moves backwards. (walk-left and
   // walk-right are turned walks in this data, the pelvis turned 51-79° toward
   // the travel, so their step angles are not ±90°: see the analysis tests.)
-  EXPECT_GT(std::abs(parameter(j, "step_back", "angle")), 155.0);
+  EXPECT_NEAR(parameter(j, "step_back", "angle"), 180.0, 25.0);  // in [0, 360)
   // Contacts of every walking clip alternate: sorted by start, the feet take turns.
   for (const json& clip : j["clips"]) {
     SCOPED_TRACE(clip["name"].get<std::string>());

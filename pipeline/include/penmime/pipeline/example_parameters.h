@@ -8,7 +8,9 @@
 //                 the figure's left (Bandai's walk-turn-left goes from +X to -Z, yaw +90°
 //                 to +180°), so a left turn is positive and a right turn negative;
 //                 step_*: direction of the displacement relative to the first frame's
-//                 facing, degrees in (-180, 180]: left ≈ +90, right ≈ -90, back ≈ 180.
+//                 facing, degrees in (-180, 180]: left ≈ +90, right ≈ -90; step_back in
+//                 [0, 360) instead (back ≈ 180, back-left < 180 < back-right), so its examples
+//                 around 180° blend without the ±180° seam.
 //   height        m: highest pelvis height above its first-frame height.
 //   tilt          degrees of lateral lean of the spine (pelvis to neck), > 0 to the right;
 //   bend_stretch  degrees of forward (> 0) or backward (< 0) lean of that line;

@@ -1,0 +1,83 @@
+#pragma once
+// The open motion set. Edits go, each in one pipeline transaction, to a
+// working copy of the file; save() writes the working copy's content into the
+// original in one transaction, so the original only ever holds saved states.
+// Undo history lives in memory for the session: the schema (pipeline/sql) has
+// no history table yet, and the editor does not change the schema.
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "actions.h"
+#include "penmime/pipeline/motion_set_db.h"
+#include "penmime/pipeline/set_validation.h"
+#include "table_rows.h"
+
+namespace penmime::editor {
+
+// What the panels show, read once per change of the set.
+struct SetContents {
+  std::vector<ClipRecord> clips;
+  std::vector<ExampleRecord> examples;
+  std::map<int64_t, std::vector<ClipKeyframe>> keyframes;      // by example id
+  std::map<int64_t, std::vector<ParameterRecord>> parameters;  // by example id
+  std::map<int64_t, std::vector<FootContact>> contacts;        // by clip id
+};
+
+class Document {
+ public:
+  // Opens `path` (a *.pmset.sqlite) for editing through a working copy.
+  explicit Document(const std::string& path);
+  Document(const Document&) = delete;
+  ~Document();
+
+  const std::string& path() const { return path_; }
+  MotionSetDb& set() { return working_; }
+  const SetContents& contents() { return contents_; }
+  // Frames of a clip, loaded once per session.
+  const Clip& clip(int64_t clip_id);
+  // Increases with every change of the set (edit, undo, redo).
+  int revision() const { return revision_; }
+
+  // Applies `edit`; on an exception nothing changed and the history is as before.
+  void apply(const Edit& edit);
+  bool can_undo() const { return !undo_.empty(); }
+  bool can_redo() const { return !redo_.empty(); }
+  std::string undo_name() const { return can_undo() ? undo_.back().name : ""; }
+  std::string redo_name() const { return can_redo() ? redo_.back().name : ""; }
+  void undo();
+  void redo();
+
+  bool dirty() const { return state_id() != saved_state_; }
+  void save();
+
+  // validate_set() of the current state, computed again after each change.
+  const Validation& validation();
+
+ private:
+  struct Step {
+    std::string name;
+    Change change;
+    bool touches_clips;
+    int64_t id;  // identifies the state this step leads to
+  };
+  int64_t state_id() const { return undo_.empty() ? 0 : undo_.back().id; }
+  void changed(bool clips);
+
+  std::string path_, working_path_;
+  MotionSetDb working_;
+  SetContents contents_;
+  std::map<int64_t, Clip> clips_;
+  std::vector<Step> undo_, redo_;
+  int64_t next_step_id_ = 1, saved_state_ = 0;
+  int revision_ = 0, validated_revision_ = -1;
+  Validation validation_;
+};
+
+// The content of every table of `db`, as text lines, for tests and diffs.
+std::string dump_tables(Database& db);
+
+}  // namespace penmime::editor

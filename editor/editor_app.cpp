@@ -1,0 +1,276 @@
+#include "editor_app.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "gl.h"
+#include "panels.h"
+#include "screenshot.h"
+
+namespace penmime::editor {
+namespace {
+
+// Layout in ~/.config/penmime/editor.ini (XDG), so that it follows the user, not the folder.
+std::string layout_file() {
+  namespace fs = std::filesystem;
+  const char* xdg = std::getenv("XDG_CONFIG_HOME");
+  const char* home = std::getenv("HOME");
+  if (!xdg && !home) return "penmime-editor.ini";
+  const fs::path dir = (xdg ? fs::path(xdg) : fs::path(home) / ".config") / "penmime";
+  std::error_code ignored;
+  fs::create_directories(dir, ignored);
+  return (dir / "editor.ini").string();
+}
+
+GLFWwindow* create_window(const AppOptions& options) {
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  // A screenshot must have exactly the size asked for.
+  glfwWindowHint(GLFW_RESIZABLE, options.screenshot ? GLFW_FALSE : GLFW_TRUE);
+  GLFWwindow* window =
+      glfwCreateWindow(options.width, options.height, "penmime-editor", nullptr, nullptr);
+  if (!window) return nullptr;
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(options.screenshot ? 0 : 1);
+  return window;
+}
+
+void open_set(EditorState& state, const std::string& path) {
+  try {
+    state.document = std::make_unique<Document>(path);
+    state.example.clear();
+    state.clip_id = 0;
+    state.frame = 0;
+    state.frame_figure = true;
+    // Start where there is something to see: the first example, else the first clip.
+    const SetContents& c = state.document->contents();
+    if (!c.examples.empty())
+      select_example(state, c.examples.front());
+    else if (!c.clips.empty())
+      state.clip_id = c.clips.front().id;
+    state.status = "opened " + path;
+  } catch (const std::exception& e) {
+    state.status = e.what();
+  }
+}
+
+void save(EditorState& state) {
+  if (!state.document) return;
+  try {
+    state.document->save();
+    state.status = "saved " + state.document->path();
+  } catch (const std::exception& e) {
+    state.status = std::string("save failed: ") + e.what();
+  }
+}
+
+void undo(EditorState& state) {
+  if (!state.document || !state.document->can_undo()) return;
+  state.status = "undid " + state.document->undo_name();
+  state.document->undo();
+}
+
+void redo(EditorState& state) {
+  if (!state.document || !state.document->can_redo()) return;
+  state.status = "redid " + state.document->redo_name();
+  state.document->redo();
+}
+
+void shortcuts(EditorState& state) {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput) return;  // Ctrl+Z in a text field edits the text
+  if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_Z, false)) io.KeyShift ? redo(state) : undo(state);
+  if (io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S, false)) save(state);
+  if (!io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) state.playing = !state.playing;
+}
+
+void main_menu(EditorState& state, GLFWwindow* window, bool& open_popup) {
+  if (!ImGui::BeginMainMenuBar()) return;
+  Document* doc = state.document.get();
+  if (ImGui::BeginMenu("File")) {
+    // Opening another set while this one has unsaved edits would lose them: save or undo first.
+    if (ImGui::MenuItem("Open...", nullptr, false, !doc || !doc->dirty())) open_popup = true;
+    if (ImGui::MenuItem("Save", "Ctrl+S", false, doc && doc->dirty())) save(state);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Quit")) glfwSetWindowShouldClose(window, GLFW_TRUE);
+    ImGui::EndMenu();
+  }
+  if (ImGui::BeginMenu("Edit")) {
+    const std::string undo_label = "Undo " + (doc ? doc->undo_name() : "");
+    const std::string redo_label = "Redo " + (doc ? doc->redo_name() : "");
+    if (ImGui::MenuItem(undo_label.c_str(), "Ctrl+Z", false, doc && doc->can_undo())) undo(state);
+    if (ImGui::MenuItem(redo_label.c_str(), "Ctrl+Shift+Z", false, doc && doc->can_redo()))
+      redo(state);
+    ImGui::EndMenu();
+  }
+  if (doc) ImGui::TextDisabled("%s%s", doc->path().c_str(), doc->dirty() ? " (unsaved)" : "");
+  ImGui::Separator();
+  ImGui::TextUnformatted(state.status.c_str());
+  ImGui::EndMainMenuBar();
+}
+
+void open_dialog(EditorState& state, bool open_popup) {
+  char* path = state.open_path;
+  if (open_popup) ImGui::OpenPopup("Open set");
+  if (!ImGui::BeginPopupModal("Open set", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  ImGui::SetNextItemWidth(480);
+  const bool entered =
+      ImGui::InputTextWithHint("##path", "path/to/set.pmset.sqlite", path, sizeof state.open_path,
+                               ImGuiInputTextFlags_EnterReturnsTrue);
+  if (entered || ImGui::Button("Open")) {
+    open_set(state, path);
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+  ImGui::EndPopup();
+}
+
+// Closing the window with unsaved edits asks first; returns true when the app may quit.
+bool confirm_quit(EditorState& state, GLFWwindow* window) {
+  if (!glfwWindowShouldClose(window)) return false;
+  if (!state.document || !state.document->dirty()) return true;
+  glfwSetWindowShouldClose(window, GLFW_FALSE);
+  ImGui::OpenPopup("Unsaved changes");
+  return false;
+}
+
+bool unsaved_changes_dialog(EditorState& state) {
+  bool quit = false;
+  if (!ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize))
+    return false;
+  ImGui::Text("%s has unsaved edits.", state.document->path().c_str());
+  if (ImGui::Button("Save and quit")) {
+    save(state);
+    quit = !state.document->dirty();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Quit without saving")) quit = true;
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel") || quit) ImGui::CloseCurrentPopup();
+  ImGui::EndPopup();
+  return quit;
+}
+
+// Default places on first use; after that the ini file remembers what the user chose.
+void place(ImVec2 position, ImVec2 size) {
+  ImGui::SetNextWindowPos(position, ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(size, ImGuiCond_FirstUseEver);
+}
+
+void panels(EditorState& state, Renderer& renderer) {
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  const float top = ImGui::GetFrameHeight(), left = 380, right = 320, bottom = 180;
+  const float middle = std::max(display.x - left - right, 200.0f), height = display.y - top;
+  place(ImVec2(0, top), ImVec2(left, height * 0.4f));
+  clips_panel(state);
+  place(ImVec2(0, top + height * 0.4f), ImVec2(left, height * 0.6f));
+  examples_panel(state);
+  place(ImVec2(left, top), ImVec2(middle, height - bottom));
+  viewport_panel(state, renderer);
+  place(ImVec2(left, display.y - bottom), ImVec2(middle, bottom));
+  timeline_panel(state);
+  place(ImVec2(left + middle, top), ImVec2(right, height));
+  parameter_space_panel(state);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+int run_editor(const AppOptions& options) {
+  if (!glfwInit()) {
+    std::fprintf(stderr, "penmime-editor: no display (GLFW could not start)\n");
+    return 1;
+  }
+  GLFWwindow* window = create_window(options);
+  if (!window) {
+    std::fprintf(stderr, "penmime-editor: no OpenGL 3.3 core context\n");
+    glfwTerminate();
+    return 1;
+  }
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  const std::string ini = layout_file();
+  // Screenshots use the default layout, never the user's.
+  ImGui::GetIO().IniFilename = options.screenshot ? nullptr : ini.c_str();
+  ImGui::StyleColorsDark();
+  ImGui::GetStyle().WindowRounding = 3;
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+
+  int exit_code = 0;
+  {
+    Renderer renderer;
+    EditorState state;
+    if (options.set_path) open_set(state, *options.set_path);
+    if (options.screenshot && !state.document) {
+      std::fprintf(stderr, "penmime-editor: %s\n", state.status.c_str());
+      exit_code = 1;
+    }
+    if (options.screenshot) state.playing = true;
+    std::vector<double> frame_ms;
+    auto last = std::chrono::steady_clock::now();
+    for (int frame = 0; exit_code == 0; ++frame) {
+      const auto start = std::chrono::steady_clock::now();
+      glfwPollEvents();
+      // A screenshot advances by a fixed step, so the same N gives the same picture.
+      const double dt =
+          options.screenshot ? 1.0 / 60 : std::chrono::duration<double>(start - last).count();
+      last = start;
+      advance_playback(state, dt);
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      bool open_popup = false;
+      shortcuts(state);
+      main_menu(state, window, open_popup);
+      panels(state, renderer);
+      open_dialog(state, open_popup);
+      const bool asked = confirm_quit(state, window);
+      const bool quit = unsaved_changes_dialog(state) || asked;
+      ImGui::Render();
+      int width = 0, height = 0;
+      glfwGetFramebufferSize(window, &width, &height);
+      glViewport(0, 0, width, height);
+      glClearColor(0.1f, 0.1f, 0.11f, 1);
+      glClear(GL_COLOR_BUFFER_BIT);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      const bool last_frame = options.screenshot && frame + 1 >= options.frames;
+      if (last_frame && !write_screenshot(*options.screenshot, width, height)) {
+        std::fprintf(stderr, "penmime-editor: cannot write %s\n", options.screenshot->c_str());
+        exit_code = 1;
+      }
+      glfwSwapBuffers(window);
+      frame_ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count());
+      if (last_frame || quit) break;
+    }
+    if (options.screenshot && exit_code == 0)
+      std::printf("{\"frames\":%zu,\"frame_ms_median\":%.2f,\"frame_ms_max\":%.2f}\n",
+                  frame_ms.size(), median(frame_ms),
+                  frame_ms.empty() ? 0.0 : *std::max_element(frame_ms.begin(), frame_ms.end()));
+  }
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return exit_code;
+}
+
+}  // namespace penmime::editor

@@ -1,0 +1,20 @@
+#pragma once
+// The application: window, OpenGL context, ImGui, the main loop, menus and
+// shortcuts, the default panel layout, and the screenshot mode.
+
+#include <optional>
+#include <string>
+
+namespace penmime::editor {
+
+struct AppOptions {
+  std::optional<std::string> set_path;
+  std::optional<std::string> screenshot;  // render `frames` frames, write this PNG, quit
+  int frames = 60;
+  int width = 1280, height = 720;
+};
+
+// Returns the process exit code.
+int run_editor(const AppOptions& options);
+
+}  // namespace penmime::editor

@@ -1,0 +1,66 @@
+#pragma once
+// What the editor shows and where the user is, apart from the set itself
+// (which only the Document holds): one struct the panels read and write.
+
+#include <imgui.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "camera.h"
+#include "document.h"
+
+namespace penmime::editor {
+
+struct KeyframeDrag {
+  int index = -1;    // keyframe of the selected example being dragged, -1 for none
+  double frame = 0;  // where it is now; the move is one edit on release
+};
+
+// The fields of the import and new-example forms, kept between frames.
+struct ImportForm {
+  char path[1024] = "";
+  int module = 0;  // 0: clips only; k: module k - 1
+  bool one_cycle = false;
+};
+struct NewExampleForm {
+  char name[128] = "";
+  int module = 0;
+};
+
+struct EditorState {
+  std::unique_ptr<Document> document;
+  int64_t clip_id = 0;  // the clip in the viewport and the timeline, 0 for none
+  std::string example;  // the selected example, "" for none
+  double frame = 0;     // current clip frame, fractional while playing
+  bool playing = false;
+  Camera camera;
+  bool follow = true;        // the camera target follows the figure
+  bool frame_figure = true;  // frame the figure at the next draw (F)
+  KeyframeDrag drag;
+  ModuleKind plot_module = ModuleKind::locomotion;
+  int plot_axes[2] = {0, 1};  // indices into module_parameters(plot_module)
+  int new_keyframe_kind = 0;
+  char open_path[1024] = "";  // File > Open
+  ImportForm import_form;
+  NewExampleForm new_example;
+  std::string status;  // the last refusal or result, for the status line
+};
+
+// The record of the example called `name`, or nullptr.
+const ExampleRecord* find_example(EditorState& state, const std::string& name);
+// The selected example's record, if it still exists.
+const ExampleRecord* selected_example(EditorState& state);
+void select_example(EditorState& state, const ExampleRecord& e);
+// Applies `edit`, putting a refusal in the status line instead of throwing.
+void run_edit(EditorState& state, const Edit& edit);
+// The current clip's record (nullptr without one).
+const ClipRecord* current_clip(EditorState& state);
+// Moves the current frame on by `dt` seconds while playing, looping over the
+// selected example's range, or the whole clip.
+void advance_playback(EditorState& state, double dt);
+ImU32 module_color(ModuleKind module, float alpha = 1);
+
+}  // namespace penmime::editor

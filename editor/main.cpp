@@ -1,0 +1,27 @@
+// penmime-editor [SET.pmset.sqlite] [--screenshot OUT.png --frames N --size WxH]
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "editor_app.h"
+
+int main(int argc, char** argv) {
+  penmime::editor::AppOptions options;
+  std::string size;
+  CLI::App app{"penmime-editor: author and preview a penmime motion set"};
+  app.add_option("set", options.set_path, "motion set to open (*.pmset.sqlite)");
+  app.add_option("--screenshot", options.screenshot,
+                 "render --frames frames of the first example playing, write this PNG and quit "
+                 "(for tests; needs a display, e.g. xvfb-run)");
+  app.add_option("--frames", options.frames, "frames to render before the screenshot")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--size", size, "window size as WIDTHxHEIGHT (default 1280x720)");
+  CLI11_PARSE(app, argc, argv);
+  if (!size.empty() && (std::sscanf(size.c_str(), "%dx%d", &options.width, &options.height) != 2 ||
+                        options.width < 64 || options.height < 64)) {
+    std::fprintf(stderr, "penmime-editor: --size %s: expected WIDTHxHEIGHT, at least 64x64\n",
+                 size.c_str());
+    return 2;
+  }
+  return penmime::editor::run_editor(options);
+}

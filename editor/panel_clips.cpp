@@ -1,0 +1,114 @@
+// Clips: what the set holds (fps, duration, contacts at a glance) and import.
+
+#include <algorithm>
+#include <filesystem>
+
+#include "panels.h"
+
+namespace penmime::editor {
+namespace {
+
+// One thin bar per foot across the clip: where the foot is planted.
+void contacts_strip(const std::vector<FootContact>& contacts, int frame_count, ImVec2 size) {
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y),
+                      IM_COL32(40, 40, 45, 255));
+  const float row = size.y / 2, per_frame = size.x / std::max(frame_count, 1);
+  for (const FootContact& c : contacts) {
+    const float y = origin.y + (c.foot == Foot::left ? 0 : row);
+    draw->AddRectFilled(
+        ImVec2(origin.x + c.first_frame * per_frame, y + 1),
+        ImVec2(origin.x + (c.last_frame + 1) * per_frame, y + row - 1),
+        c.foot == Foot::left ? IM_COL32(90, 170, 255, 255) : IM_COL32(255, 150, 60, 255));
+  }
+  ImGui::Dummy(size);
+}
+
+// The files to import: one file, or every .bvh / .gltf / .glb in a folder.
+std::vector<std::string> files_at(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(path)) return {path};
+  std::vector<std::string> out;
+  for (const fs::directory_entry& e : fs::directory_iterator(path)) {
+    const std::string ext = e.path().extension().string();
+    if (ext == ".bvh" || ext == ".gltf" || ext == ".glb") out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void import_form(EditorState& state) {
+  ImportForm& form = state.import_form;
+  ImGui::InputTextWithHint("##path", "file or folder (.bvh .gltf .glb)", form.path,
+                           sizeof form.path);
+  std::string modules = std::string("clips only") + '\0';
+  for (int k = 0; k < kModuleKindCount; ++k)
+    modules += std::string(module_name(static_cast<ModuleKind>(k))) + '\0';
+  ImGui::SetNextItemWidth(140);
+  ImGui::Combo("##module", &form.module, modules.c_str());
+  ImGui::SameLine();
+  ImGui::BeginDisabled(form.module == 0);
+  ImGui::Checkbox("one cycle", &form.one_cycle);
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Import") && form.path[0]) {
+    AddRequest request;
+    request.files = files_at(form.path);
+    if (form.module > 0) request.module = static_cast<ModuleKind>(form.module - 1);
+    if (form.module > 0 && form.one_cycle) request.cycles = CycleSplit::middle_cycle;
+    run_edit(state, import_clips(request));
+  }
+}
+
+}  // namespace
+
+void clips_panel(EditorState& state) {
+  ImGui::Begin("Clips");
+  if (!state.document) {
+    ImGui::TextDisabled("No set open (File > Open).");
+    ImGui::End();
+    return;
+  }
+  Document& doc = *state.document;
+  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
+                                ImGuiTableFlags_ScrollY | ImGuiTableFlags_Resizable;
+  const float table_height =
+      ImGui::GetContentRegionAvail().y - ImGui::GetFrameHeightWithSpacing() * 2.4f;
+  if (ImGui::BeginTable("clips", 4, flags, ImVec2(0, std::max(table_height, 60.0f)))) {
+    ImGui::TableSetupScrollFreeze(0, 1);
+    ImGui::TableSetupColumn("clip", ImGuiTableColumnFlags_WidthStretch, 2);
+    ImGui::TableSetupColumn("fps", ImGuiTableColumnFlags_WidthFixed, 30);
+    ImGui::TableSetupColumn("s", ImGuiTableColumnFlags_WidthFixed, 36);
+    ImGui::TableSetupColumn("contacts L/R", ImGuiTableColumnFlags_WidthStretch, 1);
+    ImGui::TableHeadersRow();
+    for (const ClipRecord& c : doc.contents().clips) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::PushID(static_cast<int>(c.id));
+      if (ImGui::Selectable(c.name.c_str(), state.clip_id == c.id,
+                            ImGuiSelectableFlags_SpanAllColumns)) {
+        state.clip_id = c.id;
+        state.example.clear();
+        state.frame = 0;
+        state.frame_figure = true;
+      }
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", c.source_path.c_str());
+      ImGui::TableNextColumn();
+      ImGui::Text("%.0f", 1.0 / c.frame_time);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.1f", (c.frame_count - 1) * c.frame_time);
+      ImGui::TableNextColumn();
+      const auto contacts = doc.contents().contacts.find(c.id);
+      if (contacts != doc.contents().contacts.end())
+        contacts_strip(contacts->second, c.frame_count,
+                       ImVec2(ImGui::GetContentRegionAvail().x, ImGui::GetTextLineHeight()));
+      ImGui::PopID();
+    }
+    ImGui::EndTable();
+  }
+  import_form(state);
+  ImGui::End();
+}
+
+}  // namespace penmime::editor

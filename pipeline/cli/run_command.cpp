@@ -1,0 +1,138 @@
+// `penmime run PKG --pen TRACE.pen.csv [--fps 60] [--log LOG.jsonl] [-o OUT.bvh|OUT.glb]`:
+// replays a pen trace through a figure (DESIGN §8), logs every frame and
+// writes the generated motion.
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "penmime/figure.h"
+#include "penmime/package.h"
+#include "penmime/pen_trace.h"
+#include "penmime/pipeline/bvh.h"
+#include "penmime/pipeline/file_write.h"
+#include "penmime/pipeline/gltf_writer.h"
+#include "penmime/pipeline/import_error.h"
+
+namespace penmime::cli {
+namespace {
+
+constexpr double kSettleTime = 1.0;  // s replayed after the last sample: the figure comes to rest
+
+double rounded(double v, double scale = 1e4) {
+  return std::round(v * scale) / scale;
+}
+
+nlohmann::ordered_json frame_line(const Figure& f) {
+  using nlohmann::ordered_json;
+  const Eigen::Vector3f root = f.world_transforms()[0].translation();
+  const ParameterValues& p = f.parameters();
+  ordered_json params = ordered_json::object();
+  for (int k = 0; k < kParameterCount; ++k)
+    params[std::string(parameter_name(Parameter(k)))] = rounded(p[k]);
+  const auto contacts = f.contacts();
+  return {{"t", rounded(f.time(), 1e6)},
+          {"module", module_name(f.module())},
+          {"phase", rounded(f.phase())},
+          {"root", {rounded(root.x()), rounded(root.y()), rounded(root.z())}},
+          {"yaw", rounded(f.character_frame().yaw * 180.0 / M_PI, 1e3)},
+          {"params", params},
+          {"contacts", {{"left", contacts[0]}, {"right", contacts[1]}}}};
+}
+
+nlohmann::ordered_json event_line(const MotionEvent& e) {
+  nlohmann::ordered_json j{{"t", rounded(e.time, 1e6)}};
+  switch (e.kind) {
+    case MotionEvent::Kind::transition:
+      j["event"] = "transition";
+      j["from"] = module_name(e.from);
+      j["to"] = module_name(e.to);
+      break;
+    case MotionEvent::Kind::takeoff:
+      j["event"] = "jump";
+      j["height"] = rounded(e.height);
+      break;
+    case MotionEvent::Kind::landing:
+      j["event"] = "landing";
+      break;
+  }
+  return j;
+}
+
+// The figure's pose as a frame of `clip`: local transforms from the world ones,
+// so the written motion is exactly what the figure showed.
+void record_frame(const Figure& f, Clip& clip, int frame) {
+  const auto world = f.world_transforms();
+  const Skeleton& s = clip.skeleton;
+  for (int j = 0; j < s.joint_count(); ++j) {
+    const Eigen::Affine3f local =
+        s.parents[j] < 0 ? world[j] : world[s.parents[j]].inverse() * world[j];
+    const size_t i = size_t(frame) * s.joint_count() + j;
+    clip.rotations[i] = Eigen::Quaternionf(local.rotation()).normalized();
+    clip.translations[i] = local.translation();
+  }
+}
+
+struct RunArgs {
+  std::string package, pen, log, output;
+  double fps = 60;
+};
+
+int run(const RunArgs& a) {
+  const std::string ext = std::filesystem::path(a.output).extension().string();
+  if (!a.output.empty() && ext != ".bvh" && ext != ".glb")
+    throw UsageError("-o: expected a .bvh or .glb file, got '" + a.output + "'");
+  const PenTraceResult trace = read_pen_trace(a.pen);
+  if (!trace) throw ImportError(trace.error);
+  PackageLoadResult package = load_package_file(a.package);
+  if (!package) throw ImportError(a.package + ": " + package.error);
+  const MotionSet& set = *package.set;
+
+  Figure figure(set);
+  const double dt = 1.0 / a.fps;
+  const double start = trace.samples.empty() ? 0 : trace.samples.front().t;
+  const double end = trace.samples.empty() ? 0 : trace.samples.back().t - start;
+  const int frames = int(std::ceil((end + kSettleTime) * a.fps));
+  Clip motion;
+  motion.name = "penmime run";
+  motion.skeleton = set.skeleton;
+  motion.frame_time = dt;
+  motion.allocate(frames, false);
+  std::string log;
+  size_t next = 0;
+  for (int k = 0; k < frames; ++k) {
+    const double now = start + (k + 1) * dt;
+    const size_t first = next;
+    while (next < trace.samples.size() && trace.samples[next].t <= now) ++next;
+    figure.update(dt, std::span(trace.samples).subspan(first, next - first));
+    for (const MotionEvent& e : figure.events()) log += event_line(e).dump() + "\n";
+    log += frame_line(figure).dump() + "\n";
+    record_frame(figure, motion, k);
+  }
+  if (!a.log.empty()) write_file_atomically(a.log, log);
+  if (ext == ".bvh") write_bvh(motion, a.output);
+  if (ext == ".glb") write_glb(motion, a.output);
+  const PenInputCounts& c = figure.input_counts();
+  std::printf("replayed %zu samples over %d frames at %g fps", trace.samples.size(), frames, a.fps);
+  const uint64_t dropped = c.out_of_order + c.duplicate + c.non_finite + c.out_of_bounds;
+  if (dropped) std::printf(" (%llu samples dropped)", static_cast<unsigned long long>(dropped));
+  std::printf("\n");
+  return 0;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, CommandBody& body) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("run", "replay a pen trace through a figure");
+  cmd->add_option("PKG", a->package, "a .pmpkg runtime package")->required();
+  cmd->add_option("--pen", a->pen, "the .pen.csv trace")->required();
+  cmd->add_option("--fps", a->fps, "animation frames per second")->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--log", a->log, "write one JSON line per frame (DESIGN §8)");
+  cmd->add_option("-o,--output", a->output, "write the motion as .bvh or .glb");
+  cmd->callback([a, &body] { body = [a] { return run(*a); }; });
+}
+
+}  // namespace penmime::cli

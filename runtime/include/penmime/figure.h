@@ -1,0 +1,54 @@
+#pragma once
+// A puppet (DESIGN §5, §7): the pen interface driving the motion engine over
+// a shared, immutable motion set. What an application creates per character.
+//
+//   penmime::Figure figure(*package.set);
+//   figure.update(dt, new_pen_samples);
+//   draw(figure.world_transforms());
+
+#include <optional>
+#include <span>
+
+#include "penmime/motion_engine.h"
+#include "penmime/pen_interface.h"
+
+namespace penmime {
+
+struct FigureOptions {
+  EngineOptions engine;
+  std::optional<InterfaceConfig> config;  // overrides the set's interface configuration
+};
+
+class Figure {
+ public:
+  // `set` must outlive the figure.
+  explicit Figure(const MotionSet& set, const FigureOptions& options = {});
+
+  // Advances the figure by `dt` seconds, taking the pen samples that arrived
+  // since the last call. Samples carry their device's clock; the figure's
+  // clock is aligned to it at the first sample.
+  void update(double dt, std::span<const PenSample> samples = {});
+
+  const Pose& pose() const { return engine_.local_pose(); }
+  std::span<const Eigen::Affine3f> world_transforms() const { return engine_.world_transforms(); }
+  CharacterFrame character_frame() const { return engine_.character_frame(); }
+  ModuleKind module() const { return engine_.module(); }
+  float phase() const { return engine_.phase(); }
+  const ParameterValues& parameters() const { return engine_.parameters(); }
+  std::array<bool, 2> contacts() const { return engine_.contacts(); }
+  std::span<const float> weights() const { return engine_.weights(); }
+  std::span<const MotionEvent> events() const { return engine_.events(); }
+  const PenIntent& pen() const { return pen_.intent(); }
+  const PenInputCounts& input_counts() const { return pen_.counts(); }
+  double time() const { return time_; }
+  const MotionSet& motion_set() const { return set_; }
+
+ private:
+  const MotionSet& set_;
+  MotionEngine engine_;
+  PenInterface pen_;
+  double time_ = 0;
+  std::optional<double> clock_offset_;  // sample clock minus figure clock
+};
+
+}  // namespace penmime

@@ -1,0 +1,77 @@
+#pragma once
+// The pen interface module (DESIGN §7): pen samples in; motion parameters and
+// the module the figure should be doing out. Samples are resampled to a fixed
+// animation clock (kPenTickRate) and filtered with the paper's Eq. 1; the
+// transition rules follow the paper (§3.2.5, §5.3).
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+
+#include "penmime/character_frame.h"
+#include "penmime/motion_engine.h"
+#include "penmime/motion_set.h"
+#include "penmime/pen_filter.h"
+#include "penmime/pen_sample.h"
+
+namespace penmime {
+
+// The clock the filters run on: α is per tick, as in the paper's per-frame filter.
+inline constexpr double kPenTickRate = 60.0;
+
+// Why samples were dropped: counted, never passed on (DESIGN §7).
+struct PenInputCounts {
+  uint64_t accepted = 0;
+  uint64_t out_of_order = 0;   // t before the last accepted sample
+  uint64_t duplicate = 0;      // the same t as the last accepted sample
+  uint64_t non_finite = 0;     // NaN or infinite fields
+  uint64_t out_of_bounds = 0;  // |x|, |y| > 10 m, pressure outside 0..1, |tilt| > 90°
+};
+
+// What the interface asks of the figure after a tick.
+struct PenIntent {
+  ParameterValues parameters{};  // indexed by Parameter
+  ModuleKind module = ModuleKind::standing;
+  float pen_speed = 0;                        // filtered, mm/s
+  Eigen::Vector2f pen_direction_world{0, 1};  // unit (x, z) of the filtered pen motion
+  float pressure = 0, pressure_slow = 0, pressure_fast = 0;  // raw, non-responsive, responsive
+  bool in_range = false;
+};
+
+class PenInterface {
+ public:
+  explicit PenInterface(const InterfaceConfig& config);
+
+  // Takes new samples (any order; bad ones are dropped and counted).
+  void push(std::span<const PenSample> samples);
+
+  // Runs the filters up to time `now` (seconds, the samples' clock) and
+  // returns what the figure should do, given what it is doing now.
+  const PenIntent& update(double now, const CharacterFrame& figure, ModuleKind current);
+
+  const PenIntent& intent() const { return intent_; }
+  const PenInputCounts& counts() const { return counts_; }
+
+ private:
+  void tick(const PenSample& pen, const CharacterFrame& figure, ModuleKind current);
+  PenSample pen_at(double t) const;
+  ModuleKind choose_module(float angle, bool jump, ModuleKind current);
+
+  InterfaceConfig config_;
+  PenFilter x_, y_, pressure_slow_, pressure_fast_;
+  // Accepted samples not yet passed by the clock, oldest first (a ring: no allocation).
+  static constexpr int kRing = 256;
+  std::array<PenSample, kRing> ring_{};
+  int head_ = 0, count_ = 0;
+  double clock_ = -1;             // time of the last tick; < 0 before the first sample
+  double last_sample_time_ = -1;  // when input last arrived (input stops -> rest)
+  float previous_pressure_ = 0;
+  double forward_until_ = -1;               // a slight forward motion allows a turn until then
+  std::optional<ModuleKind> pending_jump_;  // requested at a release, until the engine jumps
+  double pending_jump_until_ = -1;
+  PenIntent intent_;
+  PenInputCounts counts_;
+};
+
+}  // namespace penmime

@@ -1,0 +1,31 @@
+#pragma once
+// Incremental timewarping (DESIGN §6) over a module's keyframe sequence.
+//
+// Generic time g runs over the knots 0..S of a cycle: knot 0 is each example's
+// first frame, knot k + 1 its keyframe k, knot S its last frame, so a module
+// with m keyframes has S = m + 1 segments (a segment is empty when an example
+// is cut at a keyframe). In segment s = floor(g) example e is at
+//   t_e = knot_e(s) + (g - s) * (knot_e(s + 1) - knot_e(s)),
+// and g advances by dt over the weighted duration of segment s at this frame's
+// weights, so a change of weights changes the pace, never the phase.
+
+#include "penmime/motion_set.h"
+
+namespace penmime {
+
+inline int segment_count(const Module& module) {
+  return static_cast<int>(module.keyframe_sequence.size()) + 1;
+}
+
+// Seconds from the example's first frame to knot `knot` (clamped to its duration).
+float knot_time(const Example& example, int knot);
+
+// Time of `example` at generic time `g` in [0, segment_count].
+float example_time(const Example& example, double g);
+
+// Sum over examples of weight * segment duration. Negative weights could make it
+// vanish or turn negative, so it is kept at least half the shortest non-empty
+// duration of that segment among the examples; 0 only when it is empty in all.
+float weighted_segment_duration(const Module& module, int segment, const float* weights);
+
+}  // namespace penmime

@@ -1,0 +1,21 @@
+#include "penmime/figure.h"
+
+namespace penmime {
+
+Figure::Figure(const MotionSet& set, const FigureOptions& options)
+    : set_(set), engine_(set, options.engine), pen_(options.config.value_or(set.config)) {}
+
+void Figure::update(double dt, std::span<const PenSample> samples) {
+  if (!clock_offset_ && !samples.empty()) clock_offset_ = samples.front().t - time_;
+  pen_.push(samples);
+  time_ += dt;
+  const PenIntent& intent =
+      pen_.update(time_ + clock_offset_.value_or(0), engine_.character_frame(), engine_.module());
+  // The engine starts a change at the module's next exit keyframe; a request
+  // each frame keeps the latest wish queued (the current module cancels one).
+  engine_.request(intent.module);
+  engine_.set_parameters(intent.parameters);
+  engine_.advance(static_cast<float>(dt));
+}
+
+}  // namespace penmime

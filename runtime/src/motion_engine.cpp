@@ -1,0 +1,540 @@
+#include "penmime/motion_engine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
+
+#include "penmime/blend_weights.h"
+#include "penmime/foot_constraints.h"
+#include "penmime/forward_kinematics.h"
+#include "penmime/leg_ik.h"
+#include "penmime/pose_blend.h"
+#include "penmime/posture_layer.h"
+#include "penmime/timewarp.h"
+
+namespace penmime {
+namespace {
+
+constexpr int kMaxEvents = 16;
+// Timewarp pieces one advance may take (segment ends, wraps): bounds the work
+// for a degenerate set whose segments are all empty.
+constexpr int kMaxPieces = 64;
+// Examples weighted less than this are left out of the blend (and the rest renormalised).
+constexpr float kNegligibleWeight = 1e-5f;
+constexpr std::array<Parameter, 3> kPosture = {Parameter::tilt, Parameter::bend_stretch,
+                                               Parameter::duck};
+
+bool is_jump(ModuleKind k) {
+  return k == ModuleKind::jump || k == ModuleKind::standing_jump;
+}
+
+float smoothstep(float x) {
+  x = std::clamp(x, 0.0f, 1.0f);
+  return x * x * (3 - 2 * x);
+}
+
+float sanitised(float value, float previous) {
+  return std::isfinite(value) ? value : previous;
+}
+
+bool in_contact(const Example& e, Foot foot, float t) {
+  const float half_frame = 0.5f * static_cast<float>(e.motion.frame_time);
+  for (const ContactInterval& c : e.contacts)
+    if (c.foot == foot && t >= c.start - half_frame && t <= c.end + half_frame) return true;
+  return false;
+}
+
+// 1 where the posture layer does a dimension for this module: its examples
+// do not vary in it (scale 0), or it is not one of the module's parameters.
+std::array<float, 3> layer_coverage(const Module& m) {
+  std::array<float, 3> out{1, 1, 1};
+  for (size_t k = 0; k < m.parameters.size(); ++k)
+    for (size_t d = 0; d < kPosture.size(); ++d)
+      if (m.parameters[k] == kPosture[d] && k < m.basis.scale.size() && m.basis.scale[k] != 0)
+        out[d] = 0;
+  return out;
+}
+
+// The blended motion in the character frame, before the posture layer and the
+// IK: what the engine draws, and what a transition holds as its extra example.
+struct Blend {
+  Pose pose;  // local transforms; the pelvis's entry is replaced by the two below
+  Eigen::Quaternionf pelvis_rotation = Eigen::Quaternionf::Identity();
+  Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();
+  Eigen::Vector2f velocity = Eigen::Vector2f::Zero();  // (x, z) m/s in the character frame
+  float yaw_rate = 0;                                  // rad/s
+  std::array<float, 2> contact{};                      // weighted contact votes per foot
+  std::array<float, 3> layer{};                        // posture layer share per kPosture
+};
+
+}  // namespace
+
+struct MotionEngine::State {
+  const MotionSet* set = nullptr;
+  EngineOptions options;
+
+  // Set-up, fixed for the engine's life.
+  std::vector<int> root_chain;  // root .. pelvis
+  // Local transforms of the joints above the pelvis, from the set's first
+  // example: not blended (examples may disagree on them, e.g. a static root
+  // turned differently), the pelvis's local transform absorbs them.
+  std::vector<Eigen::Quaternionf> above_pelvis_rotation;
+  std::vector<Eigen::Vector3f> above_pelvis_translation;
+  std::vector<int> spine;  // the joints the posture layer leans
+  std::array<std::vector<int>, 2> below_hip;
+  std::array<bool, 2> leg_solvable{};
+  std::array<int, 2> contact_joint{};
+  Eigen::Affine3f root_parent = Eigen::Affine3f::Identity();
+  float pelvis_height = 1;
+
+  // The current module and where in its cycle.
+  const Module* module = nullptr;
+  double g = 0;  // generic time, knots 0..segment_count
+  ModuleKind return_to = ModuleKind::standing;
+  bool pending_set = false;
+  ModuleKind pending = ModuleKind::standing;
+  ParameterValues params{};      // as set
+  ParameterValues smoothed{};    // what the posture layer uses
+  ParameterValues frozen{};      // a jump's parameters, from its start
+  std::vector<float> target;     // the basis's weights at the parameters
+  std::vector<float> weights;    // filtered toward target: what the module blends with
+  bool weights_settled = false;  // false: jump straight to the target (a module's start)
+  std::vector<int> active;       // examples blended this frame
+  std::vector<float> active_weight;
+  std::vector<RootSample> root_cache;
+  std::vector<float> root_cache_time;  // NAN: no sample
+
+  BlendBuffer buffer;          // its references: the last blend (pose_blend.h)
+  RotationBlend pelvis_blend;  // the pelvis in the character frame, likewise
+  Blend current, held;
+  bool transition = false;
+  float transition_start = 0;
+
+  CharacterFrame frame;
+  Pose pose;
+  std::vector<Eigen::Affine3f> world;
+  std::array<bool, 2> contacts{};
+  std::array<FootLock, 2> locks{};
+  std::array<MotionEvent, kMaxEvents> events{};
+  int event_count = 0;
+  float time = 0;
+
+  State(const MotionSet& s, const EngineOptions& o);
+  void set_up_figure();
+  void enter(const Module& m, double at);
+  float smoothing_step(float dt) const;
+  const ParameterValues& blend_parameters() const;
+  void update_weights(float dt);
+  const RootSample& root_sample(int example, float t);
+  float transition_share(float at) const;
+  void step_time(float dt);
+  void integrate_root(double g0, double g1, float seconds, float held_share);
+  void reach_knot(int knot, float at);
+  void start(ModuleKind next, int exit_keyframe, float at);
+  void emit(const MotionEvent& e);
+  void blend_pose();
+  void compose_output(float dt);
+  void place_pelvis(float duck);
+  void plant_feet(float duck, float dt);
+  float ground(float x, float z) const {
+    return options.ground ? options.ground(options.ground_user, x, z) : 0.0f;
+  }
+};
+
+MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s), options(o) {
+  if (s.modules.empty()) throw std::invalid_argument("motion set has no modules");
+  size_t most = 0;
+  for (const Module& m : s.modules) {
+    if (m.examples.empty() || m.basis.examples != static_cast<int>(m.examples.size()) ||
+        m.basis.dims != static_cast<int>(m.parameters.size()))
+      throw std::invalid_argument("module " + std::string(module_name(m.kind)) +
+                                  ": examples and blend basis do not match");
+    most = std::max(most, m.examples.size());
+  }
+  const int joints = s.skeleton.joint_count();
+  weights.assign(most, 0);
+  target.assign(most, 0);
+  active.reserve(most);
+  active_weight.reserve(most);
+  root_cache.resize(most);
+  root_cache_time.assign(most, NAN);
+  buffer.resize(joints);
+  const bool scaled = s.modules.front().examples.front().motion.has_scales();
+  for (Pose* p : {&current.pose, &held.pose, &pose}) p->resize(joints, scaled);
+  world.resize(joints);
+  set_up_figure();
+
+  const Module* standing = s.find(ModuleKind::standing);
+  enter(standing ? *standing : s.modules.front(), 0);
+  return_to = module->kind;
+  update_weights(0);
+  // A few fixed-point steps so that the first blend's references are settled.
+  for (int k = 0; k < 4; ++k) blend_pose();
+  compose_output(0);
+}
+
+void MotionEngine::State::set_up_figure() {
+  const Skeleton& sk = set->skeleton;
+  for (int j = set->pelvis; j >= 0; j = sk.parents[j]) root_chain.push_back(j);
+  std::reverse(root_chain.begin(), root_chain.end());
+  const Clip& first = set->modules.front().examples.front().motion;
+  root_parent = first.root_parent;
+  frame_pose(first, 0, pose);
+  for (size_t k = 0; k + 1 < root_chain.size(); ++k) {
+    above_pelvis_rotation.push_back(pose.rotations[root_chain[k]]);
+    above_pelvis_translation.push_back(pose.translations[root_chain[k]]);
+  }
+  forward_kinematics(sk, pose, root_parent, world);
+  spine = lean_joints(sk, set->pelvis, world);
+  pelvis_height = std::max(world[set->pelvis].translation().y(), 0.1f);
+  for (int f = 0; f < 2; ++f) {
+    const Leg& leg = set->legs[f];
+    leg_solvable[f] = leg.hip > 0 && leg.knee > 0 && leg.ankle > 0 &&
+                      sk.parents[leg.knee] == leg.hip && sk.parents[leg.ankle] == leg.knee;
+    if (!leg_solvable[f]) continue;
+    below_hip[f] = descendants(sk, leg.hip);
+    contact_joint[f] = leg.toe >= 0 ? leg.toe : leg.ankle;
+  }
+}
+
+void MotionEngine::State::enter(const Module& m, double at) {
+  module = &m;
+  g = at;
+  std::fill(root_cache_time.begin(), root_cache_time.end(), NAN);
+}
+
+// How far this frame's filters move toward their targets.
+float MotionEngine::State::smoothing_step(float dt) const {
+  const float tau = options.smoothing;
+  return tau > 0 ? 1 - std::exp(-dt / tau) : 1.0f;
+}
+
+const ParameterValues& MotionEngine::State::blend_parameters() const {
+  return is_jump(module->kind) ? frozen : params;
+}
+
+// The module's weights at this frame's parameters, filtered (a convex mix of
+// two partitions of unity still sums to 1), and the examples worth blending.
+void MotionEngine::State::update_weights(float dt) {
+  const ParameterValues& p = blend_parameters();
+  float q[kMaxBlendDims];
+  for (size_t k = 0; k < module->parameters.size(); ++k)
+    q[k] = p[static_cast<int>(module->parameters[k])];
+  blend_weights(module->basis, q, target.data());
+  const int n = static_cast<int>(module->examples.size());
+  const float a = weights_settled ? smoothing_step(dt) : 1.0f;
+  for (int i = 0; i < n; ++i) weights[i] += a * (target[i] - weights[i]);
+  weights_settled = true;
+
+  active.clear();
+  active_weight.clear();
+  float total = 0;
+  for (int i = 0; i < n; ++i) {
+    if (std::abs(weights[i]) < kNegligibleWeight) continue;
+    active.push_back(i);
+    active_weight.push_back(weights[i]);
+    total += weights[i];
+  }
+  for (float& w : active_weight) w /= total;
+}
+
+const RootSample& MotionEngine::State::root_sample(int example, float t) {
+  if (!(std::abs(root_cache_time[example] - t) < 1e-6f)) {
+    root_cache[example] =
+        sample_root(module->examples[example].motion, root_chain, set->facing_in_pelvis, t);
+    root_cache_time[example] = t;
+  }
+  return root_cache[example];
+}
+
+// Weight of the held posture at engine time `at`.
+float MotionEngine::State::transition_share(float at) const {
+  if (!transition || !(options.transition_time > 0)) return 0;
+  return 1 - smoothstep((at - transition_start) / options.transition_time);
+}
+
+void MotionEngine::State::step_time(float dt) {
+  if (pending_set && module->keyframe_sequence.empty()) start(pending, -1, time);
+  float remaining = dt, consumed = 0;
+  for (int piece = 0; remaining > 0 && piece < kMaxPieces; ++piece) {
+    const int segments = segment_count(*module);
+    const int s = std::min(static_cast<int>(g), segments - 1);
+    const float duration = weighted_segment_duration(*module, s, weights.data());
+    const double end = s + 1;
+    float seconds = 0;
+    double g1 = end;
+    if (duration > 0) {
+      const double step = remaining / duration;
+      if (g + step < end) {
+        g1 = g + step;
+        seconds = remaining;
+      } else {
+        seconds = static_cast<float>((end - g) * duration);
+      }
+      integrate_root(g, g1, seconds, transition_share(time + consumed));
+    }
+    g = g1;
+    remaining -= seconds;
+    consumed += seconds;
+    if (g >= end) reach_knot(s + 1, time + consumed);
+  }
+}
+
+void MotionEngine::State::integrate_root(double g0, double g1, float seconds, float held_share) {
+  Eigen::Vector2f velocity = Eigen::Vector2f::Zero();
+  float yaw_rate = 0;
+  for (size_t k = 0; k < active.size(); ++k) {
+    const int i = active[k];
+    const Example& e = module->examples[i];
+    const float t0 = example_time(e, g0), t1 = example_time(e, g1);
+    if (!(t1 - t0 > 1e-7f)) continue;
+    const CharacterFrame a = root_sample(i, t0).frame;
+    const RootStep step = root_step(a, root_sample(i, t1).frame);
+    velocity += active_weight[k] / (t1 - t0) * step.offset;
+    yaw_rate += active_weight[k] / (t1 - t0) * step.yaw;
+  }
+  velocity = (1 - held_share) * velocity + held_share * held.velocity;
+  yaw_rate = (1 - held_share) * yaw_rate + held_share * held.yaw_rate;
+  current.velocity = velocity;
+  current.yaw_rate = yaw_rate;
+  // The velocity is in the character frame: turn it into the world (x, z).
+  const float c = std::cos(frame.yaw), s = std::sin(frame.yaw);
+  frame.ground_position += seconds * Eigen::Vector2f(c * velocity.x() + s * velocity.y(),
+                                                     -s * velocity.x() + c * velocity.y());
+  frame.yaw = std::remainder(frame.yaw + seconds * yaw_rate, 2 * std::numbers::pi_v<float>);
+}
+
+void MotionEngine::State::reach_knot(int knot, float at) {
+  const Module& m = *module;
+  const int segments = segment_count(m);
+  const int keyframe = knot - 1;  // knot k + 1 is keyframe k
+  const bool is_keyframe = keyframe >= 0 && keyframe < static_cast<int>(m.keyframe_sequence.size());
+  if (is_keyframe && m.keyframe_sequence[keyframe] == KeyframeKind::takeoff) {
+    MotionEvent e{MotionEvent::Kind::takeoff, at, m.kind, m.kind};
+    e.height = frozen[static_cast<int>(Parameter::height)];
+    emit(e);
+  }
+  if (is_keyframe && m.keyframe_sequence[keyframe] == KeyframeKind::landing)
+    emit({MotionEvent::Kind::landing, at, m.kind, m.kind});
+
+  const bool cycle_end = knot >= segments;
+  const bool exit = (is_keyframe && std::find(m.exit_keyframes.begin(), m.exit_keyframes.end(),
+                                              keyframe) != m.exit_keyframes.end()) ||
+                    (cycle_end && m.exit_keyframes.empty());
+  if (pending_set && exit) {
+    start(pending, is_keyframe ? keyframe : -1, at);
+  } else if (cycle_end && is_jump(m.kind)) {
+    start(pending_set ? pending : return_to, -1, at);  // a jump is one cycle
+  } else if (cycle_end) {
+    g = 0;  // the next cycle, at this frame's parameters
+  }
+}
+
+void MotionEngine::State::start(ModuleKind next, int exit_keyframe, float at) {
+  const Module* to = set->find(next);
+  pending_set = false;
+  if (!to || to == module) return;
+  emit({MotionEvent::Kind::transition, at, module->kind, next});
+  held = current;
+  if (is_jump(next)) {
+    frozen = params;
+    if (!is_jump(module->kind)) return_to = module->kind;
+  }
+  // Start at the keyframe of the kind the previous motion left at (the same
+  // foot just landed), else at the beginning of the cycle.
+  double knot = 0;
+  if (exit_keyframe >= 0) {
+    const KeyframeKind kind = module->keyframe_sequence[exit_keyframe];
+    const auto& seq = to->keyframe_sequence;
+    if (const auto it = std::find(seq.begin(), seq.end(), kind); it != seq.end())
+      knot = static_cast<double>(it - seq.begin()) + 1;
+  }
+  enter(*to, knot);
+  transition = true;
+  transition_start = at;
+  weights_settled = false;  // the transition blends from the held posture instead
+  update_weights(0);
+}
+
+void MotionEngine::State::emit(const MotionEvent& e) {
+  if (event_count < kMaxEvents) events[event_count++] = e;
+}
+
+void MotionEngine::State::blend_pose() {
+  const float held_share = transition_share(time);
+  if (held_share == 0) transition = false;
+  auto weight = [&](size_t k) { return (1 - held_share) * active_weight[k]; };
+  Eigen::Vector3f offset = Eigen::Vector3f::Zero();
+  std::array<float, 2> contact{};
+  for (size_t k = 0; k < active.size(); ++k) {
+    const Example& e = module->examples[active[k]];
+    const float t = example_time(e, g), w = weight(k);
+    add_to_blend(e.motion, t, w, buffer);
+    const RootSample& r = root_sample(active[k], t);
+    pelvis_blend.add(r.pelvis_rotation, w);
+    offset += w * r.pelvis_offset;
+    for (int f = 0; f < 2; ++f)
+      if (in_contact(e, static_cast<Foot>(f), t)) contact[f] += w;
+  }
+  const std::array<float, 3> coverage = layer_coverage(*module);
+  for (int d = 0; d < 3; ++d)
+    current.layer[d] = (1 - held_share) * coverage[d] + held_share * held.layer[d];
+  if (held_share > 0) {
+    add_to_blend(held.pose, held_share, buffer);
+    pelvis_blend.add(held.pelvis_rotation, held_share);
+    offset += held_share * held.pelvis_offset;
+    for (int f = 0; f < 2; ++f) contact[f] += held_share * held.contact[f];
+  }
+  finish_blend(buffer, current.pose);
+  pelvis_blend.restart();
+  current.pelvis_rotation = pelvis_blend.reference;
+  current.pelvis_offset = offset;
+  current.contact = contact;
+}
+
+void MotionEngine::State::compose_output(float dt) {
+  std::copy(current.pose.rotations.begin(), current.pose.rotations.end(), pose.rotations.begin());
+  std::copy(current.pose.translations.begin(), current.pose.translations.end(),
+            pose.translations.begin());
+  if (!pose.scales.empty())
+    std::copy(current.pose.scales.begin(), current.pose.scales.end(), pose.scales.begin());
+  float duck = 0;
+  if (options.posture_layer) {
+    const auto value = [&](int d) { return smoothed[static_cast<int>(kPosture[d])]; };
+    const float tilt = current.layer[0] * std::clamp(value(0), -kMaxLeanDegrees, kMaxLeanDegrees);
+    const float bend = current.layer[1] * std::clamp(value(1), -kMaxLeanDegrees, kMaxLeanDegrees);
+    duck = current.layer[2] * std::clamp(value(2), 0.0f, kMaxDuckFraction * pelvis_height);
+    lean_spine(spine, current.pelvis_rotation, tilt, bend, pose);
+  }
+  place_pelvis(duck);
+  forward_kinematics(set->skeleton, pose, root_parent, world);
+  for (int f = 0; f < 2; ++f) contacts[f] = current.contact[f] >= 0.5f;
+  plant_feet(duck, dt);
+}
+
+// The pelvis at the blended offset in the engine's character frame, on the
+// ground under it, lowered by `duck`; its local transform follows from the
+// joints above it.
+void MotionEngine::State::place_pelvis(float duck) {
+  Eigen::Vector3f offset = current.pelvis_offset;
+  offset.y() += ground(frame.ground_position.x(), frame.ground_position.y()) - duck;
+  const Eigen::Affine3f desired =
+      frame.to_world() * Eigen::Translation3f(offset) * current.pelvis_rotation;
+  Eigen::Affine3f parent = root_parent;
+  for (size_t k = 0; k + 1 < root_chain.size(); ++k) {
+    const int j = root_chain[k];
+    pose.rotations[j] = above_pelvis_rotation[k];
+    pose.translations[j] = above_pelvis_translation[k];
+    parent = parent * Eigen::Translation3f(pose.translations[j]) * pose.rotations[j];
+  }
+  const Eigen::Affine3f local = parent.inverse(Eigen::Isometry) * desired;
+  pose.rotations[set->pelvis] = Eigen::Quaternionf(local.linear()).normalized();
+  pose.translations[set->pelvis] = local.translation();
+}
+
+// Each foot's contact point goes where the blend drew it before the duck
+// lowered the pelvis, on the terrain under it; held while in contact.
+void MotionEngine::State::plant_feet(float duck, float dt) {
+  const float ground_here = ground(frame.ground_position.x(), frame.ground_position.y());
+  const Eigen::Vector3f bend_axis = frame.facing().cross(Eigen::Vector3f::UnitY());
+  for (int f = 0; f < 2; ++f) {
+    if (!leg_solvable[f]) continue;
+    const Leg& leg = set->legs[f];
+    const Eigen::Vector3f point = world[contact_joint[f]].translation();
+    Eigen::Vector3f drawn = point;
+    drawn.y() += duck + ground(point.x(), point.z()) - ground_here;
+    Eigen::Vector3f target = drawn;
+    if (options.foot_constraints)
+      target = foot_target(locks[f], contacts[f], drawn, dt);
+    else
+      locks[f] = {};
+    if ((target - point).squaredNorm() < 1e-10f) continue;
+    const Eigen::Vector3f ankle = target - (point - world[leg.ankle].translation());
+    solve_leg_ik(set->skeleton, leg, below_hip[f], ankle, bend_axis, pose, world);
+  }
+}
+
+MotionEngine::MotionEngine(const MotionSet& set, const EngineOptions& options)
+    : state_(std::make_unique<State>(set, options)) {}
+MotionEngine::~MotionEngine() = default;
+MotionEngine::MotionEngine(MotionEngine&&) noexcept = default;
+MotionEngine& MotionEngine::operator=(MotionEngine&&) noexcept = default;
+
+void MotionEngine::set_parameters(const ParameterValues& values) {
+  State& s = *state_;
+  for (int k = 0; k < kParameterCount; ++k) {
+    s.params[k] = sanitised(values[k], s.params[k]);
+    if (s.time == 0) s.smoothed[k] = s.params[k];
+  }
+  if (s.time == 0) s.weights_settled = false;
+}
+
+void MotionEngine::request(ModuleKind next) {
+  State& s = *state_;
+  if (!s.set->find(next)) return;
+  s.pending_set = next != s.module->kind;
+  s.pending = next;
+}
+
+void MotionEngine::set_options(const EngineOptions& options) {
+  state_->options = options;
+}
+
+void MotionEngine::advance(float dt) {
+  State& s = *state_;
+  if (!(dt > 0)) dt = 0;  // negative or NaN: no time passes
+  s.event_count = 0;
+  const float a = s.smoothing_step(dt);
+  for (int k = 0; k < kParameterCount; ++k) s.smoothed[k] += a * (s.params[k] - s.smoothed[k]);
+  // Standing has no step to finish: it hands over at once, the transition
+  // window blending from the held posture.
+  if (s.pending_set && s.module->kind == ModuleKind::standing) s.start(s.pending, -1, s.time);
+  s.update_weights(dt);
+  s.step_time(dt);
+  s.time += dt;
+  s.blend_pose();
+  s.compose_output(dt);
+}
+
+const Pose& MotionEngine::local_pose() const {
+  return state_->pose;
+}
+std::span<const Eigen::Affine3f> MotionEngine::world_transforms() const {
+  return state_->world;
+}
+CharacterFrame MotionEngine::character_frame() const {
+  return state_->frame;
+}
+ModuleKind MotionEngine::module() const {
+  return state_->module->kind;
+}
+// The examples' mean time over their mean duration: it grows with g whatever
+// the weights, and evenly in time (unlike g, whose segments may be empty).
+float MotionEngine::phase() const {
+  const State& s = *state_;
+  float t = 0, duration = 0;
+  for (const Example& e : s.module->examples) {
+    t += example_time(e, s.g);
+    duration += static_cast<float>(e.motion.duration());
+  }
+  return duration > 0 ? std::clamp(t / duration, 0.0f, std::nextafter(1.0f, 0.0f)) : 0.0f;
+}
+std::span<const float> MotionEngine::weights() const {
+  return {state_->weights.data(), state_->module->examples.size()};
+}
+std::array<bool, 2> MotionEngine::contacts() const {
+  return state_->contacts;
+}
+const ParameterValues& MotionEngine::parameters() const {
+  return state_->params;
+}
+std::span<const MotionEvent> MotionEngine::events() const {
+  return {state_->events.data(), static_cast<size_t>(state_->event_count)};
+}
+float MotionEngine::time() const {
+  return state_->time;
+}
+
+}  // namespace penmime

@@ -32,7 +32,11 @@ else()
 endif()
 
 # The embedding examples built against an installed tree (issue: Figure and C API).
+set(example_linker_flags "")
+if(PENMIME_SANITIZE)
+  set(example_linker_flags "-fsanitize=address,undefined")
+endif()
 add_test(NAME installed_examples
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/installed_examples.sh ${CMAKE_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg
-                 ${CMAKE_CURRENT_SOURCE_DIR}/../traces/slow_stroke.pen.csv)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../traces/slow_stroke.pen.csv "${example_linker_flags}")

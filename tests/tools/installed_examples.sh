@@ -2,13 +2,15 @@
 # Installs penmime into a temporary prefix, builds runtime/examples against it
 # with find_package(penmime), and runs both examples (C++ and C) on a package
 # and a pen trace: they must agree and the figure must walk forward.
-#   installed_examples.sh BUILD_DIR SOURCE_DIR PACKAGE TRACE
+#   installed_examples.sh BUILD_DIR SOURCE_DIR PACKAGE TRACE [LINKER_FLAGS]
+# LINKER_FLAGS: what a sanitizer build's library needs at link time.
 set -euo pipefail
-build=$1 source=$2 package=$3 trace=$4
+build=$1 source=$2 package=$3 trace=$4 linker_flags=${5:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
-cmake -S "$source/runtime/examples" -B "$work/build" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake -S "$source/runtime/examples" -B "$work/build" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" \
+  -DCMAKE_EXE_LINKER_FLAGS="$linker_flags" >/dev/null
 cmake --build "$work/build" >/dev/null
 "$work/build/replay_cpp" "$package" "$trace" >"$work/cpp.txt"
 "$work/build/replay_c" "$package" "$trace" >"$work/c.txt"

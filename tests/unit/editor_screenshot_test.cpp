@@ -76,7 +76,9 @@ class EditorScreenshot : public ::testing::Test {
   // Runs the editor under a private X server; returns the PNG path.
   static std::string screenshot(int frames, const std::string& name) {
     const std::string png = (dir_ / name).string();
-    const std::string cmd = "xvfb-run -a -s '-screen 0 1400x900x24' '" PENMIME_EDITOR_BIN "' '" +
+    // Mesa and X keep allocations until exit: leak checks would report the
+    // driver, not penmime, in the sanitizer build.
+    const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 xvfb-run -a -s '-screen 0 1400x900x24' '" PENMIME_EDITOR_BIN "' '" +
                             set_ + "' --screenshot '" + png + "' --frames " +
                             std::to_string(frames) + " --size 1280x720 >'" + png + ".out' 2>&1";
     const int status = std::system(cmd.c_str());

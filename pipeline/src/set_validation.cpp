@@ -13,7 +13,8 @@ namespace {
 void check_examples(MotionSetDb& set, Validation& v) {
   for (const ExampleRecord& e : set.examples()) {
     const std::vector<ClipKeyframe> keys = set.keyframes(e.id);
-    if (keys.empty())
+    // Standing has nothing to align: its examples may have no keyframes.
+    if (keys.empty() && e.module != ModuleKind::standing)
       v.problems.push_back({e.name, double(e.first_frame),
                             "no keyframes; run `penmime set mark --auto` or mark them by hand"});
     for (const ClipKeyframe& k : keys)

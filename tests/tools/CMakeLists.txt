@@ -40,3 +40,22 @@ add_test(NAME installed_examples
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/installed_examples.sh ${CMAKE_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg
                  ${CMAKE_CURRENT_SOURCE_DIR}/../traces/slow_stroke.pen.csv "${example_linker_flags}")
+
+# Every recipe in motionsets/ builds from the shared data, validates, exports and
+# walks, runs, steps or turns under the pen.
+function(penmime_recipe_check name recipe)
+  add_test(NAME recipe/${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recipe_check.sh $<TARGET_FILE:penmime>
+                   ${PROJECT_SOURCE_DIR}/motionsets/${recipe} ${ARGN})
+  set_tests_properties(recipe/${name} PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+endfunction()
+set(traces ${CMAKE_CURRENT_SOURCE_DIR}/../traces)
+foreach(style normal elderly)
+  penmime_recipe_check(bandai_${style} bandai/${style}.json ${PENMIME_SHARED_DATA}/mocap ${traces}
+                       slow_stroke:locomotion fast_stroke:locomotion sideways_left:step_left
+                       toward_user:step_back)
+endforeach()
+penmime_recipe_check(cmu_131 cmu/subject131.json ${PENMIME_SHARED_DATA}/mocap ${traces}
+                     slow_stroke:locomotion quick_press_release:standing_jump)
+penmime_recipe_check(robot robot/robot_expressive.json ${PENMIME_SHARED_DATA} ${traces}
+                     slow_stroke:locomotion quick_press_release:standing_jump)

@@ -2,4 +2,5 @@
 # (run with --benchmark_format=json). Built by the default build.
 add_executable(penmime-bench import_bench.cpp package_bench.cpp engine_bench.cpp)
 target_link_libraries(penmime-bench PRIVATE penmime_pipeline benchmark::benchmark_main)
-target_compile_definitions(penmime-bench PRIVATE PENMIME_SHARED_DATA="${PENMIME_SHARED_DATA}")
+target_compile_definitions(penmime-bench PRIVATE PENMIME_SHARED_DATA="${PENMIME_SHARED_DATA}"
+  PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg")

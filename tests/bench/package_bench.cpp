@@ -7,6 +7,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 #include "penmime/blend_weights.h"
@@ -94,6 +96,21 @@ void BM_PackageLoad(benchmark::State& state) {
   state.counters["package_bytes"] = static_cast<double>(bytes.size());
 }
 BENCHMARK(BM_PackageLoad)->Unit(benchmark::kMicrosecond);
+
+// The default studio set as the build makes it (motionsets/).
+void BM_PackageLoadStudio(benchmark::State& state) {
+  std::ifstream in(PENMIME_STUDIO_PACKAGE, std::ios::binary);
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
+  if (bytes.empty()) return state.SkipWithError("no " PENMIME_STUDIO_PACKAGE);
+  for (auto _ : state) {
+    PackageLoadResult r = load_package(bytes.data(), bytes.size());
+    if (!r) state.SkipWithError(r.error.c_str());
+    benchmark::DoNotOptimize(r.set->modules.data());
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * bytes.size());
+  state.counters["package_bytes"] = static_cast<double>(bytes.size());
+}
+BENCHMARK(BM_PackageLoadStudio)->Unit(benchmark::kMicrosecond);
 
 void BM_PackageWrite(benchmark::State& state) {
   const MotionSet set = realistic_set();

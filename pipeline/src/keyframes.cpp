@@ -18,10 +18,6 @@ bool is_down(KeyframeKind k) {
   return k == KeyframeKind::left_down || k == KeyframeKind::right_down;
 }
 
-bool is_jump(ModuleKind m) {
-  return m == ModuleKind::jump || m == ModuleKind::standing_jump;
-}
-
 // Modules whose examples mix gaits: walks lift a foot after the other lands,
 // runs before it, so only the downs come in one order for all of them.
 bool aligns_on_downs(ModuleKind m) {

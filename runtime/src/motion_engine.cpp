@@ -26,10 +26,6 @@ constexpr float kNegligibleWeight = 1e-5f;
 constexpr std::array<Parameter, 3> kPosture = {Parameter::tilt, Parameter::bend_stretch,
                                                Parameter::duck};
 
-bool is_jump(ModuleKind k) {
-  return k == ModuleKind::jump || k == ModuleKind::standing_jump;
-}
-
 float smoothstep(float x) {
   x = std::clamp(x, 0.0f, 1.0f);
   return x * x * (3 - 2 * x);

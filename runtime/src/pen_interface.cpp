@@ -44,10 +44,6 @@ PenSample lerp(const PenSample& a, const PenSample& b, double t) {
   return s;
 }
 
-bool is_jump(ModuleKind m) {
-  return m == ModuleKind::jump || m == ModuleKind::standing_jump;
-}
-
 }  // namespace
 
 PenInterface::PenInterface(const InterfaceConfig& config) : config_(config) {

@@ -46,6 +46,10 @@ std::string_view keyframe_name(KeyframeKind kind);
 std::optional<ModuleKind> parse_module(std::string_view name);
 std::optional<Parameter> parse_parameter(std::string_view name);
 std::optional<KeyframeKind> parse_keyframe(std::string_view name);
+// jump and standing_jump: one flight, steered by nothing after take-off.
+inline bool is_jump(ModuleKind kind) {
+  return kind == ModuleKind::jump || kind == ModuleKind::standing_jump;
+}
 // The parameters a module's examples are blended over (DESIGN §4 table).
 const std::vector<Parameter>& module_parameters(ModuleKind kind);
 

@@ -94,7 +94,7 @@ TEST(PenInterface, SidewaysAndBackwardStrokesFromStandingStep) {
         Case{0, 60, ModuleKind::step_back, 180}}) {
     Stroke s;
     s.hold(0.2).move(c.vx, c.vy, 1.0);
-    const PenIntent& mid = replay(s)[int(1.0 / kDt)];
+    const PenIntent mid = replay(s)[int(1.0 / kDt)];
     EXPECT_EQ(mid.module, c.expected) << c.vx << "," << c.vy;
     EXPECT_NEAR(std::abs(mid.parameters[int(Parameter::angle)]), std::abs(c.angle), 1.0f);
   }
@@ -147,7 +147,7 @@ TEST(PenInterface, PenTiltLeansTheFigure) {
   s.pen.tilt_x = 20;   // top leaning right
   s.pen.tilt_y = -30;  // top leaning away from the user: forward
   s.hold(0.5);
-  const PenIntent& i = replay(s)[int(0.4 / kDt)];
+  const PenIntent i = replay(s)[int(0.4 / kDt)];
   EXPECT_NEAR(i.parameters[int(Parameter::tilt)], 20, 1e-3);          // > 0: to the figure's right
   EXPECT_NEAR(i.parameters[int(Parameter::bend_stretch)], 30, 1e-3);  // > 0: bends forward
 }

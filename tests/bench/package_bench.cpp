@@ -85,8 +85,8 @@ MotionSet realistic_set() {
   return set;
 }
 
-void BM_PackageLoad(benchmark::State& state) {
-  const std::vector<uint8_t> bytes = write_package(realistic_set());
+// Loads `bytes` once per iteration, reporting throughput and package size.
+void load_repeatedly(benchmark::State& state, const std::vector<uint8_t>& bytes) {
   for (auto _ : state) {
     PackageLoadResult r = load_package(bytes.data(), bytes.size());
     if (!r) state.SkipWithError(r.error.c_str());
@@ -95,6 +95,10 @@ void BM_PackageLoad(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * bytes.size());
   state.counters["package_bytes"] = static_cast<double>(bytes.size());
 }
+
+void BM_PackageLoad(benchmark::State& state) {
+  load_repeatedly(state, write_package(realistic_set()));
+}
 BENCHMARK(BM_PackageLoad)->Unit(benchmark::kMicrosecond);
 
 // The default studio set as the build makes it (motionsets/).
@@ -102,13 +106,7 @@ void BM_PackageLoadStudio(benchmark::State& state) {
   std::ifstream in(PENMIME_STUDIO_PACKAGE, std::ios::binary);
   const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
   if (bytes.empty()) return state.SkipWithError("no " PENMIME_STUDIO_PACKAGE);
-  for (auto _ : state) {
-    PackageLoadResult r = load_package(bytes.data(), bytes.size());
-    if (!r) state.SkipWithError(r.error.c_str());
-    benchmark::DoNotOptimize(r.set->modules.data());
-  }
-  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * bytes.size());
-  state.counters["package_bytes"] = static_cast<double>(bytes.size());
+  load_repeatedly(state, bytes);
 }
 BENCHMARK(BM_PackageLoadStudio)->Unit(benchmark::kMicrosecond);
 

@@ -186,11 +186,11 @@ Edit clear_parameter(const std::string& example, Parameter parameter) {
           }};
 }
 
-Edit import_clips(const AddRequest& request) {
+Edit import_clips(const AddRequest& request, Progress progress) {
   const std::string what = request.files.size() == 1
                                ? request.files.front()
                                : std::to_string(request.files.size()) + " files";
-  return {"import " + what, true, [=](MotionSetDb& set) { add_to_set(set, request); }};
+  return {"import " + what, true, [=](MotionSetDb& set) { add_to_set(set, request, progress); }};
 }
 
 Edit analyze() {

@@ -35,7 +35,8 @@ Edit auto_mark(const std::optional<std::string>& example);
 Edit set_parameter(const std::string& example, Parameter parameter, double value);
 Edit clear_parameter(const std::string& example, Parameter parameter);
 
-Edit import_clips(const AddRequest& request);
+// `progress` hears of each file as it is read (for a progress bar).
+Edit import_clips(const AddRequest& request, Progress progress = {});
 // Contacts and computed parameters again, as `penmime set analyze`.
 Edit analyze();
 

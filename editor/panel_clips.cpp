@@ -1,6 +1,7 @@
 // Clips: what the set holds (fps, duration, contacts at a glance) and import.
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "panels.h"
@@ -25,23 +26,20 @@ void contacts_strip(const std::vector<FootContact>& contacts, int frame_count, I
   ImGui::Dummy(size);
 }
 
-// The files to import: one file, or every .bvh / .gltf / .glb in a folder.
+constexpr std::string_view kClipExtensions[] = {".bvh", ".gltf", ".glb"};
+
+// The files to import: one file, or every clip file in a folder.
 std::vector<std::string> files_at(const std::string& path) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(path)) return {path};
   std::vector<std::string> out;
-  for (const fs::directory_entry& e : fs::directory_iterator(path)) {
-    const std::string ext = e.path().extension().string();
-    if (ext == ".bvh" || ext == ".gltf" || ext == ".glb") out.push_back(e.path().string());
-  }
-  std::sort(out.begin(), out.end());
+  for (const DirectoryEntry& e : list_directory(path, kClipExtensions))
+    if (!e.is_directory) out.push_back((fs::path(path) / e.name).string());
   return out;
 }
 
-void import_form(EditorState& state) {
-  ImportForm& form = state.import_form;
-  ImGui::InputTextWithHint("##path", "file or folder (.bvh .gltf .glb)", form.path,
-                           sizeof form.path);
+// The module the imported clips become examples of, and whether only their middle cycle.
+void module_choice(ImportForm& form) {
   std::string modules = std::string("clips only") + '\0';
   for (int k = 0; k < kModuleKindCount; ++k)
     modules += std::string(module_name(static_cast<ModuleKind>(k))) + '\0';
@@ -51,17 +49,82 @@ void import_form(EditorState& state) {
   ImGui::BeginDisabled(form.module == 0);
   ImGui::Checkbox("one cycle", &form.one_cycle);
   ImGui::EndDisabled();
+}
+
+// Many files take seconds: the import runs as a job the window shows the progress of.
+void start_import(EditorState& state, std::vector<std::string> files) {
+  const ImportForm& form = state.import_form;
+  AddRequest request;
+  request.files = std::move(files);
+  if (form.module > 0) request.module = static_cast<ModuleKind>(form.module - 1);
+  if (form.module > 0 && form.one_cycle) request.cycles = CycleSplit::middle_cycle;
+  state.import_job = std::make_unique<ImportJob>(*state.document, std::move(request));
+}
+
+void browse_dialog(EditorState& state) {
+  ImportForm& form = state.import_form;
+  ImGui::SetNextWindowSize(ImVec2(560, 420), ImGuiCond_FirstUseEver);
+  if (!ImGui::BeginPopupModal("Import clips")) return;
+  const float footer = ImGui::GetFrameHeightWithSpacing() * 2.2f;
+  const bool twice =
+      file_browser(form.browser, kClipExtensions, true,
+                   ImGui::GetContentRegionAvail().y - footer) == BrowserAction::chosen;
+  const std::vector<std::string> files = chosen(form.browser);
+  ImGui::Text("%zu file%s selected (Ctrl+click adds, Shift+click extends)", files.size(),
+              files.size() == 1 ? "" : "s");
+  module_choice(form);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(files.empty());
+  if (ImGui::Button("Import") || (twice && !files.empty())) {
+    start_import(state, files);
+    ImGui::CloseCurrentPopup();
+  }
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+  ImGui::EndPopup();
+}
+
+void import_form(EditorState& state) {
+  ImportForm& form = state.import_form;
+  if (ImGui::Button("Browse...")) ImGui::OpenPopup("Import clips");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(-1);
+  ImGui::InputTextWithHint("##path", "or type a file or folder (.bvh .gltf .glb)", form.path,
+                           sizeof form.path);
+  module_choice(form);
   ImGui::SameLine();
   if (ImGui::Button("Import") && form.path[0]) {
-    AddRequest request;
-    request.files = files_at(form.path);
-    if (form.module > 0) request.module = static_cast<ModuleKind>(form.module - 1);
-    if (form.module > 0 && form.one_cycle) request.cycles = CycleSplit::middle_cycle;
-    run_edit(state, import_clips(request));
+    try {
+      start_import(state, files_at(form.path));
+    } catch (const std::exception& e) {
+      state.status = e.what();
+    }
   }
+  browse_dialog(state);
 }
 
 }  // namespace
+
+void import_progress(EditorState& state) {
+  ImportJob& job = *state.import_job;
+  if (job.finished()) {
+    state.status = job.error().empty() ? "done: " + job.name() : job.name() + ": " + job.error();
+    state.import_job.reset();
+    return;
+  }
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(display.x / 2, display.y / 2), ImGuiCond_Always,
+                          ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSize(ImVec2(480, 0));
+  ImGui::Begin("Importing", nullptr, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoResize);
+  const size_t total = std::max<size_t>(job.total(), 1);
+  char overlay[64];
+  std::snprintf(overlay, sizeof overlay, "%zu of %zu files", job.done(), job.total());
+  ImGui::ProgressBar(static_cast<float>(job.done()) / total, ImVec2(-1, 0), overlay);
+  ImGui::TextDisabled("%s", std::filesystem::path(job.current_file()).filename().string().c_str());
+  ImGui::End();
+}
 
 void clips_panel(EditorState& state) {
   ImGui::Begin("Clips");

@@ -88,8 +88,11 @@ void insert_rows(Database& db, const TableChange& t, const std::vector<Row>& row
 void delete_rows(Database& db, const TableChange& t, const std::vector<Row>& rows) {
   if (rows.empty()) return;
   Statement s = db.prepare("DELETE FROM " + quoted(t.table) + " WHERE " + key_condition(t));
-  for (const Row& row : rows) {
-    for (size_t k = 0; k < t.key.size(); ++k) bind_value(s, static_cast<int>(k + 1), row[t.key[k]]);
+  // Last rows first: a row of a table that refers to itself (joint.parent)
+  // only refers to rows with smaller keys, which must outlive it.
+  for (auto row = rows.rbegin(); row != rows.rend(); ++row) {
+    for (size_t k = 0; k < t.key.size(); ++k)
+      bind_value(s, static_cast<int>(k + 1), (*row)[t.key[k]]);
     s.run();
     s.reset();
   }

@@ -134,6 +134,8 @@ void new_example_form(EditorState& state) {
   }
 }
 
+}  // namespace
+
 void validation_messages(EditorState& state, const Validation& validation) {
   if (validation.ok()) {
     ImGui::TextColored(ImVec4(0.5f, 0.9f, 0.5f, 1), "The set validates.");
@@ -153,8 +155,6 @@ void validation_messages(EditorState& state, const Validation& validation) {
     ImGui::PopID();
   }
 }
-
-}  // namespace
 
 void examples_panel(EditorState& state) {
   ImGui::Begin("Modules & examples");

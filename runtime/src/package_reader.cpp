@@ -13,6 +13,11 @@
 namespace penmime {
 namespace {
 
+// Sane magnitudes: a package beyond them is corrupt, and within them the
+// engine's products of positions and scales stay finite.
+constexpr float kMaxDistance = 1e4f;  // metres, for positions and offsets
+constexpr float kMaxScale = 100;      // joint scale factors
+
 // Thrown inside the reader only; load_package turns it into the result's error.
 struct PackageError {
   std::string message;
@@ -79,6 +84,12 @@ class Reader {
   int64_t i64() { return static_cast<int64_t>(u64()); }
   float f32() { return std::bit_cast<float>(u32()); }
   double f64() { return std::bit_cast<double>(u64()); }
+  float bounded_f32(std::string_view what, float limit) {
+    const float v = f32();
+    if (!(std::abs(v) <= limit))
+      fail_here(std::string(what) + " is not finite or beyond ±" + std::to_string(int(limit)));
+    return v;
+  }
   float finite_f32(std::string_view what) {
     const float v = f32();
     if (!std::isfinite(v)) fail_here(std::string(what) + " is not finite");
@@ -144,7 +155,8 @@ void read_skeleton(Reader& in, Skeleton& s) {
     if (!parent_ok)
       in.fail_here("joint " + std::to_string(j) + " has parent " + std::to_string(s.parents[j]) +
                    " (parents must precede their children, joint 0 is the only root)");
-    for (int k = 0; k < 3; ++k) s.rest_offsets[j][k] = in.finite_f32("a rest offset");
+    for (int k = 0; k < 3; ++k)
+      s.rest_offsets[j][k] = in.bounded_f32("a rest offset", kMaxDistance);
   }
 }
 
@@ -172,7 +184,7 @@ void read_rig(Reader& in, MotionSet& set) {
 void read_root_parent(Reader& in, Eigen::Affine3f& m) {
   m.setIdentity();
   for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 3; ++r) m.matrix()(r, c) = in.finite_f32("root_parent");
+    for (int r = 0; r < 3; ++r) m.matrix()(r, c) = in.bounded_f32("root_parent", kMaxDistance);
 }
 
 void read_keyframes(Reader& in, Example& e) {
@@ -199,21 +211,32 @@ void read_contacts(Reader& in, Example& e) {
 void read_rotations(Reader& in, std::vector<Eigen::Quaternionf>& out, size_t n) {
   in.need(n, 16, "rotations");
   out.resize(n);
-  for (Eigen::Quaternionf& q : out) {
-    in.floats(q.coeffs().data(), 4);  // x, y, z, w: Eigen's storage order
-    const float norm2 = q.squaredNorm();
-    if (!std::isfinite(norm2) || std::abs(norm2 - 1.0f) > 1e-3f)
-      in.fail_here("a rotation is not a finite unit quaternion");
-  }
+  static_assert(sizeof(Eigen::Quaternionf) == 16);
+  in.floats(out.data()->coeffs().data(), 4 * n);  // x, y, z, w: Eigen's storage order
+  // One pass without early exit (it vectorises); NaN fails the comparison.
+  bool unit = true;
+  for (const Eigen::Quaternionf& q : out) unit &= std::abs(q.squaredNorm() - 1.0f) <= 1e-3f;
+  if (!unit) in.fail_here("a rotation is not a finite unit quaternion");
 }
 
-void read_vectors(Reader& in, std::vector<Eigen::Vector3f>& out, size_t n, std::string_view what) {
+// |v| <= limit for every value, NaN and infinities excluded: without the sign
+// bit, a float's bits order like its magnitude, and NaN and infinities lie
+// above every finite one. Integer tests without early exit, so the loop vectorises.
+bool all_within(const float* v, size_t n, float limit) {
+  const uint32_t max = std::bit_cast<uint32_t>(limit);
+  uint32_t bad = 0;
+  for (size_t i = 0; i < n; ++i) bad |= (std::bit_cast<uint32_t>(v[i]) & 0x7fffffff) > max;
+  return bad == 0;
+}
+
+void read_vectors(Reader& in, std::vector<Eigen::Vector3f>& out, size_t n, std::string_view what,
+                  float limit) {
   in.need(n, 12, what);
   out.resize(n);
-  for (Eigen::Vector3f& v : out) {
-    in.floats(v.data(), 3);
-    if (!v.allFinite()) in.fail_here(std::string(what) + " are not finite");
-  }
+  static_assert(sizeof(Eigen::Vector3f) == 12);
+  in.floats(out.data()->data(), 3 * n);
+  if (!all_within(out.data()->data(), 3 * n, limit))
+    in.fail_here(std::string(what) + " are not finite or beyond ±" + std::to_string(int(limit)));
 }
 
 void read_frames(Reader& in, const Skeleton& skeleton, Example& e) {
@@ -234,8 +257,8 @@ void read_frames(Reader& in, const Skeleton& skeleton, Example& e) {
   clip.frame_count = static_cast<int>(frames);
   const size_t n = static_cast<size_t>(frames) * skeleton.joint_count();
   read_rotations(in, clip.rotations, n);
-  read_vectors(in, clip.translations, n, "translations");
-  if (flags) read_vectors(in, clip.scales, n, "scales");
+  read_vectors(in, clip.translations, n, "translations", kMaxDistance);
+  if (flags) read_vectors(in, clip.scales, n, "scales", kMaxScale);
 }
 
 void read_example(Reader& in, const Skeleton& skeleton, const Module& m, Example& e) {
@@ -416,12 +439,30 @@ MotionSet parse(const uint8_t* data, size_t size) {
 // lane, so a change within one word (any single bit flip) always shows.
 uint64_t package_checksum(const uint8_t* data, size_t size) {
   constexpr uint64_t kPrime = 0x100000001b3ull, kBasis = 0xcbf29ce484222325ull;
-  uint64_t lanes[4] = {kBasis, kBasis, kBasis, kBasis};
   const size_t words = size / 8;
-  for (size_t i = 0; i < words; ++i) {
-    const uint64_t w = i * 8 == kPackageChecksumOffset ? 0 : load_u64(data + i * 8);
-    lanes[i % 4] = (lanes[i % 4] ^ w) * kPrime;
+  const auto word = [data](size_t i) {
+    return i * 8 == kPackageChecksumOffset ? 0 : load_u64(data + i * 8);
+  };
+  // The lanes in four registers, not an array indexed by i % 4: that keeps
+  // the four multiply chains independent, several times faster.
+  uint64_t l0 = kBasis, l1 = kBasis, l2 = kBasis, l3 = kBasis;
+  size_t i = 0;
+  // The first four words hold the checksum word; after them every word is read as it is.
+  for (; i + 4 <= words && i < 4; i += 4) {
+    l0 = (l0 ^ word(i)) * kPrime;
+    l1 = (l1 ^ word(i + 1)) * kPrime;
+    l2 = (l2 ^ word(i + 2)) * kPrime;
+    l3 = (l3 ^ word(i + 3)) * kPrime;
   }
+  for (; i + 4 <= words; i += 4) {
+    const uint8_t* p = data + i * 8;
+    l0 = (l0 ^ load_u64(p)) * kPrime;
+    l1 = (l1 ^ load_u64(p + 8)) * kPrime;
+    l2 = (l2 ^ load_u64(p + 16)) * kPrime;
+    l3 = (l3 ^ load_u64(p + 24)) * kPrime;
+  }
+  uint64_t lanes[4] = {l0, l1, l2, l3};
+  for (; i < words; ++i) lanes[i % 4] = (lanes[i % 4] ^ word(i)) * kPrime;
   uint8_t tail[8] = {};
   std::memcpy(tail, data + words * 8, size % 8);
   uint64_t h = kBasis;

@@ -10,13 +10,15 @@ void forward_kinematics(const Skeleton& skeleton, const Pose& pose,
   assert(static_cast<int>(world.size()) >= joints && pose.joint_count() == joints);
   const bool scaled = !pose.scales.empty();
   for (int j = 0; j < joints; ++j) {
-    Eigen::Affine3f local;
-    local.linear() = pose.rotations[j].toRotationMatrix();
-    if (scaled) local.linear() *= pose.scales[j].asDiagonal();
-    local.translation() = pose.translations[j];
-    local.makeAffine();
+    Eigen::Matrix3f local = pose.rotations[j].toRotationMatrix();
+    if (scaled) local *= pose.scales[j].asDiagonal();
     const int parent = skeleton.parents[j];
-    world[j] = (parent < 0 ? root_parent : world[parent]) * local;
+    const Eigen::Affine3f& p = parent < 0 ? root_parent : world[parent];
+    // parent * local written into world[j] directly: no temporary 4x4 matrices.
+    Eigen::Affine3f& out = world[j];
+    out.linear().noalias() = p.linear() * local;
+    out.translation().noalias() = p.linear() * pose.translations[j] + p.translation();
+    out.makeAffine();
   }
 }
 

@@ -100,6 +100,7 @@ struct MotionEngine::State {
   std::vector<int> active;       // examples blended this frame
   std::vector<float> active_weight;
   std::vector<RootSample> root_cache;
+  KnotTable knots;                     // the current module's
   std::vector<float> root_cache_time;  // NAN: no sample
 
   BlendBuffer buffer;          // its references: the last blend (pose_blend.h)
@@ -142,12 +143,14 @@ struct MotionEngine::State {
 MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s), options(o) {
   if (s.modules.empty()) throw std::invalid_argument("motion set has no modules");
   size_t most = 0;
+  int most_segments = 0;
   for (const Module& m : s.modules) {
     if (m.examples.empty() || m.basis.examples != static_cast<int>(m.examples.size()) ||
         m.basis.dims != static_cast<int>(m.parameters.size()))
       throw std::invalid_argument("module " + std::string(module_name(m.kind)) +
                                   ": examples and blend basis do not match");
     most = std::max(most, m.examples.size());
+    most_segments = std::max(most_segments, segment_count(m));
   }
   const int joints = s.skeleton.joint_count();
   weights.assign(most, 0);
@@ -156,6 +159,7 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
   active_weight.reserve(most);
   root_cache.resize(most);
   root_cache_time.assign(most, NAN);
+  knots.reserve(static_cast<int>(most), most_segments);
   buffer.resize(joints);
   const bool scaled = s.modules.front().examples.front().motion.has_scales();
   for (Pose* p : {&current.pose, &held.pose, &pose}) p->resize(joints, scaled);
@@ -198,6 +202,7 @@ void MotionEngine::State::set_up_figure() {
 void MotionEngine::State::enter(const Module& m, double at) {
   module = &m;
   g = at;
+  knots.fill(m);
   std::fill(root_cache_time.begin(), root_cache_time.end(), NAN);
 }
 
@@ -257,7 +262,7 @@ void MotionEngine::State::step_time(float dt) {
   for (int piece = 0; remaining > 0 && piece < kMaxPieces; ++piece) {
     const int segments = segment_count(*module);
     const int s = std::min(static_cast<int>(g), segments - 1);
-    const float duration = weighted_segment_duration(*module, s, weights.data());
+    const float duration = knots.weighted_segment_duration(s, weights.data());
     const double end = s + 1;
     float seconds = 0;
     double g1 = end;
@@ -283,8 +288,7 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
   float yaw_rate = 0;
   for (size_t k = 0; k < active.size(); ++k) {
     const int i = active[k];
-    const Example& e = module->examples[i];
-    const float t0 = example_time(e, g0), t1 = example_time(e, g1);
+    const float t0 = knots.example_time(i, g0), t1 = knots.example_time(i, g1);
     if (!(t1 - t0 > 1e-7f)) continue;
     const CharacterFrame a = root_sample(i, t0).frame;
     const RootStep step = root_step(a, root_sample(i, t1).frame);
@@ -366,7 +370,7 @@ void MotionEngine::State::blend_pose() {
   std::array<float, 2> contact{};
   for (size_t k = 0; k < active.size(); ++k) {
     const Example& e = module->examples[active[k]];
-    const float t = example_time(e, g), w = weight(k);
+    const float t = knots.example_time(active[k], g), w = weight(k);
     add_to_blend(e.motion, t, w, buffer);
     const RootSample& r = root_sample(active[k], t);
     pelvis_blend.add(r.pelvis_rotation, w);

@@ -13,6 +13,95 @@ Eigen::Quaternionf lerp_aligned(const Eigen::Quaternionf& a, const Eigen::Quater
   return Eigen::Quaternionf(Eigen::Vector4f((1 - u) * a.coeffs() + s * b.coeffs()));
 }
 
+// Eigen's packet types carry attributes that template arguments drop; harmless here.
+#pragma GCC diagnostic ignored "-Wignored-attributes"
+
+// Four quaternions, one per lane.
+struct Quaternion4 {
+  Eigen::Array4f x, y, z, w;
+};
+
+// Joints first .. first + 3 of `q`; past the last joint the last one repeats
+// (its lanes are never written back).
+EIGEN_ALWAYS_INLINE Quaternion4 load4(const Eigen::Quaternionf* q, int first, int joints) {
+  namespace simd = Eigen::internal;
+  using Packet = simd::packet_traits<float>::type;
+  Quaternion4 out;
+  if constexpr (simd::unpacket_traits<Packet>::size == 4) {
+    if (first + 4 <= joints) {
+      // Four x, y, z, w rows transposed into columns: a few shuffles.
+      simd::PacketBlock<Packet, 4> block;
+      for (int k = 0; k < 4; ++k)
+        block.packet[k] = simd::ploadu<Packet>(q[first + k].coeffs().data());
+      simd::ptranspose(block);
+      simd::pstoreu(out.x.data(), block.packet[0]);
+      simd::pstoreu(out.y.data(), block.packet[1]);
+      simd::pstoreu(out.z.data(), block.packet[2]);
+      simd::pstoreu(out.w.data(), block.packet[3]);
+      return out;
+    }
+  }
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Quaternionf& r = q[std::min(first + k, joints - 1)];
+    out.x[k] = r.x();
+    out.y[k] = r.y();
+    out.z[k] = r.z();
+    out.w[k] = r.w();
+  }
+  return out;
+}
+
+// lerp_aligned on four lanes.
+EIGEN_ALWAYS_INLINE Quaternion4 lerp_aligned4(const Quaternion4& a, const Quaternion4& b, float u) {
+  const Eigen::Array4f dot = a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
+  const Eigen::Array4f s = (dot < 0).select(Eigen::Array4f::Constant(-u), u);
+  const float v = 1 - u;
+  return {v * a.x + s * b.x, v * a.y + s * b.y, v * a.z + s * b.z, v * a.w + s * b.w};
+}
+
+// RotationBlend::add on four lanes, log_map's two branches computed for all
+// lanes and the right one picked per lane.
+EIGEN_ALWAYS_INLINE void add4(RotationBlend4& b, const Quaternion4& q, float weight) {
+  // conj(reference) * q.
+  const Eigen::Array4f w = b.w * q.w + b.x * q.x + b.y * q.y + b.z * q.z;
+  const Eigen::Array4f x = b.w * q.x - b.x * q.w - b.y * q.z + b.z * q.y;
+  const Eigen::Array4f y = b.w * q.y + b.x * q.z - b.y * q.w - b.z * q.x;
+  const Eigen::Array4f z = b.w * q.z - b.x * q.y + b.y * q.x - b.z * q.w;
+  const Eigen::Array4f s2 = x * x + y * y + z * z, w2 = w * w;
+  // Half-angle up to 45° (s2 <= w2): atan(x)/x at s2/w2, over w. Beyond:
+  // sign(w) (pi/2 - |w|/s atan(x)/x at w2/s2) / s. One division serves both ratios.
+  const Eigen::Array4f ratio = s2.min(w2) / s2.max(w2);
+  const Eigen::Array4f a = ratio * ratio;
+  const Eigen::Array4f atan_x =
+      (0.9998660f - 0.3302995f * ratio) + a * ((0.1801410f - 0.0851330f * ratio) + a * 0.0208351f);
+  const Eigen::Array4f inverse_s = s2.sqrt().inverse();
+  const Eigen::Array4f large = (1.5707963f - w.abs() * inverse_s * atan_x) * inverse_s;
+  const Eigen::Array4f factor =
+      weight * (s2 <= w2).select(atan_x / w, (w < 0).select(-large, large));
+  b.tx += factor * x;
+  b.ty += factor * y;
+  b.tz += factor * z;
+}
+
+void add_rotations(BlendBuffer& buffer, const Eigen::Quaternionf* qa, const Eigen::Quaternionf* qb,
+                   float u, float weight) {
+  const int joints = buffer.joints;
+  for (size_t g = 0; g < buffer.rotations.size(); ++g) {
+    const int first = static_cast<int>(4 * g);
+    add4(buffer.rotations[g], lerp_aligned4(load4(qa, first, joints), load4(qb, first, joints), u),
+         weight);
+  }
+}
+
+// translations += wa * a + wb * b over every joint: one contiguous run of floats.
+void add_translations(BlendBuffer& buffer, const Eigen::Vector3f* a, const Eigen::Vector3f* b,
+                      float wa, float wb) {
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
+  float* out = buffer.translations.data()->data();
+  const float *pa = a->data(), *pb = b->data();
+  for (int i = 0; i < 3 * buffer.joints; ++i) out[i] += wa * pa[i] + wb * pb[i];
+}
+
 }  // namespace
 
 FrameSample locate_frame(const Clip& clip, float t) {
@@ -59,45 +148,59 @@ RootStep root_step(const CharacterFrame& a, const CharacterFrame& b) {
 }
 
 Eigen::Quaternionf exp_map(const Eigen::Vector3f& v) {
-  const float angle = v.norm();
-  if (angle < 1e-8f) return Eigen::Quaternionf(1, v.x(), v.y(), v.z()).normalized();
+  const float a2 = v.squaredNorm();
+  // A blend's correction about its reference is mostly small: Taylor series
+  // of cos and sin(a)/a, exact to float precision (error < 1e-9) below a = 0.25.
+  if (a2 < 0.0625f) {
+    const float c = 1 - a2 * (0.5f - a2 * (1.0f / 24 - a2 * (1.0f / 720)));
+    const float sinc = 1 - a2 * (1.0f / 6 - a2 * (1.0f / 120 - a2 * (1.0f / 5040)));
+    return {c, sinc * v.x(), sinc * v.y(), sinc * v.z()};
+  }
+  const float angle = std::sqrt(a2);
   const Eigen::Vector3f axis = std::sin(angle) / angle * v;
   return {std::cos(angle), axis.x(), axis.y(), axis.z()};
 }
 
-void BlendBuffer::resize(int joints) {
-  rotations.assign(joints, RotationBlend{});
-  translations.assign(joints, Eigen::Vector3f::Zero());
+void BlendBuffer::resize(int count) {
+  joints = count;
+  const Eigen::Array4f zero = Eigen::Array4f::Zero(), one = Eigen::Array4f::Ones();
+  rotations.assign((count + 3) / 4, RotationBlend4{zero, zero, zero, one, zero, zero, zero});
+  translations.assign(count, Eigen::Vector3f::Zero());
 }
 
 void add_to_blend(const Clip& clip, float t, float weight, BlendBuffer& buffer) {
   const FrameSample s = locate_frame(clip, t);
   const int joints = clip.joint_count();
-  const int next = std::min(s.frame + 1, clip.frame_count - 1);
-  const Eigen::Quaternionf* qa = &clip.rotations[static_cast<size_t>(s.frame) * joints];
-  const Eigen::Quaternionf* qb = &clip.rotations[static_cast<size_t>(next) * joints];
-  const Eigen::Vector3f* pa = &clip.translations[static_cast<size_t>(s.frame) * joints];
-  const Eigen::Vector3f* pb = &clip.translations[static_cast<size_t>(next) * joints];
-  for (int j = 0; j < joints; ++j) {
-    buffer.rotations[j].add(lerp_aligned(qa[j], qb[j], s.u), weight);
-    buffer.translations[j] += weight * ((1 - s.u) * pa[j] + s.u * pb[j]);
-  }
+  const size_t a = static_cast<size_t>(s.frame) * joints;
+  const size_t b = static_cast<size_t>(std::min(s.frame + 1, clip.frame_count - 1)) * joints;
+  add_rotations(buffer, &clip.rotations[a], &clip.rotations[b], s.u, weight);
+  add_translations(buffer, &clip.translations[a], &clip.translations[b], weight * (1 - s.u),
+                   weight * s.u);
 }
 
 void add_to_blend(const Pose& pose, float weight, BlendBuffer& buffer) {
-  for (int j = 0; j < pose.joint_count(); ++j) {
-    buffer.rotations[j].add(pose.rotations[j], weight);
-    buffer.translations[j] += weight * pose.translations[j];
-  }
+  // Both frames the same pose: lerp_aligned of a quaternion with itself is itself.
+  add_rotations(buffer, pose.rotations.data(), pose.rotations.data(), 0, weight);
+  add_translations(buffer, pose.translations.data(), pose.translations.data(), weight, 0);
 }
 
 void finish_blend(BlendBuffer& buffer, Pose& out) {
-  for (size_t j = 0; j < buffer.rotations.size(); ++j) {
-    buffer.rotations[j].restart();
-    out.rotations[j] = buffer.rotations[j].reference;
-    out.translations[j] = buffer.translations[j];
-    buffer.translations[j].setZero();
+  for (int j = 0; j < buffer.joints; ++j) {
+    RotationBlend4& g = buffer.rotations[j / 4];
+    const int k = j % 4;
+    RotationBlend blend{Eigen::Quaternionf(g.w[k], g.x[k], g.y[k], g.z[k]),
+                        Eigen::Vector3f(g.tx[k], g.ty[k], g.tz[k])};
+    blend.restart();
+    const Eigen::Quaternionf& r = blend.reference;
+    g.x[k] = r.x();
+    g.y[k] = r.y();
+    g.z[k] = r.z();
+    g.w[k] = r.w();
+    out.rotations[j] = r;
   }
+  for (RotationBlend4& g : buffer.rotations) g.tx = g.ty = g.tz = Eigen::Array4f::Zero();
+  std::copy(buffer.translations.begin(), buffer.translations.end(), out.translations.begin());
+  std::fill(buffer.translations.begin(), buffer.translations.end(), Eigen::Vector3f::Zero());
 }
 
 Eigen::Quaternionf blend_rotations(std::span<const Eigen::Quaternionf> q, const float* weights,

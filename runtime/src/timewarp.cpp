@@ -30,4 +30,36 @@ float weighted_segment_duration(const Module& module, int segment, const float* 
   return shortest == INFINITY ? 0.0f : std::max(weighted, 0.5f * shortest);
 }
 
+void KnotTable::reserve(int examples, int segments) {
+  times_.reserve(static_cast<size_t>(examples) * (segments + 2));
+}
+
+void KnotTable::fill(const Module& module) {
+  examples_ = static_cast<int>(module.examples.size());
+  // Knot segments + 1 repeats the last: example_time reads knot s + 1 for g up to segments.
+  stride_ = segment_count(module) + 2;
+  times_.resize(static_cast<size_t>(examples_) * stride_);
+  for (int i = 0; i < examples_; ++i)
+    for (int k = 0; k < stride_; ++k)
+      times_[static_cast<size_t>(i) * stride_ + k] = knot_time(module.examples[i], k);
+}
+
+float KnotTable::example_time(int example, double g) const {
+  const int segment = std::clamp(static_cast<int>(std::floor(g)), 0, stride_ - 2);
+  const float u = static_cast<float>(g - segment);
+  const float* knots = &times_[static_cast<size_t>(example) * stride_ + segment];
+  return knots[0] + u * (knots[1] - knots[0]);
+}
+
+float KnotTable::weighted_segment_duration(int segment, const float* weights) const {
+  float weighted = 0, shortest = INFINITY;
+  for (int i = 0; i < examples_; ++i) {
+    const float* knots = &times_[static_cast<size_t>(i) * stride_ + segment];
+    const float d = knots[1] - knots[0];
+    weighted += weights[i] * d;
+    if (d > 0) shortest = std::min(shortest, d);
+  }
+  return shortest == INFINITY ? 0.0f : std::max(weighted, 0.5f * shortest);
+}
+
 }  // namespace penmime

@@ -92,10 +92,18 @@ struct RotationBlend {
   }
 };
 
+// Four joints' RotationBlend side by side, one joint per lane: the blend of
+// a pose runs on four joints at once (add_to_blend is most of an update).
+struct RotationBlend4 {
+  Eigen::Array4f x, y, z, w;  // references
+  Eigen::Array4f tx, ty, tz;  // weighted tangent sums
+};
+
 // Running weighted sums of one pose per joint; the weights of everything
 // added between two finish_blend() calls must sum to 1.
 struct BlendBuffer {
-  std::vector<RotationBlend> rotations;
+  int joints = 0;
+  std::vector<RotationBlend4> rotations;  // joint j in group j / 4, lane j % 4
   std::vector<Eigen::Vector3f> translations;
 
   void resize(int joints);

@@ -9,6 +9,8 @@
 // and g advances by dt over the weighted duration of segment s at this frame's
 // weights, so a change of weights changes the pace, never the phase.
 
+#include <vector>
+
 #include "penmime/motion_set.h"
 
 namespace penmime {
@@ -27,5 +29,22 @@ float example_time(const Example& example, double g);
 // vanish or turn negative, so it is kept at least half the shortest non-empty
 // duration of that segment among the examples; 0 only when it is empty in all.
 float weighted_segment_duration(const Module& module, int segment, const float* weights);
+
+// knot_time of every example of one module at every knot: what an engine
+// reads each frame instead of the examples' keyframes. The same results as
+// the functions above.
+class KnotTable {
+ public:
+  // Allocates for modules of up to `examples` examples and `segments` segments.
+  void reserve(int examples, int segments);
+  // Fills the table for `module`; allocates nothing within the reserved size.
+  void fill(const Module& module);
+  float example_time(int example, double g) const;
+  float weighted_segment_duration(int segment, const float* weights) const;
+
+ private:
+  int examples_ = 0, stride_ = 0;  // stride: knots 0 .. segments + 1 per example
+  std::vector<float> times_;
+};
 
 }  // namespace penmime

@@ -16,80 +16,100 @@ Eigen::Quaternionf lerp_aligned(const Eigen::Quaternionf& a, const Eigen::Quater
 // Eigen's packet types carry attributes that template arguments drop; harmless here.
 #pragma GCC diagnostic ignored "-Wignored-attributes"
 
+// Four lanes of floats in one SIMD register, with Eigen's packet primitives
+// (its Array4f select() runs lane by lane, with branches); plain float where
+// Eigen has no four-lane packet.
+namespace simd = Eigen::internal;
+using Packet = simd::find_best_packet<float, 4>::type;
+
 // Four quaternions, one per lane.
+template <typename P>
 struct Quaternion4 {
-  Eigen::Array4f x, y, z, w;
+  P x, y, z, w;
 };
 
-// Joints first .. first + 3 of `q`; past the last joint the last one repeats
-// (its lanes are never written back).
-EIGEN_ALWAYS_INLINE Quaternion4 load4(const Eigen::Quaternionf* q, int first, int joints) {
-  namespace simd = Eigen::internal;
-  using Packet = simd::packet_traits<float>::type;
-  Quaternion4 out;
-  if constexpr (simd::unpacket_traits<Packet>::size == 4) {
-    if (first + 4 <= joints) {
-      // Four x, y, z, w rows transposed into columns: a few shuffles.
-      simd::PacketBlock<Packet, 4> block;
-      for (int k = 0; k < 4; ++k)
-        block.packet[k] = simd::ploadu<Packet>(q[first + k].coeffs().data());
-      simd::ptranspose(block);
-      simd::pstoreu(out.x.data(), block.packet[0]);
-      simd::pstoreu(out.y.data(), block.packet[1]);
-      simd::pstoreu(out.z.data(), block.packet[2]);
-      simd::pstoreu(out.w.data(), block.packet[3]);
-      return out;
-    }
-  }
-  for (int k = 0; k < 4; ++k) {
-    const Eigen::Quaternionf& r = q[std::min(first + k, joints - 1)];
-    out.x[k] = r.x();
-    out.y[k] = r.y();
-    out.z[k] = r.z();
-    out.w[k] = r.w();
-  }
-  return out;
+// Joints first .. first + 3 of `q`, transposed into lanes; past the last
+// joint the last one repeats (its lanes are never written back).
+template <typename P>
+EIGEN_ALWAYS_INLINE Quaternion4<P> load4(const Eigen::Quaternionf* q, int first, int joints) {
+  simd::PacketBlock<P, 4> block;
+  for (int k = 0; k < 4; ++k)
+    block.packet[k] = simd::ploadu<P>(q[std::min(first + k, joints - 1)].coeffs().data());
+  simd::ptranspose(block);
+  return {block.packet[0], block.packet[1], block.packet[2], block.packet[3]};
+}
+
+template <typename P>
+EIGEN_ALWAYS_INLINE P madd4(P a, P b, P c, P d, P e, P f, P g, P h) {
+  using simd::padd, simd::pmul;
+  return padd(padd(pmul(a, b), pmul(c, d)), padd(pmul(e, f), pmul(g, h)));
 }
 
 // lerp_aligned on four lanes.
-EIGEN_ALWAYS_INLINE Quaternion4 lerp_aligned4(const Quaternion4& a, const Quaternion4& b, float u) {
-  const Eigen::Array4f dot = a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
-  const Eigen::Array4f s = (dot < 0).select(Eigen::Array4f::Constant(-u), u);
-  const float v = 1 - u;
-  return {v * a.x + s * b.x, v * a.y + s * b.y, v * a.z + s * b.z, v * a.w + s * b.w};
+template <typename P>
+EIGEN_ALWAYS_INLINE Quaternion4<P> lerp_aligned4(const Quaternion4<P>& a, const Quaternion4<P>& b,
+                                                 float u) {
+  using simd::padd, simd::pmul;
+  const P dot = madd4(a.x, b.x, a.y, b.y, a.z, b.z, a.w, b.w);
+  const P pu = simd::pset1<P>(u), v = simd::pset1<P>(1 - u);
+  const P s = simd::pselect(simd::pcmp_lt(dot, simd::pset1<P>(0)), simd::pnegate(pu), pu);
+  return {padd(pmul(v, a.x), pmul(s, b.x)), padd(pmul(v, a.y), pmul(s, b.y)),
+          padd(pmul(v, a.z), pmul(s, b.z)), padd(pmul(v, a.w), pmul(s, b.w))};
 }
 
 // RotationBlend::add on four lanes, log_map's two branches computed for all
 // lanes and the right one picked per lane.
-EIGEN_ALWAYS_INLINE void add4(RotationBlend4& b, const Quaternion4& q, float weight) {
+template <typename P>
+EIGEN_ALWAYS_INLINE void add4(RotationBlend4& b, const Quaternion4<P>& q, P weight) {
+  using simd::padd, simd::pmul, simd::psub, simd::pdiv, simd::pset1, simd::pselect;
+  const P rx = simd::ploadu<P>(b.x.data()), ry = simd::ploadu<P>(b.y.data()),
+          rz = simd::ploadu<P>(b.z.data()), rw = simd::ploadu<P>(b.w.data());
   // conj(reference) * q.
-  const Eigen::Array4f w = b.w * q.w + b.x * q.x + b.y * q.y + b.z * q.z;
-  const Eigen::Array4f x = b.w * q.x - b.x * q.w - b.y * q.z + b.z * q.y;
-  const Eigen::Array4f y = b.w * q.y + b.x * q.z - b.y * q.w - b.z * q.x;
-  const Eigen::Array4f z = b.w * q.z - b.x * q.y + b.y * q.x - b.z * q.w;
-  const Eigen::Array4f s2 = x * x + y * y + z * z, w2 = w * w;
+  const P w = madd4(rw, q.w, rx, q.x, ry, q.y, rz, q.z);
+  const P x = padd(psub(pmul(rw, q.x), pmul(rx, q.w)), psub(pmul(rz, q.y), pmul(ry, q.z)));
+  const P y = padd(psub(pmul(rw, q.y), pmul(ry, q.w)), psub(pmul(rx, q.z), pmul(rz, q.x)));
+  const P z = padd(psub(pmul(rw, q.z), pmul(rz, q.w)), psub(pmul(ry, q.x), pmul(rx, q.y)));
+  const P s2 = padd(pmul(x, x), padd(pmul(y, y), pmul(z, z))), w2 = pmul(w, w);
   // Half-angle up to 45° (s2 <= w2): atan(x)/x at s2/w2, over w. Beyond:
   // sign(w) (pi/2 - |w|/s atan(x)/x at w2/s2) / s. One division serves both ratios.
-  const Eigen::Array4f ratio = s2.min(w2) / s2.max(w2);
-  const Eigen::Array4f a = ratio * ratio;
-  const Eigen::Array4f atan_x =
-      (0.9998660f - 0.3302995f * ratio) + a * ((0.1801410f - 0.0851330f * ratio) + a * 0.0208351f);
-  const Eigen::Array4f inverse_s = s2.sqrt().inverse();
-  const Eigen::Array4f large = (1.5707963f - w.abs() * inverse_s * atan_x) * inverse_s;
-  const Eigen::Array4f factor =
-      weight * (s2 <= w2).select(atan_x / w, (w < 0).select(-large, large));
-  b.tx += factor * x;
-  b.ty += factor * y;
-  b.tz += factor * z;
+  const P ratio = pdiv(simd::pmin(s2, w2), simd::pmax(s2, w2)), r2 = pmul(ratio, ratio);
+  const P atan_x = padd(psub(pset1<P>(0.9998660f), pmul(pset1<P>(0.3302995f), ratio)),
+                        pmul(r2, padd(psub(pset1<P>(0.1801410f), pmul(pset1<P>(0.0851330f), ratio)),
+                                      pmul(r2, pset1<P>(0.0208351f)))));
+  const P inverse_s = pdiv(pset1<P>(1), simd::psqrt(s2));
+  const P large =
+      pmul(psub(pset1<P>(1.5707963f), pmul(pmul(simd::pabs(w), inverse_s), atan_x)), inverse_s);
+  const P zero = pset1<P>(0);
+  const P signed_large = pselect(simd::pcmp_lt(w, zero), simd::pnegate(large), large);
+  const P factor = pmul(weight, pselect(simd::pcmp_le(s2, w2), pdiv(atan_x, w), signed_large));
+  simd::pstoreu(b.tx.data(), padd(simd::ploadu<P>(b.tx.data()), pmul(factor, x)));
+  simd::pstoreu(b.ty.data(), padd(simd::ploadu<P>(b.ty.data()), pmul(factor, y)));
+  simd::pstoreu(b.tz.data(), padd(simd::ploadu<P>(b.tz.data()), pmul(factor, z)));
 }
 
+// Adds the rotations lerped from frames a and b, u of the way.
+template <typename P>
 void add_rotations(BlendBuffer& buffer, const Eigen::Quaternionf* qa, const Eigen::Quaternionf* qb,
                    float u, float weight) {
   const int joints = buffer.joints;
-  for (size_t g = 0; g < buffer.rotations.size(); ++g) {
-    const int first = static_cast<int>(4 * g);
-    add4(buffer.rotations[g], lerp_aligned4(load4(qa, first, joints), load4(qb, first, joints), u),
-         weight);
+  if constexpr (simd::unpacket_traits<P>::size == 4) {
+    const P w = simd::pset1<P>(weight);
+    for (size_t g = 0; g < buffer.rotations.size(); ++g) {
+      const int first = static_cast<int>(4 * g);
+      add4(buffer.rotations[g],
+           lerp_aligned4(load4<P>(qa, first, joints), load4<P>(qb, first, joints), u), w);
+    }
+  } else {
+    for (int j = 0; j < joints; ++j) {
+      RotationBlend4& g = buffer.rotations[j / 4];
+      const int k = j % 4;
+      RotationBlend blend{Eigen::Quaternionf(g.w[k], g.x[k], g.y[k], g.z[k]),
+                          Eigen::Vector3f(g.tx[k], g.ty[k], g.tz[k])};
+      blend.add(lerp_aligned(qa[j], qb[j], u), weight);
+      g.tx[k] = blend.tangent.x();
+      g.ty[k] = blend.tangent.y();
+      g.tz[k] = blend.tangent.z();
+    }
   }
 }
 
@@ -173,14 +193,14 @@ void add_to_blend(const Clip& clip, float t, float weight, BlendBuffer& buffer) 
   const int joints = clip.joint_count();
   const size_t a = static_cast<size_t>(s.frame) * joints;
   const size_t b = static_cast<size_t>(std::min(s.frame + 1, clip.frame_count - 1)) * joints;
-  add_rotations(buffer, &clip.rotations[a], &clip.rotations[b], s.u, weight);
+  add_rotations<Packet>(buffer, &clip.rotations[a], &clip.rotations[b], s.u, weight);
   add_translations(buffer, &clip.translations[a], &clip.translations[b], weight * (1 - s.u),
                    weight * s.u);
 }
 
 void add_to_blend(const Pose& pose, float weight, BlendBuffer& buffer) {
   // Both frames the same pose: lerp_aligned of a quaternion with itself is itself.
-  add_rotations(buffer, pose.rotations.data(), pose.rotations.data(), 0, weight);
+  add_rotations<Packet>(buffer, pose.rotations.data(), pose.rotations.data(), 0, weight);
   add_translations(buffer, pose.translations.data(), pose.translations.data(), weight, 0);
 }
 

@@ -33,6 +33,16 @@ penmime_test(scenario_test unit/scenario_test.cpp)
 target_compile_definitions(scenario_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
   PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
+penmime_test(failure_test unit/failure_test.cpp)
+target_link_libraries(failure_test PRIVATE SQLite::SQLite3)
+target_compile_definitions(failure_test PRIVATE
+  PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
+  PENMIME_STUDIO_CLIPS="${CMAKE_BINARY_DIR}/motionsets/studio-clips")
+add_dependencies(failure_test studio_motion_set)
+penmime_test(robustness_test unit/robustness_test.cpp)
+target_compile_definitions(robustness_test PRIVATE
+  PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg")
+add_dependencies(robustness_test studio_motion_set)
 if(PENMIME_TABLET)
   penmime_test(hid_test unit/hid_descriptor_test.cpp unit/hid_backend_test.cpp unit/hid_cli_test.cpp)
   target_link_libraries(hid_test PRIVATE penmime_tablet)

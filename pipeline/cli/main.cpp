@@ -5,8 +5,10 @@
 #include <iostream>
 
 #include "command.h"
+#include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/set_edits.h"
+#include "penmime/pipeline/sqlite.h"
 
 int main(int argc, char** argv) {
   using namespace penmime::cli;
@@ -41,6 +43,12 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const penmime::ImportError& e) {
     std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const penmime::FileWriteError& e) {  // an output that cannot be written
+    std::cerr << "penmime: " << e.what() << "\n";
+    return 2;
+  } catch (const penmime::DatabaseError& e) {  // a set that cannot be read, or written (disk full)
+    std::cerr << "penmime: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "penmime: " << e.what() << "\n";

@@ -1,17 +1,44 @@
 #include "penmime/pipeline/file_write.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 namespace penmime {
 namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw std::runtime_error(path + ": " + what + ": " + std::strerror(errno));
+  throw FileWriteError(path + ": " + what + ": " + std::strerror(errno));
+}
+
+std::filesystem::path folder_of(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return parent.empty() ? "." : parent;
+}
+
+// A writer killed between creating its temporary file and renaming it leaves
+// `path.tmp-PID` behind. Those of processes that are gone are removed; one of
+// a live process may still be written.
+void remove_stale_temporaries(const std::string& path) {
+  const std::string prefix = std::filesystem::path(path).filename().string() + ".tmp-";
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(folder_of(path), ec), end; !ec && it != end;
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (!name.starts_with(prefix)) continue;
+    pid_t pid = 0;
+    const char* digits = name.data() + prefix.size();
+    const auto [rest, error] = std::from_chars(digits, name.data() + name.size(), pid);
+    if (error != std::errc() || rest != name.data() + name.size() || pid <= 0) continue;
+    std::error_code ignored;
+    if (::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove(it->path(), ignored);
+  }
 }
 
 }  // namespace
@@ -45,6 +72,14 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
     errno = saved;
     fail(path, "cannot rename temporary file into place");
   }
+  // The rename itself reaches the disk with the folder. The file is in place
+  // whatever this returns, so a folder that cannot be synced is no failure.
+  if (const int dir = ::open(folder_of(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+      dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
+  remove_stale_temporaries(path);
 }
 
 }  // namespace penmime

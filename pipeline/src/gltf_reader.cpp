@@ -33,6 +33,7 @@
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -75,9 +76,6 @@ std::vector<unsigned char> read_bytes(const std::string& path) {
   std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
                                    std::istreambuf_iterator<char>());
   if (in.bad()) fail("cannot read file");
-  if (bytes.empty()) fail("the file is empty");
-  // tinygltf takes the size as unsigned int.
-  if (bytes.size() > std::numeric_limits<uint32_t>::max()) fail("the file is larger than 4 GiB");
   return bytes;
 }
 
@@ -88,7 +86,7 @@ bool has_glb_extension(const std::string& path) {
   return ext == ".glb";
 }
 
-uint32_t read_u32(const std::vector<unsigned char>& bytes, size_t offset) {
+uint32_t read_u32(std::span<const unsigned char> bytes, size_t offset) {
   return uint32_t(bytes[offset]) | uint32_t(bytes[offset + 1]) << 8 |
          uint32_t(bytes[offset + 2]) << 16 | uint32_t(bytes[offset + 3]) << 24;
 }
@@ -96,7 +94,7 @@ uint32_t read_u32(const std::vector<unsigned char>& bytes, size_t offset) {
 // Walks the GLB container before tinygltf does: tinygltf 2.7 accepts a BIN
 // chunk whose declared length ends up to 8 bytes past the file, and its
 // messages do not say what is wrong. Chunks: 8-byte header + payload.
-void check_glb_container(const std::vector<unsigned char>& bytes) {
+void check_glb_container(std::span<const unsigned char> bytes) {
   constexpr size_t kHeader = 12, kChunkHeader = 8;
   if (bytes.size() < kHeader)
     fail("too short for a GLB header (" + std::to_string(bytes.size()) + " bytes)");
@@ -134,7 +132,10 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
   return true;
 }
 
-tinygltf::Model parse_model(const std::vector<unsigned char>& bytes, const std::string& path) {
+tinygltf::Model parse_model(std::span<const unsigned char> bytes, const std::string& path) {
+  if (bytes.empty()) fail("the file is empty");
+  // tinygltf takes the size as unsigned int.
+  if (bytes.size() > std::numeric_limits<uint32_t>::max()) fail("the file is larger than 4 GiB");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&skip_image, nullptr);
   tinygltf::Model model;
@@ -1094,8 +1095,17 @@ std::string one_line(std::string text) {
 }  // namespace
 
 Asset read_gltf(const std::string& path) {
+  std::vector<unsigned char> bytes;
   try {
-    const std::vector<unsigned char> bytes = read_bytes(path);
+    bytes = read_bytes(path);
+  } catch (const Invalid& e) {
+    throw_import_error(path, 0, one_line(e.what()));
+  }
+  return parse_gltf(bytes, path);
+}
+
+Asset parse_gltf(std::span<const unsigned char> bytes, const std::string& path) {
+  try {
     return build_asset(parse_model(bytes, path), path, content_hash(bytes.data(), bytes.size()));
   } catch (const Invalid& e) {
     throw_import_error(path, 0, one_line(e.what()));

@@ -24,12 +24,14 @@ struct RecipeReader {
   void only_keys(const json& object, const std::string& where,
                  std::initializer_list<const char*> keys) const {
     if (!object.is_object()) fail(where, "expected an object");
-    for (const auto& [key, value] : object.items())
+    for (const auto& item : object.items()) {
+      const std::string& key = item.key();  // clang 14 lambdas cannot capture structured bindings
       if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; })) {
         std::string known;
         for (const char* k : keys) known += (known.empty() ? "" : ", ") + std::string(k);
         fail(where, "unknown key '" + key + "' (known: " + known + ")");
       }
+    }
   }
 
   std::string text(const json& value, const std::string& where) const {
@@ -100,7 +102,7 @@ struct RecipeReader {
 };
 
 // "path:line: reason" from nlohmann's parse error, whose byte offset locates it.
-[[noreturn]] void throw_syntax_error(const std::string& path, const std::string& text,
+[[noreturn]] void throw_syntax_error(const std::string& path, std::string_view text,
                                      const json::parse_error& e) {
   const size_t end = std::min<size_t>(e.byte, text.size());
   const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + end, '\n'));
@@ -117,7 +119,10 @@ Recipe read_recipe(const std::string& path) {
   if (!in) throw ImportError(path + ": cannot open the recipe");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  return parse_recipe(buffer.str(), path);
+}
+
+Recipe parse_recipe(std::string_view text, const std::string& path) {
   json root;
   try {
     root = json::parse(text);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace penmime {
@@ -35,6 +36,9 @@ std::string parse_sample(std::string_view line, double previous_t, PenSample& ou
       return std::string(kNames[column]) + " is not a number: '" + std::string(field) + "'";
     if (!std::isfinite(v[column]))
       return std::string(kNames[column]) + " is not finite: '" + std::string(field) + "'";
+    // Every column but t is stored as a float, where it must stay finite.
+    if (column > 0 && std::abs(v[column]) > std::numeric_limits<float>::max())
+      return std::string(kNames[column]) + " is out of range: '" + std::string(field) + "'";
     ++column;
     if (comma == std::string_view::npos) break;
     line.remove_prefix(comma + 1);

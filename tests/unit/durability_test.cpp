@@ -127,7 +127,8 @@ class Durability : public ::testing::Test {
     std::mt19937 random(12345);
     std::uniform_int_distribution<long> moment(0, full * 6 / 5);
     int before = 0, after = 0;
-    for (int i = 0; i < 30; ++i) {
+    // 100 for add and 100 for analyze: the 200 kill points issue 9 asks for.
+    for (int i = 0; i < 100; ++i) {
       const std::string work = (dir_ / ("work" + std::to_string(i) + ".pmset.sqlite")).string();
       fs::copy_file(base_, work);
       const long at = moment(random);

@@ -212,6 +212,8 @@ TEST(PenTrace, MalformedLinesNameFileAndLine) {
       {head + "0,1,2,0,0,0,0,1,9\n", "x.pen.csv:3: more than 8 columns"},
       {head + "0,one,2,0,0,0,0,1\n", "x.pen.csv:3: x is not a number: 'one'"},
       {head + "0,nan,2,0,0,0,0,1\n", "x.pen.csv:3: x is not finite: 'nan'"},
+      // Found by fuzz_pen_trace: finite as a double, infinite as the float it is stored in.
+      {head + "0,1e39,2,0,0,0,0,1\n", "x.pen.csv:3: x is out of range: '1e39'"},
       {head + "0,1,2,1.5,0,0,0,1\n", "x.pen.csv:3: pressure must be 0..1"},
       {head + "0,1,2,0,95,0,0,1\n", "x.pen.csv:3: tilt must be within ±90 degrees"},
       {head + "0,1,2,0,0,0,0,2\n", "x.pen.csv:3: in_range must be 0 or 1"},

@@ -3,13 +3,22 @@
 // target, is flushed to disk, and is then renamed over the target, so a crash
 // or a full disk never leaves a half-written file under the final name.
 
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
 namespace penmime {
 
-// Throws std::runtime_error("path: reason") when the file cannot be written;
-// the previous file at `path`, if any, is then left untouched.
+// The output cannot be written (no permission, disk full, ...): the command
+// line reports it as bad usage, exit code 2.
+class FileWriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws FileWriteError("path: reason") when the file cannot be written; the
+// previous file at `path`, if any, is then left untouched. Temporary files
+// that killed writers left beside `path` are removed once it is written.
 void write_file_atomically(const std::string& path, std::string_view contents);
 
 }  // namespace penmime

@@ -1,6 +1,7 @@
 #pragma once
 // glTF 2.0 import (.gltf and .glb) through tinygltf, DESIGN §3.
 
+#include <span>
 #include <string>
 
 #include "penmime/pipeline/asset.h"
@@ -15,5 +16,9 @@ namespace penmime {
 // LINEAR, STEP and CUBICSPLINE samplers are resampled at the animation's key
 // rate. Throws ImportError("path: reason").
 Asset read_gltf(const std::string& path);
+// The same for file bytes already in memory: `path` names the file in messages,
+// says by its extension whether the bytes are GLB, and is where external
+// buffers are looked up.
+Asset parse_gltf(std::span<const unsigned char> bytes, const std::string& path);
 
 }  // namespace penmime

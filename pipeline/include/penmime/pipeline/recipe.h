@@ -20,6 +20,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "penmime/pipeline/set_edits.h"
@@ -41,6 +42,9 @@ struct Recipe {
 // Throws ImportError: "path:line: reason" for JSON syntax, "path: examples[2].module:
 // unknown module 'walk' (...)" for content.
 Recipe read_recipe(const std::string& path);
+// The same for recipe text already in memory; `path` names it in messages and
+// gives the set's default name.
+Recipe parse_recipe(std::string_view text, const std::string& path);
 
 // Builds the set under a temporary name and renames it to `output` when
 // complete, so a failure or a kill leaves no partial set. Refuses an existing

@@ -1,0 +1,15 @@
+# libFuzzer targets, one per trust boundary (PENMIME_FUZZ; run them with scripts/fuzz).
+function(penmime_fuzz_target name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+penmime_fuzz_target(fuzz_bvh penmime_pipeline)
+penmime_fuzz_target(fuzz_gltf penmime_pipeline)
+penmime_fuzz_target(fuzz_recipe penmime_pipeline)
+penmime_fuzz_target(fuzz_pen_trace penmime_runtime)
+penmime_fuzz_target(fuzz_package penmime_runtime)
+if(PENMIME_TABLET)
+  penmime_fuzz_target(fuzz_hid penmime_tablet)
+endif()

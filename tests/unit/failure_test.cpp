@@ -1,0 +1,250 @@
+// Nothing lost when writing fails (DESIGN §2 "files written to a temp name and
+// renamed"): `penmime export` killed at random moments never leaves a corrupt
+// package under the final name; a read-only folder or a full disk gives one
+// clear line and exit code 2, and the previous package or set is intact.
+
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "penmime/package.h"
+#include "test_support.h"
+
+namespace penmime {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// How the child penmime runs.
+struct ChildOptions {
+  long kill_after_us = -1;  // SIGKILL after this long; never when negative
+  rlim_t file_size_limit = RLIM_INFINITY;
+  bool unprivileged = false;  // as nobody when the test runs as root (root ignores modes)
+  std::string source_date_epoch = "1";
+};
+
+struct ChildResult {
+  int exit_code = -1;  // -1 when killed
+  std::string err;
+};
+
+constexpr uid_t kNobody = 65534;
+
+// Every row of every table as text: equal dumps mean equal sets.
+std::string dump(const std::string& path) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  std::string out;
+  const auto each_row = [&](const std::string& sql, auto&& row) {
+    sqlite3_stmt* s = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sql;
+    while (sqlite3_step(s) == SQLITE_ROW) row(s);
+    sqlite3_finalize(s);
+  };
+  std::vector<std::string> tables;
+  each_row("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name",
+           [&](sqlite3_stmt* s) {
+             tables.push_back(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)));
+           });
+  for (const std::string& table : tables) {
+    out += "table " + table + "\n";
+    each_row("SELECT * FROM \"" + table + "\"", [&](sqlite3_stmt* s) {
+      for (int c = 0; c < sqlite3_column_count(s); ++c) {
+        const void* blob = sqlite3_column_blob(s, c);
+        out.append(static_cast<const char*>(blob ? blob : ""), sqlite3_column_bytes(s, c));
+        out += '|';
+      }
+      out += '\n';
+    });
+  }
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(db, "PRAGMA integrity_check", -1, &s, nullptr);
+  out += sqlite3_step(s) == SQLITE_ROW ? reinterpret_cast<const char*>(sqlite3_column_text(s, 0))
+                                       : "no integrity_check result";
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return out;
+}
+
+class Failure : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("penmime-failure-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    set_ = (dir_ / "studio.pmset.sqlite").string();
+    ASSERT_TRUE(fs::exists(PENMIME_STUDIO_SET)) << PENMIME_STUDIO_SET;
+    fs::copy_file(PENMIME_STUDIO_SET, set_);
+  }
+  void TearDown() override {
+    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add);
+    for (const auto& entry : fs::recursive_directory_iterator(dir_))
+      if (entry.is_directory()) fs::permissions(entry, fs::perms::owner_all, fs::perm_options::add);
+    fs::remove_all(dir_);
+  }
+
+  ChildResult run(const std::vector<std::string>& args, const ChildOptions& options = {}) {
+    const std::string err_path = (dir_ / "stderr.txt").string();
+    const pid_t pid = fork();
+    if (pid == 0) {
+      std::vector<char*> argv{const_cast<char*>("penmime")};
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      freopen("/dev/null", "w", stdout);
+      freopen(err_path.c_str(), "w", stderr);
+      setenv("SOURCE_DATE_EPOCH", options.source_date_epoch.c_str(), 1);
+      if (options.file_size_limit != RLIM_INFINITY) {
+        // write() past the limit then fails with EFBIG instead of killing the process.
+        signal(SIGXFSZ, SIG_IGN);
+        const rlimit limit{options.file_size_limit, options.file_size_limit};
+        if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(126);
+      }
+      if (options.unprivileged && getuid() == 0 && (setgid(kNobody) != 0 || setuid(kNobody) != 0))
+        _exit(126);
+      execv(PENMIME_CLI, argv.data());
+      _exit(127);
+    }
+    if (options.kill_after_us >= 0) {
+      std::this_thread::sleep_for(std::chrono::microseconds(options.kill_after_us));
+      kill(pid, SIGKILL);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, file_bytes(err_path)};
+  }
+
+  // Files in `folder` whose name holds the writer's temporary suffix.
+  std::vector<std::string> temporary_files(const fs::path& folder) const {
+    std::vector<std::string> found;
+    for (const auto& entry : fs::directory_iterator(folder))
+      if (entry.path().filename().string().find(".tmp") != std::string::npos)
+        found.push_back(entry.path().filename().string());
+    return found;
+  }
+
+  fs::path dir_;
+  std::string set_;
+};
+
+// One line, naming the file that could not be written.
+void expect_one_line_about(const std::string& err, const std::string& path) {
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find(path), std::string::npos) << err;
+}
+
+TEST_F(Failure, KilledExportNeverLeavesACorruptPackage) {
+  const fs::path out = dir_ / "out.pmpkg";
+  // The old package and the new one differ in their build time only.
+  ASSERT_EQ(run({"export", set_, "-o", out.string()}, {.source_date_epoch = "1"}).exit_code, 0);
+  const std::string old_bytes = file_bytes(out);
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(run({"export", set_, "-o", out.string()}, {.source_date_epoch = "2"}).exit_code, 0);
+  const long full = long(std::chrono::duration_cast<std::chrono::microseconds>(
+                             std::chrono::steady_clock::now() - start)
+                             .count());
+  const std::string new_bytes = file_bytes(out);
+  ASSERT_NE(old_bytes, new_bytes);
+
+  std::mt19937 random(2026);
+  std::uniform_int_distribution<long> moment(0, full * 6 / 5);
+  int absent = 0, old = 0, replaced = 0;
+  for (int i = 0; i < 30; ++i) {
+    const bool had_old = i % 2 == 1;  // half the runs replace a package, half write a new one
+    fs::remove(out);
+    if (had_old) std::ofstream(out, std::ios::binary) << old_bytes;
+    const long at = moment(random);
+    SCOPED_TRACE("run " + std::to_string(i) + " killed after " + std::to_string(at) + " us of " +
+                 std::to_string(full));
+    run({"export", set_, "-o", out.string()}, {.kill_after_us = at, .source_date_epoch = "2"});
+    if (!fs::exists(out)) {
+      EXPECT_FALSE(had_old) << "the old package vanished";
+      ++absent;
+      continue;
+    }
+    const std::string bytes = file_bytes(out);
+    if (bytes == new_bytes) {
+      ++replaced;
+    } else {
+      EXPECT_EQ(bytes, old_bytes) << "neither the old nor the new package";
+      EXPECT_TRUE(had_old);
+      ++old;
+    }
+    const PackageLoadResult loaded = load_package_file(out.string());
+    EXPECT_TRUE(loaded) << loaded.error;
+  }
+  // The kill moments spread over the whole export: both outcomes happen.
+  EXPECT_GT(absent + old, 0);
+  EXPECT_GT(replaced, 0);
+  // Killed writers leave their temporary files; the next export removes them.
+  ASSERT_EQ(run({"export", set_, "-o", out.string()}).exit_code, 0);
+  EXPECT_EQ(temporary_files(dir_), std::vector<std::string>{});
+}
+
+TEST_F(Failure, ExportIntoAReadOnlyFolderSaysSoAndWritesNothing) {
+  // The unprivileged child must reach the set and its WAL files.
+  if (getuid() == 0) {
+    ASSERT_EQ(chown(dir_.c_str(), kNobody, kNobody), 0);
+    ASSERT_EQ(chown(set_.c_str(), kNobody, kNobody), 0);
+  }
+  const fs::path locked = dir_ / "read-only";
+  fs::create_directory(locked);
+  fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                              fs::perms::group_exec | fs::perms::others_read |
+                              fs::perms::others_exec);
+  const std::string out = (locked / "out.pmpkg").string();
+  const ChildResult r = run({"export", set_, "-o", out}, {.unprivileged = true});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  expect_one_line_about(r.err, out);
+  EXPECT_TRUE(fs::is_empty(locked));
+}
+
+TEST_F(Failure, ExportOnAFullDiskKeepsTheOldPackage) {
+  const fs::path out = dir_ / "out.pmpkg";
+  ASSERT_EQ(run({"export", set_, "-o", out.string()}).exit_code, 0);
+  const std::string old_bytes = file_bytes(out);
+  // Room for a quarter of the package: the write fails with EFBIG part way.
+  const ChildResult r = run({"export", set_, "-o", out.string()},
+                            {.file_size_limit = old_bytes.size() / 4, .source_date_epoch = "2"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  expect_one_line_about(r.err, out.string());
+  EXPECT_EQ(file_bytes(out), old_bytes);
+  EXPECT_EQ(temporary_files(dir_), std::vector<std::string>{});
+}
+
+TEST_F(Failure, SetAddOnAFullDiskKeepsTheSet) {
+  const std::string small = (dir_ / "small.pmset.sqlite").string();
+  const std::string clips = PENMIME_STUDIO_CLIPS;
+  ASSERT_EQ(run({"set", "new", small, "--name", "full-disk"}).exit_code, 0);
+  ASSERT_EQ(run({"set", "add", small, clips + "/stand.bvh", "--module", "standing"}).exit_code, 0);
+  const std::string before = dump(small);
+  ASSERT_NE(before.find("\nok"), std::string::npos) << "integrity_check of the set before the add";
+  // 64 KiB: room for the set's shared-memory index, not for the new clip's pages.
+  const ChildResult r = run(
+      {"set", "add", small, clips + "/walk.bvh", "--module", "locomotion", "--cycles", "middle"},
+      {.file_size_limit = 64 * 1024});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  expect_one_line_about(r.err, small);
+  EXPECT_EQ(dump(small), before);
+}
+
+}  // namespace
+}  // namespace penmime

@@ -388,6 +388,29 @@ TEST(Package, RefusesNonUnitRotations) {
   EXPECT_THROW(write_package(set), std::invalid_argument);
 }
 
+// Found by fuzz_package: finite but absurd positions (1e34 m) loaded, and
+// the engine's products of them overflowed into non-finite joint transforms.
+TEST(Package, RefusesAbsurdPositionsAndScales) {
+  MotionSet set = small_set();
+  set.modules[1].examples[2].motion.translations[7].x() = 1e34f;
+  try {
+    write_package(set);
+    ADD_FAILURE() << "a translation of 1e34 m was written";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("translations are not finite or beyond"),
+              std::string::npos)
+        << e.what();
+  }
+  set = small_set();
+  set.modules[1].examples[1].motion.scales[3].y() = 1e6f;
+  EXPECT_THROW(write_package(set), std::invalid_argument);
+  set = small_set();
+  set.skeleton.rest_offsets[2].z() = -2e4f;
+  for (Module& m : set.modules)
+    for (Example& e : m.examples) e.motion.skeleton = set.skeleton;
+  EXPECT_THROW(write_package(set), std::invalid_argument);
+}
+
 // ---- Blend weights ----
 
 // The basis evaluated in double from its stored coefficients: checks the fit

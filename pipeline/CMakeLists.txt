@@ -17,6 +17,7 @@ add_library(penmime_pipeline
   src/example_parameters.cpp
   src/blend_basis_fit.cpp
   src/leave_one_out.cpp
+  src/motion_metrics.cpp src/motion_metrics_run.cpp src/motion_metrics_sweep.cpp src/motion_metrics_tracking.cpp
   src/package_writer.cpp
   src/sqlite.cpp
   src/motion_set_db.cpp
@@ -50,6 +51,8 @@ add_executable(penmime
   cli/progress_bar.cpp
   cli/run_command.cpp
   cli/tablet_command.cpp
+  cli/metrics_command.cpp
+  cli/metrics_report.cpp
 )
 target_link_libraries(penmime PRIVATE penmime_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(PENMIME_TABLET)

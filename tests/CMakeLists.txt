@@ -33,6 +33,11 @@ penmime_test(scenario_test unit/scenario_test.cpp)
 target_compile_definitions(scenario_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
   PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
+penmime_test(metrics_test unit/metrics_test.cpp)
+target_compile_definitions(metrics_test PRIVATE
+  PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
+  PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
+add_dependencies(metrics_test studio_motion_set)
 penmime_test(failure_test unit/failure_test.cpp)
 target_link_libraries(failure_test PRIVATE SQLite::SQLite3)
 target_compile_definitions(failure_test PRIVATE

@@ -1,0 +1,189 @@
+// Achieved against requested speed and turning rate (motion_metrics.h:
+// measure_tracking) over a grid inside the locomotion examples' hull.
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "motion_metrics_parts.h"
+#include "penmime/motion_engine.h"
+#include "penmime/pipeline/motion_metrics.h"
+
+namespace penmime {
+namespace {
+
+constexpr int kGrid = 5;          // cells per dimension; their centres are the grid points
+constexpr int kSettleCycles = 2;  // after a change of parameters
+constexpr int kMeasureCycles = 2;
+constexpr double kPointTimeout = 30;  // s: a point whose cycles never come ends anyway
+constexpr double kFloorFraction = 0.1;
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+using Point = Eigen::Vector2d;  // (speed, turning rate)
+
+double cross(const Point& o, const Point& a, const Point& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+// Counter-clockwise convex hull (Andrew's monotone chain).
+std::vector<Point> convex_hull(std::vector<Point> p) {
+  std::sort(p.begin(), p.end(), [](const Point& a, const Point& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (p.size() < 3) return p;
+  std::vector<Point> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// Inside a counter-clockwise hull of at least three points, or on a
+// degenerate one (a segment), whose bounding box the grid already is.
+bool inside(const std::vector<Point>& hull, const Point& q) {
+  if (hull.size() < 3) return true;
+  for (size_t i = 0; i < hull.size(); ++i)
+    if (cross(hull[i], hull[(i + 1) % hull.size()], q) < 0) return false;
+  return true;
+}
+
+double wrap(double radians) {
+  return std::remainder(radians, 2 * std::numbers::pi);
+}
+
+// A locomotion parameter of every example, in the module's order.
+std::vector<double> example_values(const Module& m, Parameter p) {
+  std::vector<double> v;
+  const auto k = std::find(m.parameters.begin(), m.parameters.end(), p);
+  if (k == m.parameters.end()) return v;
+  for (const Example& e : m.examples)
+    v.push_back(e.parameters[static_cast<size_t>(k - m.parameters.begin())]);
+  return v;
+}
+
+// The posture (tilt, bend_stretch, duck) the examples have at a (speed,
+// turning rate): per parameter, the least-squares plane through the
+// examples' values (minimum norm where a direction has no variation).
+class PosturePlane {
+ public:
+  PosturePlane(const Module& loco, const std::vector<Point>& points) {
+    Eigen::MatrixXd design(points.size(), 3);
+    for (size_t i = 0; i < points.size(); ++i) design.row(i) << 1, points[i].x(), points[i].y();
+    const auto solver = design.completeOrthogonalDecomposition();
+    for (Parameter p : {Parameter::tilt, Parameter::bend_stretch, Parameter::duck}) {
+      const std::vector<double> v = example_values(loco, p);
+      if (v.size() == points.size())
+        planes_.push_back({p, solver.solve(Eigen::Map<const Eigen::VectorXd>(v.data(), v.size()))});
+    }
+  }
+
+  void apply(const Point& q, ParameterValues& out) const {
+    for (const auto& [p, c] : planes_)
+      out[static_cast<int>(p)] = static_cast<float>(c[0] + c[1] * q.x() + c[2] * q.y());
+  }
+
+ private:
+  std::vector<std::pair<Parameter, Eigen::Vector3d>> planes_;
+};
+
+// Holds `engine` in locomotion at `p` and measures it.
+TrackingPoint hold(MotionEngine& engine, const MotionSet& set, const ParameterValues& p) {
+  TrackingPoint out{p[static_cast<int>(Parameter::speed)], p[static_cast<int>(Parameter::angle)]};
+  const float dt = static_cast<float>(1 / kMetricsFps);
+  const auto root = [&] {
+    return decompose_root(engine.world_transforms()[set.pelvis], set.facing_in_pelvis).frame;
+  };
+  int wraps = 0;
+  CharacterFrame last = root(), cycle_start = last;
+  double cycle_time = 0, yaw = 0, speed_sum = 0, turn_sum = 0;
+  for (double t = 0; t < kPointTimeout && wraps < kSettleCycles + kMeasureCycles; t += dt) {
+    const float phase = engine.phase();
+    engine.request(ModuleKind::locomotion);
+    engine.set_parameters(p);
+    engine.advance(dt);
+    const CharacterFrame now = root();
+    yaw += wrap(now.yaw - last.yaw);
+    cycle_time += dt;
+    last = now;
+    if (engine.module() != ModuleKind::locomotion || !(engine.phase() < phase - 0.5f)) continue;
+    if (++wraps > kSettleCycles) {
+      speed_sum += (now.ground_position - cycle_start.ground_position).norm() / cycle_time;
+      turn_sum += yaw * kDegrees / cycle_time;
+    }
+    cycle_start = now;
+    cycle_time = 0;
+    yaw = 0;
+  }
+  if (wraps == kSettleCycles + kMeasureCycles) {
+    out.achieved_speed = speed_sum / kMeasureCycles;
+    out.achieved_turn_rate = turn_sum / kMeasureCycles;
+  }
+  return out;
+}
+
+MeanMax relative_errors(const std::vector<TrackingPoint>& points, bool speed, double floor) {
+  MeanMax r{0, 0};
+  for (const TrackingPoint& p : points) {
+    const double requested = speed ? p.speed : p.turn_rate;
+    const double achieved = speed ? p.achieved_speed : p.achieved_turn_rate;
+    const double e = std::isfinite(achieved)
+                         ? std::abs(achieved - requested) / std::max(std::abs(requested), floor)
+                         : INFINITY;  // never settled: as bad as it gets
+    r.mean += e / points.size();
+    r.max = std::max(r.max, e);
+  }
+  return r;
+}
+
+}  // namespace
+
+TrackingErrors measure_tracking(const MotionSet& set, TrackingPosture posture) {
+  TrackingErrors out;
+  const Module* loco = set.find(ModuleKind::locomotion);
+  if (!loco) return out;
+  const auto speed = metrics::parameter_range(*loco, Parameter::speed);
+  const auto turn = metrics::parameter_range(*loco, Parameter::angle);
+  if (!speed || !turn) return out;
+  const std::vector<double> speeds = example_values(*loco, Parameter::speed),
+                            turns = example_values(*loco, Parameter::angle);
+  std::vector<Point> examples;
+  for (size_t i = 0; i < speeds.size(); ++i) examples.emplace_back(speeds[i], turns[i]);
+  const std::vector<Point> hull = convex_hull(examples);
+  const PosturePlane plane(*loco, examples);
+
+  std::vector<Point> grid;
+  for (int i = 0; i < kGrid; ++i)
+    for (int k = 0; k < kGrid; ++k) {
+      // Rows alternate direction, so that each point is a small change from the last.
+      const int j = i % 2 ? kGrid - 1 - k : k;
+      const Point q(speed->min + (i + 0.5) / kGrid * (speed->max - speed->min),
+                    turn->min + (j + 0.5) / kGrid * (turn->max - turn->min));
+      if (inside(hull, q)) grid.push_back(q);
+    }
+  MotionEngine engine(set);
+  for (const Point& q : grid) {
+    ParameterValues p{};
+    p[static_cast<int>(Parameter::speed)] = static_cast<float>(q.x());
+    p[static_cast<int>(Parameter::angle)] = static_cast<float>(q.y());
+    if (posture == TrackingPosture::examples) plane.apply(q, p);
+    out.points.push_back(hold(engine, set, p));
+  }
+  if (out.points.empty()) return out;
+
+  const auto floor = [](const metrics::ParameterRange& r) {
+    return std::max(kFloorFraction * std::abs(r.largest_magnitude), 1e-3);
+  };
+  out.speed = relative_errors(out.points, true, floor(*speed));
+  out.turn_rate = relative_errors(out.points, false, floor(*turn));
+  return out;
+}
+
+}  // namespace penmime

@@ -303,7 +303,10 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
   const float c = std::cos(frame.yaw), s = std::sin(frame.yaw);
   frame.ground_position += seconds * Eigen::Vector2f(c * velocity.x() + s * velocity.y(),
                                                      -s * velocity.x() + c * velocity.y());
-  frame.yaw = std::remainder(frame.yaw + seconds * yaw_rate, 2 * std::numbers::pi_v<float>);
+  const float yaw = frame.yaw + seconds * yaw_rate;
+  frame.yaw = std::abs(yaw) <= std::numbers::pi_v<float>
+                  ? yaw
+                  : std::remainder(yaw, 2 * std::numbers::pi_v<float>);
 }
 
 void MotionEngine::State::reach_knot(int knot, float at) {

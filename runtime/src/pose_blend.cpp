@@ -163,7 +163,11 @@ RootStep root_step(const CharacterFrame& a, const CharacterFrame& b) {
   // World (x, z) = x * (cos, -sin) + z * (sin, cos) for frame-local (x, z).
   RootStep out;
   out.offset = {c * d.x() - s * d.y(), s * d.x() + c * d.y()};
-  out.yaw = std::remainder(b.yaw - a.yaw, 2 * std::numbers::pi_v<float>);
+  // std::remainder is slow and the change between two samples is mostly small.
+  const float yaw = b.yaw - a.yaw;
+  out.yaw = std::abs(yaw) <= std::numbers::pi_v<float>
+                ? yaw
+                : std::remainder(yaw, 2 * std::numbers::pi_v<float>);
   return out;
 }
 

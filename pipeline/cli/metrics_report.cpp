@@ -202,7 +202,8 @@ std::string metrics_report_svg(const RunMeasures& run, const std::string& title)
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" viewBox=\"0 0 %g "
       "%g\" font-family=\"sans-serif\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
       kWidth, height, kWidth, height);
-  add(out, "<text x=\"%g\" y=\"24\" font-size=\"16\">%s</text>\n", kLeft, escaped(title).c_str());
+  // The title holds paths of any length: appended, not formatted into the fixed buffer.
+  out += "<text x=\"60\" y=\"24\" font-size=\"16\">" + escaped(title) + "</text>\n";
   const double t0 = run.timeline.empty() ? 0 : run.timeline.front().t;
   const double t1 = run.timeline.empty() ? 1 : std::max(run.timeline.back().t, float(t0) + 1e-3f);
   for (int k = 0; k < 3; ++k) {

@@ -1,6 +1,9 @@
-# penmime-editor (DESIGN §9). The document and its undoable edits are a
-# library of their own, so tests drive them without a window.
-add_library(penmime_editor_core STATIC table_rows.cpp document.cpp actions.cpp)
+# penmime-editor (DESIGN §9). The document and its undoable edits, and the
+# pen emulation and preview, are a library of their own, so tests drive them
+# without a window.
+add_library(penmime_editor_core STATIC
+  table_rows.cpp document.cpp actions.cpp import_job.cpp directory_listing.cpp
+  pen_emulation.cpp pen_preview.cpp)
 target_include_directories(penmime_editor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(penmime_editor_core PUBLIC penmime_pipeline)
 
@@ -17,8 +20,19 @@ add_executable(penmime-editor
   panel_examples.cpp
   panel_parameter_space.cpp
   panel_viewport.cpp
+  file_browser.cpp
+  panel_export.cpp
+  panel_pen.cpp
+  pen_gizmos.cpp
+  pen_input.cpp
+  tablet_source.cpp
 )
 # GL 3.3 core entry points come straight from libGL (GL_GLEXT_PROTOTYPES, see gl.h).
 target_link_libraries(penmime-editor PRIVATE
   penmime_editor_core PkgConfig::imgui glfw OpenGL::GL PkgConfig::stb CLI11::CLI11 ${CMAKE_DL_LIBS})
+# The pen preview reads live tablets when the build has them.
+if(PENMIME_TABLET)
+  target_link_libraries(penmime-editor PRIVATE penmime_tablet)
+  target_compile_definitions(penmime-editor PRIVATE PENMIME_HAS_TABLET)
+endif()
 install(TARGETS penmime-editor RUNTIME DESTINATION bin)

@@ -13,6 +13,8 @@
 
 #include "gl.h"
 #include "panels.h"
+#include "pen_input.h"
+#include "penmime/pen_trace.h"
 #include "screenshot.h"
 
 namespace penmime::editor {
@@ -37,11 +39,12 @@ GLFWwindow* create_window(const AppOptions& options) {
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
   // A screenshot must have exactly the size asked for.
   glfwWindowHint(GLFW_RESIZABLE, options.screenshot ? GLFW_FALSE : GLFW_TRUE);
+  glfwWindowHint(GLFW_VISIBLE, options.headless ? GLFW_FALSE : GLFW_TRUE);
   GLFWwindow* window =
       glfwCreateWindow(options.width, options.height, "penmime-editor", nullptr, nullptr);
   if (!window) return nullptr;
   glfwMakeContextCurrent(window);
-  glfwSwapInterval(options.screenshot ? 0 : 1);
+  glfwSwapInterval(options.screenshot || options.headless ? 0 : 1);
   return window;
 }
 
@@ -59,6 +62,9 @@ void open_set(EditorState& state, const std::string& path) {
     else if (!c.clips.empty())
       state.clip_id = c.clips.front().id;
     state.status = "opened " + path;
+    // A set that makes a package opens with its figure ready for the pen.
+    state.preview.preview = PenPreview();
+    set_preview(state, state.preview.preview.sync(*state.document));
   } catch (const std::exception& e) {
     state.status = e.what();
   }
@@ -94,13 +100,14 @@ void shortcuts(EditorState& state) {
   if (!io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) state.playing = !state.playing;
 }
 
-void main_menu(EditorState& state, GLFWwindow* window, bool& open_popup) {
+void main_menu(EditorState& state, GLFWwindow* window, bool& open_popup, bool& export_popup) {
   if (!ImGui::BeginMainMenuBar()) return;
   Document* doc = state.document.get();
   if (ImGui::BeginMenu("File")) {
     // Opening another set while this one has unsaved edits would lose them: save or undo first.
     if (ImGui::MenuItem("Open...", nullptr, false, !doc || !doc->dirty())) open_popup = true;
     if (ImGui::MenuItem("Save", "Ctrl+S", false, doc && doc->dirty())) save(state);
+    if (ImGui::MenuItem("Export package...", nullptr, false, doc != nullptr)) export_popup = true;
     ImGui::Separator();
     if (ImGui::MenuItem("Quit")) glfwSetWindowShouldClose(window, GLFW_TRUE);
     ImGui::EndMenu();
@@ -120,14 +127,24 @@ void main_menu(EditorState& state, GLFWwindow* window, bool& open_popup) {
 }
 
 void open_dialog(EditorState& state, bool open_popup) {
+  static constexpr std::string_view kSetExtensions[] = {".sqlite"};
   char* path = state.open_path;
   if (open_popup) ImGui::OpenPopup("Open set");
-  if (!ImGui::BeginPopupModal("Open set", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
-  ImGui::SetNextItemWidth(480);
+  ImGui::SetNextWindowSize(ImVec2(560, 420), ImGuiCond_FirstUseEver);
+  if (!ImGui::BeginPopupModal("Open set")) return;
+  const float footer = ImGui::GetFrameHeightWithSpacing() * 1.2f;
+  const BrowserAction action = file_browser(state.open_browser, kSetExtensions, false,
+                                            ImGui::GetContentRegionAvail().y - footer);
+  const std::vector<std::string> picked = chosen(state.open_browser);
+  if (action != BrowserAction::none && !picked.empty())
+    std::snprintf(path, sizeof state.open_path, "%s", picked.front().c_str());
+  const bool twice = action == BrowserAction::chosen;
+  ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 130);
   const bool entered =
       ImGui::InputTextWithHint("##path", "path/to/set.pmset.sqlite", path, sizeof state.open_path,
                                ImGuiInputTextFlags_EnterReturnsTrue);
-  if (entered || ImGui::Button("Open")) {
+  ImGui::SameLine();
+  if ((entered || twice || ImGui::Button("Open")) && path[0]) {
     open_set(state, path);
     ImGui::CloseCurrentPopup();
   }
@@ -179,7 +196,10 @@ void panels(EditorState& state, Renderer& renderer) {
   place(ImVec2(left, top), ImVec2(middle, height - bottom));
   viewport_panel(state, renderer);
   place(ImVec2(left, display.y - bottom), ImVec2(middle, bottom));
-  timeline_panel(state);
+  if (state.preview.active)
+    pen_panel(state);
+  else
+    timeline_panel(state);
   place(ImVec2(left + middle, top), ImVec2(right, height));
   parameter_space_panel(state);
 }
@@ -192,6 +212,14 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int run_editor(const AppOptions& options) {
+  // A bad trace is bad input: refused before any window opens.
+  PenTraceResult trace;
+  if (options.pen && !(trace = read_pen_trace(*options.pen))) {
+    std::fprintf(stderr, "%s\n", trace.error.c_str());
+    return 2;
+  }
+  // Screenshots and headless runs take a fixed step and stop after `frames`.
+  const bool fixed_step = options.screenshot || options.headless;
   if (!glfwInit()) {
     std::fprintf(stderr, "penmime-editor: no display (GLFW could not start)\n");
     return 1;
@@ -206,7 +234,7 @@ int run_editor(const AppOptions& options) {
   ImGui::CreateContext();
   const std::string ini = layout_file();
   // Screenshots use the default layout, never the user's.
-  ImGui::GetIO().IniFilename = options.screenshot ? nullptr : ini.c_str();
+  ImGui::GetIO().IniFilename = fixed_step ? nullptr : ini.c_str();
   ImGui::StyleColorsDark();
   ImGui::GetStyle().WindowRounding = 3;
   ImGui_ImplGlfw_InitForOpenGL(window, true);
@@ -217,31 +245,49 @@ int run_editor(const AppOptions& options) {
     Renderer renderer;
     EditorState state;
     if (options.set_path) open_set(state, *options.set_path);
-    if (options.screenshot && !state.document) {
+    if (fixed_step && !state.document) {
       std::fprintf(stderr, "penmime-editor: %s\n", state.status.c_str());
       exit_code = 1;
     }
-    if (options.screenshot) state.playing = true;
+    if (options.pen && state.document && !state.preview.active) {
+      std::fprintf(stderr, "penmime-editor: %s: no figure to drive: %s\n",
+                   options.set_path->c_str(), state.preview.preview.error().c_str());
+      exit_code = 1;
+    }
+    // Without a trace a screenshot plays the first example, as before the preview.
+    if (options.pen) {
+      start_replay(state, std::move(trace.samples));
+    } else if (options.screenshot) {
+      set_preview(state, false);
+      state.playing = true;
+    }
     std::vector<double> frame_ms;
     auto last = std::chrono::steady_clock::now();
     for (int frame = 0; exit_code == 0; ++frame) {
       const auto start = std::chrono::steady_clock::now();
       glfwPollEvents();
       // A screenshot advances by a fixed step, so the same N gives the same picture.
-      const double dt =
-          options.screenshot ? 1.0 / 60 : std::chrono::duration<double>(start - last).count();
+      const double dt = fixed_step ? 1.0 / 60 : std::chrono::duration<double>(start - last).count();
       last = start;
-      advance_playback(state, dt);
+      if (!state.import_job) advance_playback(state, dt);
+      // The pen clock is the steady clock the tablet stream stamps samples with.
+      if (!state.import_job && state.preview.active)
+        advance_preview(state, dt, std::chrono::duration<double>(start.time_since_epoch()).count());
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
-      bool open_popup = false;
-      shortcuts(state);
-      main_menu(state, window, open_popup);
-      panels(state, renderer);
-      open_dialog(state, open_popup);
-      const bool asked = confirm_quit(state, window);
-      const bool quit = unsaved_changes_dialog(state) || asked;
+      bool open_popup = false, export_popup = false, quit = false;
+      if (state.import_job) {
+        import_progress(state);  // until it ends, the Document is the import's
+      } else {
+        shortcuts(state);
+        main_menu(state, window, open_popup, export_popup);
+        panels(state, renderer);
+        open_dialog(state, open_popup);
+        export_dialog(state, export_popup);
+        const bool asked = confirm_quit(state, window);
+        quit = unsaved_changes_dialog(state) || asked;
+      }
       ImGui::Render();
       int width = 0, height = 0;
       glfwGetFramebufferSize(window, &width, &height);
@@ -249,8 +295,9 @@ int run_editor(const AppOptions& options) {
       glClearColor(0.1f, 0.1f, 0.11f, 1);
       glClear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      const bool last_frame = options.screenshot && frame + 1 >= options.frames;
-      if (last_frame && !write_screenshot(*options.screenshot, width, height)) {
+      const bool last_frame = fixed_step && frame + 1 >= options.frames;
+      if (last_frame && options.screenshot &&
+          !write_screenshot(*options.screenshot, width, height)) {
         std::fprintf(stderr, "penmime-editor: cannot write %s\n", options.screenshot->c_str());
         exit_code = 1;
       }
@@ -260,7 +307,7 @@ int run_editor(const AppOptions& options) {
               .count());
       if (last_frame || quit) break;
     }
-    if (options.screenshot && exit_code == 0)
+    if (fixed_step && exit_code == 0)
       std::printf("{\"frames\":%zu,\"frame_ms_median\":%.2f,\"frame_ms_max\":%.2f}\n",
                   frame_ms.size(), median(frame_ms),
                   frame_ms.empty() ? 0.0 : *std::max_element(frame_ms.begin(), frame_ms.end()));

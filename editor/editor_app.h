@@ -10,6 +10,9 @@ namespace penmime::editor {
 struct AppOptions {
   std::optional<std::string> set_path;
   std::optional<std::string> screenshot;  // render `frames` frames, write this PNG, quit
+  // Pen trace that drives the preview figure, one 1/60 s step of trace time a frame.
+  std::optional<std::string> pen;
+  bool headless = false;  // no visible window, no vsync, default layout, quit after `frames`
   int frames = 60;
   int width = 1280, height = 720;
 };

@@ -11,6 +11,9 @@
 
 #include "camera.h"
 #include "document.h"
+#include "file_browser.h"
+#include "import_job.h"
+#include "preview_state.h"
 
 namespace penmime::editor {
 
@@ -24,6 +27,7 @@ struct ImportForm {
   char path[1024] = "";
   int module = 0;  // 0: clips only; k: module k - 1
   bool one_cycle = false;
+  FileBrowser browser;  // Import > Browse...
 };
 struct NewExampleForm {
   char name[128] = "";
@@ -38,15 +42,21 @@ struct EditorState {
   bool playing = false;
   Camera camera;
   bool follow = true;        // the camera target follows the figure
+  bool show_mesh = true;     // the set's skinned mesh, when it has one, rather than the skeleton
   bool frame_figure = true;  // frame the figure at the next draw (F)
   KeyframeDrag drag;
   ModuleKind plot_module = ModuleKind::locomotion;
   int plot_axes[2] = {0, 1};  // indices into module_parameters(plot_module)
   int new_keyframe_kind = 0;
   char open_path[1024] = "";  // File > Open
+  FileBrowser open_browser;
+  char export_path[1024] = "";            // File > Export package
+  std::string export_error;               // why the last export failed, shown in its dialog
+  std::unique_ptr<ImportJob> import_job;  // while set, the Document is the job's
   ImportForm import_form;
   NewExampleForm new_example;
-  std::string status;  // the last refusal or result, for the status line
+  std::string status;    // the last refusal or result, for the status line
+  PreviewState preview;  // the pen preview (viewport mode, pen source, recording)
 };
 
 // The record of the example called `name`, or nullptr.

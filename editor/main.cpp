@@ -1,4 +1,5 @@
-// penmime-editor [SET.pmset.sqlite] [--screenshot OUT.png --frames N --size WxH]
+// penmime-editor [SET.pmset.sqlite] [--headless] [--pen TRACE.pen.csv]
+//                [--screenshot OUT.png] [--frames N] [--size WxH]
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -13,6 +14,12 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", options.screenshot,
                  "render --frames frames of the first example playing, write this PNG and quit "
                  "(for tests; needs a display, e.g. xvfb-run)");
+  app.add_option("--pen", options.pen,
+                 "drive the pen preview's figure with this trace (*.pen.csv), 1/60 s of trace "
+                 "time a frame");
+  app.add_flag("--headless", options.headless,
+               "no visible window, no vsync, the default layout; quit after --frames frames "
+               "and print the frame times as JSON (for tests; needs a display, e.g. xvfb-run)");
   app.add_option("--frames", options.frames, "frames to render before the screenshot")
       ->check(CLI::PositiveNumber);
   app.add_option("--size", size, "window size as WIDTHxHEIGHT (default 1280x720)");

@@ -1,8 +1,11 @@
 // Parameter space: the examples of one module as points on two of its
 // parameter axes, so gaps and duplicates in the coverage show at a glance.
+// While the pen preview runs, it follows the figure's module and shows the
+// figure's parameter point and its blend weights, now and over the last seconds.
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "panels.h"
 
@@ -31,10 +34,10 @@ void axis_choices(EditorState& state, const std::vector<Parameter>& axes) {
   }
 }
 
+// `current`: the preview figure's parameter point, if any.
 void draw_plot(EditorState& state, const std::vector<PlotPoint>& points, const char* x_name,
-               const char* y_name) {
-  const ImVec2 size(ImGui::GetContentRegionAvail().x,
-                    std::max(ImGui::GetContentRegionAvail().y, 80.0f));
+               const char* y_name, const ImVec2* current, float height) {
+  const ImVec2 size(ImGui::GetContentRegionAvail().x, std::max(height, 80.0f));
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   ImDrawList* draw = ImGui::GetWindowDrawList();
   draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y),
@@ -45,6 +48,10 @@ void draw_plot(EditorState& state, const std::vector<PlotPoint>& points, const c
   for (const PlotPoint& p : points) {
     lo[0] = std::min(lo[0], p.x), hi[0] = std::max(hi[0], p.x);
     lo[1] = std::min(lo[1], p.y), hi[1] = std::max(hi[1], p.y);
+  }
+  if (current) {
+    lo[0] = std::min<double>(lo[0], current->x), hi[0] = std::max<double>(hi[0], current->x);
+    lo[1] = std::min<double>(lo[1], current->y), hi[1] = std::max<double>(hi[1], current->y);
   }
   // A margin so that no point sits on the frame; a flat axis still gets a span.
   for (int a = 0; a < 2; ++a) {
@@ -82,6 +89,64 @@ void draw_plot(EditorState& state, const std::vector<PlotPoint>& points, const c
       if (clicked) select_example(state, *p.example);
     }
   }
+  if (current) {
+    const ImVec2 s = screen(current->x, current->y);
+    const ImU32 white = IM_COL32_WHITE;
+    draw->AddLine(ImVec2(s.x - 10, s.y), ImVec2(s.x + 10, s.y), white, 2);
+    draw->AddLine(ImVec2(s.x, s.y - 10), ImVec2(s.x, s.y + 10), white, 2);
+    draw->AddCircle(s, 6, white, 0, 2);
+    draw->AddText(ImVec2(s.x + 9, s.y + 4), white, "figure");
+  }
+}
+
+// The current blend weight of each example as a bar (a radial basis can give
+// small negative weights: they go left of the zero line).
+void weight_bars(const Module& module, std::span<const float> weights) {
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const float row = ImGui::GetTextLineHeight() + 2, width = ImGui::GetContentRegionAvail().x;
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const float label = 110, zero = origin.x + label + 20, scale = width - label - 60;
+  for (size_t e = 0; e < module.examples.size() && e < weights.size(); ++e) {
+    const float y = origin.y + e * row;
+    draw->AddText(
+        ImVec2(origin.x, y), IM_COL32(200, 200, 200, 255), module.examples[e].name.c_str(),
+        module.examples[e].name.c_str() + std::min<size_t>(module.examples[e].name.size(), 16));
+    const float w = std::clamp(weights[e], -0.2f, 1.0f);
+    draw->AddRectFilled(ImVec2(std::min(zero, zero + w * scale), y + 2),
+                        ImVec2(std::max(zero, zero + w * scale), y + row - 2),
+                        module_color(module.kind));
+    char value[16];
+    std::snprintf(value, sizeof value, "%.2f", weights[e]);
+    draw->AddText(ImVec2(zero + std::max(w, 0.0f) * scale + 4, y), IM_COL32(170, 170, 170, 255),
+                  value);
+  }
+  draw->AddLine(ImVec2(zero, origin.y), ImVec2(zero, origin.y + module.examples.size() * row),
+                IM_COL32(120, 120, 125, 255));
+  ImGui::Dummy(ImVec2(width, module.examples.size() * row));
+}
+
+// Every example's weight over the last seconds, one line each in its module colour.
+void weight_history_plot(std::span<const History> history, ModuleKind module, float height) {
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const ImVec2 origin = ImGui::GetCursorScreenPos();
+  const ImVec2 size(ImGui::GetContentRegionAvail().x, std::max(height, 40.0f));
+  draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y),
+                      IM_COL32(30, 31, 35, 255));
+  const float zero = origin.y + size.y - 6;
+  draw->AddLine(ImVec2(origin.x, zero), ImVec2(origin.x + size.x, zero), IM_COL32(90, 90, 95, 255));
+  for (size_t e = 0; e < history.size(); ++e) {
+    const History& h = history[e];
+    // Hues around the module's colour tell the examples apart.
+    const ImU32 color = module_color(module, 0.35f + 0.65f * float(e + 1) / float(history.size()));
+    ImVec2 previous;
+    for (int k = 0; k < History::kLength; ++k) {
+      const float v = std::clamp(h.values[(h.next + k) % History::kLength], -0.2f, 1.1f);
+      const ImVec2 p(origin.x + size.x * k / (History::kLength - 1), zero - v * (size.y - 12));
+      if (k) draw->AddLine(previous, p, color, 1.5f);
+      previous = p;
+    }
+  }
+  ImGui::Dummy(size);
 }
 
 }  // namespace
@@ -94,8 +159,12 @@ void parameter_space_panel(EditorState& state) {
     return;
   }
   const SetContents& contents = state.document->contents();
-  // Follow the selected example's module; otherwise keep the chosen one.
-  if (const ExampleRecord* e = selected_example(state)) state.plot_module = e->module;
+  const Figure* figure = state.preview.active ? state.preview.preview.figure() : nullptr;
+  // Follow the preview figure's module, else the selected example's; otherwise keep the chosen one.
+  if (figure)
+    state.plot_module = figure->module();
+  else if (const ExampleRecord* e = selected_example(state))
+    state.plot_module = e->module;
   std::vector<ModuleKind> modules;
   for (const ExampleRecord& e : contents.examples)
     if (std::find(modules.begin(), modules.end(), e.module) == modules.end())
@@ -120,8 +189,21 @@ void parameter_space_panel(EditorState& state) {
       const std::vector<ParameterRecord>& p = contents.parameters.at(e.id);
       points.push_back({&e, parameter_value(p, x), parameter_value(p, y)});
     }
+  const Module* module = figure ? figure->motion_set().find(state.plot_module) : nullptr;
+  const ImVec2 current(figure ? figure->parameters()[int(x)] : 0,
+                       figure ? figure->parameters()[int(y)] : 0);
+  const float row = ImGui::GetTextLineHeight() + 2;
+  const float below = module ? (module->examples.size() + 2) * row + 110 : 0;
   draw_plot(state, points, std::string(parameter_name(x)).c_str(),
-            std::string(parameter_name(y)).c_str());
+            std::string(parameter_name(y)).c_str(), module ? &current : nullptr,
+            ImGui::GetContentRegionAvail().y - below);
+  if (module) {
+    ImGui::TextDisabled("blend weights");
+    weight_bars(*module, figure->weights());
+    ImGui::TextDisabled("weights, last %d s", int(History::kLength / History::kRate));
+    weight_history_plot(state.preview.preview.weight_history(module->kind), module->kind,
+                        ImGui::GetContentRegionAvail().y - 4);
+  }
   ImGui::End();
 }
 

@@ -1,6 +1,8 @@
-// The 3D viewport: the current clip's pose at the current frame, with
-// Blender-like navigation (orbit: LMB or Alt+LMB, pan: MMB or Shift+LMB,
-// zoom: wheel, F frames the figure).
+// The 3D viewport: the pen preview's figure, or the current clip's pose at
+// the current frame, with Blender-like navigation (orbit: LMB or Alt+LMB,
+// pan: MMB or Shift+LMB, zoom: wheel, F frames the figure). While the mouse
+// is the preview's pen, its buttons and wheel belong to the pen and the
+// navigation needs Alt (Alt+LMB orbit, Alt+Shift+LMB pan, Alt/Ctrl+wheel zoom).
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -10,6 +12,8 @@
 #include <cmath>
 
 #include "panels.h"
+#include "pen_gizmos.h"
+#include "pen_input.h"
 #include "penmime/forward_kinematics.h"
 #include "penmime/pipeline/leg_joints.h"
 
@@ -58,9 +62,46 @@ FigureDrawing figure_at(EditorState& state) {
   return out;
 }
 
+// The preview figure's joints in the world, its planted feet highlighted.
+FigureDrawing preview_figure(const Figure& figure) {
+  FigureDrawing out;
+  const MotionSet& set = figure.motion_set();
+  for (const Eigen::Affine3f& w : figure.world_transforms()) out.joints.push_back(w.translation());
+  out.parents = set.skeleton.parents;
+  out.highlighted.assign(out.joints.size(), false);
+  const std::array<bool, 2> contacts = figure.contacts();
+  for (int foot = 0; foot < 2; ++foot)
+    if (contacts[foot])
+      for (int j : {set.legs[foot].ankle, set.legs[foot].toe})
+        if (j >= 0) out.highlighted[j] = true;
+  return out;
+}
+
+bool mouse_is_pen(const EditorState& state) {
+  return state.preview.active && state.preview.source == PenSource::mouse &&
+         state.preview.preview.figure();
+}
+
+// While the mouse is the pen: a gesture begun in the view holds the pen on
+// the tablet; deltas and wheel add up until the next preview update.
+void mouse_pen_input(EditorState& state, bool navigating) {
+  const ImGuiIO& io = ImGui::GetIO();
+  MouseInput& in = state.preview.mouse_input;
+  const bool active = ImGui::IsItemActive() && !navigating;
+  in.left = active && io.MouseDown[ImGuiMouseButton_Left];
+  in.middle = active && io.MouseDown[ImGuiMouseButton_Middle];
+  in.right = active && io.MouseDown[ImGuiMouseButton_Right];
+  if (active) in.dx += io.MouseDelta.x, in.dy += io.MouseDelta.y;
+  if (ImGui::IsItemHovered() && !io.KeyAlt && !io.KeyCtrl) in.wheel += io.MouseWheel;
+}
+
 void navigate(EditorState& state, const FigureDrawing& figure, float height) {
   const ImGuiIO& io = ImGui::GetIO();
-  if (ImGui::IsItemActive()) {
+  const bool pen = mouse_is_pen(state);
+  // The pen owns the plain buttons and the wheel; Alt (or Ctrl for the wheel) navigates.
+  const bool navigating = !pen || io.KeyAlt;
+  if (pen) mouse_pen_input(state, io.KeyAlt);
+  if (ImGui::IsItemActive() && navigating) {
     const bool pan_drag = ImGui::IsMouseDragging(ImGuiMouseButton_Middle) ||
                           (io.KeyShift && ImGui::IsMouseDragging(ImGuiMouseButton_Left));
     if (pan_drag)
@@ -68,7 +109,8 @@ void navigate(EditorState& state, const FigureDrawing& figure, float height) {
     else if (ImGui::IsMouseDragging(ImGuiMouseButton_Left))
       orbit(state.camera, io.MouseDelta.x, io.MouseDelta.y);
   }
-  if (ImGui::IsItemHovered() && io.MouseWheel != 0) zoom(state.camera, io.MouseWheel);
+  if (ImGui::IsItemHovered() && io.MouseWheel != 0 && (!pen || io.KeyAlt || io.KeyCtrl))
+    zoom(state.camera, io.MouseWheel);
   if (ImGui::IsWindowFocused() && ImGui::IsKeyPressed(GLFW_KEY_F)) state.frame_figure = true;
   if (state.frame_figure && !figure.joints.empty()) {
     frame_points(state.camera, figure.joints);
@@ -83,6 +125,29 @@ void navigate(EditorState& state, const FigureDrawing& figure, float height) {
   }
 }
 
+// Pen preview or clip playback, the pen source, follow, and how to navigate.
+void toolbar(EditorState& state) {
+  PreviewState& p = state.preview;
+  int mode = p.active ? 0 : 1;
+  bool changed = ImGui::RadioButton("Pen preview", &mode, 0);
+  ImGui::SameLine();
+  changed |= ImGui::RadioButton("Clips", &mode, 1);
+  if (changed) set_preview(state, mode == 0);
+  ImGui::SameLine();
+  if (p.active) {
+    int source = int(p.source);
+    ImGui::SetNextItemWidth(100);
+    if (ImGui::Combo("##source", &source, kPenSourceNames)) choose_source(state, PenSource(source));
+    ImGui::SameLine();
+  }
+  ImGui::Checkbox("follow", &state.follow);
+  ImGui::SameLine();
+  if (mouse_is_pen(state))
+    ImGui::TextDisabled("LMB move  RMB tilt  MMB press  wheel pressure  Alt: view");
+  else
+    ImGui::TextDisabled("LMB orbit  MMB pan  wheel zoom  F frame");
+}
+
 }  // namespace
 
 void viewport_panel(EditorState& state, Renderer& renderer) {
@@ -91,20 +156,32 @@ void viewport_panel(EditorState& state, Renderer& renderer) {
   ImGui::PopStyleVar();
   const ImVec2 size = ImGui::GetContentRegionAvail();
   const int width = std::max(int(size.x), 16), height = std::max(int(size.y), 16);
-  const FigureDrawing figure = figure_at(state);
+  const Figure* live = state.preview.active ? state.preview.preview.figure() : nullptr;
+  FigureDrawing figure = live                   ? preview_figure(*live)
+                         : state.preview.active ? FigureDrawing{}
+                                                : figure_at(state);
   const ImVec2 corner = ImGui::GetCursorScreenPos();
   ImGui::InvisibleButton("view", ImVec2(float(width), float(height)),
-                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonMiddle);
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonMiddle |
+                             ImGuiButtonFlags_MouseButtonRight);
   navigate(state, figure, float(height));
   const GLuint texture = renderer.render(state.camera, figure, width, height);
   // The offscreen image is bottom-up: flip it with the texture coordinates.
   ImGui::GetWindowDrawList()->AddImage(
       reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture)), corner,
       ImVec2(corner.x + width, corner.y + height), ImVec2(0, 1), ImVec2(1, 0));
+  if (live)
+    draw_pen_gizmos(state.preview, state.camera, corner, ImVec2(float(width), float(height)));
   ImGui::SetCursorScreenPos(ImVec2(corner.x + 8, corner.y + 6));
-  ImGui::Checkbox("follow", &state.follow);
-  ImGui::SameLine();
-  ImGui::TextDisabled("LMB orbit  MMB/Shift pan  wheel zoom  F frame");
+  toolbar(state);
+  if (state.preview.active && !live) {
+    ImGui::SetCursorScreenPos(ImVec2(corner.x + 8, corner.y + 36));
+    const std::string& why = state.preview.preview.error();
+    ImGui::PushTextWrapPos(corner.x + width - 16);
+    ImGui::TextColored(ImVec4(1, 0.6f, 0.4f, 1), "No figure to preview: %s",
+                       why.empty() ? "no set open" : why.c_str());
+    ImGui::PopTextWrapPos();
+  }
   ImGui::End();
 }
 

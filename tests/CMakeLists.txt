@@ -58,8 +58,16 @@ add_subdirectory(bench)
 if(PENMIME_EDITOR)
   penmime_test(editor_actions_test unit/editor_actions_test.cpp)
   target_link_libraries(editor_actions_test PRIVATE penmime_editor_core)
+  penmime_test(pen_emulation_test unit/pen_emulation_test.cpp)
+  target_link_libraries(pen_emulation_test PRIVATE penmime_editor_core)
+  target_compile_definitions(pen_emulation_test PRIVATE
+    PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg")
+  penmime_test(editor_import_test unit/editor_import_test.cpp)
+  target_link_libraries(editor_import_test PRIVATE penmime_editor_core)
   penmime_test(editor_screenshot_test unit/editor_screenshot_test.cpp)
   target_link_libraries(editor_screenshot_test PRIVATE PkgConfig::stb)
-  target_compile_definitions(editor_screenshot_test PRIVATE PENMIME_EDITOR_BIN="$<TARGET_FILE:penmime-editor>")
+  target_compile_definitions(editor_screenshot_test PRIVATE PENMIME_EDITOR_BIN="$<TARGET_FILE:penmime-editor>"
+    PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
+    PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
   add_dependencies(editor_screenshot_test penmime-editor)
 endif()

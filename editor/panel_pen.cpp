@@ -1,0 +1,192 @@
+// The pen preview panel: where the pen comes from and how it is doing, the
+// recording of a performance (record, replay, export the motion and the
+// trace), and the motion parameters over the last seconds.
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "panels.h"
+#include "pen_input.h"
+#include "penmime/pen_trace.h"
+#include "penmime/pipeline/bvh.h"
+#include "penmime/pipeline/file_write.h"
+#include "penmime/pipeline/gltf_writer.h"
+
+namespace penmime::editor {
+namespace {
+
+void source_status(EditorState& state) {
+  PreviewState& p = state.preview;
+  switch (p.source) {
+    case PenSource::mouse:
+      ImGui::Text("mouse pen, pressure level %.2f", p.mouse.pressure_level());
+      break;
+    case PenSource::gamepad:
+      if (p.gamepad_name.empty())
+        ImGui::TextColored(ImVec4(1, 0.7f, 0.4f, 1), "no gamepad connected");
+      else
+        ImGui::Text("gamepad: %s", p.gamepad_name.c_str());
+      ImGui::TextDisabled("L stick move, R stick tilt, trigger press");
+      break;
+    case PenSource::tablet:
+      if (p.tablet && p.tablet->reading()) {
+        ImGui::TextWrapped("tablet: %s", p.tablet->status().c_str());
+      } else {
+        ImGui::TextColored(ImVec4(1, 0.7f, 0.4f, 1), "no tablet");
+        ImGui::TextWrapped("%s", p.tablet ? p.tablet->status().c_str() : "");
+        if (ImGui::SmallButton("Look again")) p.tablet = std::make_unique<TabletSource>();
+      }
+      break;
+    case PenSource::replay:
+      ImGui::Text("replay %.1f / %.1f s%s", std::min(p.replay_elapsed, p.replay.duration()),
+                  p.replay.duration(), p.replay.finished() ? " (done)" : "");
+      break;
+  }
+}
+
+// `path` as the user typed it, with a refusal in the status line when empty.
+bool export_path(EditorState& state, const char* path, const char* what) {
+  if (path[0]) return true;
+  state.status = std::string(what) + ": give a file name";
+  return false;
+}
+
+void export_motion(EditorState& state) {
+  PreviewState& p = state.preview;
+  if (!export_path(state, p.motion_path, "export motion")) return;
+  const std::string path = p.motion_path;
+  const std::string ext = std::filesystem::path(path).extension().string();
+  try {
+    if (ext != ".bvh" && ext != ".glb")
+      throw std::runtime_error("expected a .bvh or .glb file name");
+    const Clip motion = performance_motion(*p.preview.motion_set(), p.preview.performance(), 60);
+    if (ext == ".bvh")
+      write_bvh(motion, path);  // to a temporary name, then renamed
+    else
+      write_glb(motion, path);
+    state.status =
+        "wrote " + path + " (" + std::to_string(motion.frame_count) + " frames at 60 fps)";
+  } catch (const std::exception& e) {
+    state.status = "export motion: " + path + ": " + e.what();
+  }
+}
+
+void export_trace(EditorState& state) {
+  PreviewState& p = state.preview;
+  if (!export_path(state, p.trace_path, "save trace")) return;
+  try {
+    write_file_atomically(p.trace_path, format_pen_trace(p.preview.performance()));
+    state.status = "wrote " + std::string(p.trace_path) + " (" +
+                   std::to_string(p.preview.performance().size()) + " samples)";
+  } catch (const std::exception& e) {
+    state.status = std::string("save trace: ") + e.what();
+  }
+}
+
+void load_trace(EditorState& state) {
+  PreviewState& p = state.preview;
+  const PenTraceResult trace = read_pen_trace(p.trace_path);
+  if (!trace) {
+    state.status = trace.error;
+    return;
+  }
+  p.preview.set_performance(trace.samples);
+  start_replay(state, trace.samples);
+  state.status = "replaying " + std::string(p.trace_path);
+}
+
+void recording(EditorState& state) {
+  PreviewState& p = state.preview;
+  PenPreview& preview = p.preview;
+  if (preview.recording()) {
+    if (ImGui::Button("Stop")) preview.stop_recording();
+    ImGui::SameLine();
+    ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "recording %zu samples",
+                       preview.performance().size());
+    return;
+  }
+  if (ImGui::Button("Record")) {
+    if (p.source == PenSource::replay) choose_source(state, PenSource::mouse);
+    preview.start_recording();
+  }
+  ImGui::SameLine();
+  const bool have = !preview.performance().empty();
+  ImGui::BeginDisabled(!have);
+  if (ImGui::Button("Replay")) start_replay(state, preview.performance());
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Restart")) preview.restart();
+  if (have) {
+    ImGui::SameLine();
+    const double length = preview.performance().back().t;
+    ImGui::TextDisabled("%.1f s", length);
+  }
+  ImGui::SetNextItemWidth(-90);
+  ImGui::InputText("##motion", p.motion_path, sizeof p.motion_path);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!have);
+  if (ImGui::Button("Export", ImVec2(-1, 0))) export_motion(state);
+  ImGui::EndDisabled();
+  ImGui::SetNextItemWidth(-90);
+  ImGui::InputText("##trace", p.trace_path, sizeof p.trace_path);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!have);
+  if (ImGui::Button("Save", ImVec2(40, 0))) export_trace(state);
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Load", ImVec2(-1, 0))) load_trace(state);
+}
+
+void parameter_plots(const PenPreview& preview) {
+  const std::vector<History>& history = preview.parameter_history();
+  const float row = std::max(
+      (ImGui::GetContentRegionAvail().y - ImGui::GetStyle().ItemSpacing.y * kParameterCount) /
+          kParameterCount,
+      14.0f);
+  for (int k = 0; k < kParameterCount && k < int(history.size()); ++k) {
+    const History& h = history[k];
+    const float latest = h.values[(h.next + History::kLength - 1) % History::kLength];
+    char label[64];
+    std::snprintf(label, sizeof label, "%s %.2f", std::string(parameter_name(Parameter(k))).c_str(),
+                  latest);
+    const auto [lo, hi] = std::minmax_element(h.values.begin(), h.values.end());
+    // A flat line still gets a span, so that noise does not fill the plot.
+    const float span = std::max(*hi - *lo, k == int(Parameter::speed) ? 0.5f : 1.0f);
+    const float mid = (*hi + *lo) / 2;
+    ImGui::PushID(k);
+    ImGui::PlotLines("##p", h.values.data(), History::kLength, h.next, label,
+                     mid - span / 2 - 0.01f, mid + span / 2 + 0.01f,
+                     ImVec2(ImGui::GetContentRegionAvail().x, row));  // PlotLines takes no -1
+    ImGui::PopID();
+  }
+}
+
+}  // namespace
+
+void pen_panel(EditorState& state) {
+  ImGui::Begin("Pen preview");
+  PreviewState& p = state.preview;
+  if (!p.preview.figure()) {
+    ImGui::TextDisabled("%s",
+                        p.preview.error().empty() ? "No set open." : p.preview.error().c_str());
+    ImGui::End();
+    return;
+  }
+  // Controls on the left, the plots beside them.
+  const ImVec2 room = ImGui::GetContentRegionAvail();
+  const float controls = std::clamp(room.x * 0.48f, 200.0f, 320.0f);
+  ImGui::BeginChild("controls", ImVec2(controls, 0));
+  source_status(state);
+  ImGui::Separator();
+  recording(state);
+  ImGui::EndChild();
+  ImGui::SameLine();
+  ImGui::BeginChild("plots", ImVec2(0, 0));
+  ImGui::TextDisabled("motion parameters, last %d s", int(History::kLength / History::kRate));
+  parameter_plots(p.preview);
+  ImGui::EndChild();
+  ImGui::End();
+}
+
+}  // namespace penmime::editor

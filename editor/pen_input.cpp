@@ -1,0 +1,99 @@
+#include "pen_input.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <cmath>
+#include <string>
+
+namespace penmime::editor {
+namespace {
+
+// The first connected gamepad (GLFW's mapping database knows its axes), or -1.
+int first_gamepad() {
+  for (int id = GLFW_JOYSTICK_1; id <= GLFW_JOYSTICK_LAST; ++id)
+    if (glfwJoystickIsGamepad(id)) return id;
+  return -1;
+}
+
+void read_gamepad(PreviewState& p, double dt, double now) {
+  const int id = first_gamepad();
+  GLFWgamepadstate pad;
+  if (id < 0 || !glfwGetGamepadState(id, &pad)) {
+    // No samples: the pen interface lets the figure come to rest.
+    p.gamepad_name.clear();
+    return;
+  }
+  const char* name = glfwGetGamepadName(id);
+  p.gamepad_name = name && *name ? name : "gamepad " + std::to_string(id + 1);
+  GamepadInput in;
+  in.left_x = pad.axes[GLFW_GAMEPAD_AXIS_LEFT_X];
+  in.left_y = pad.axes[GLFW_GAMEPAD_AXIS_LEFT_Y];
+  in.right_x = pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_X];
+  in.right_y = pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_Y];
+  in.left_trigger = pad.axes[GLFW_GAMEPAD_AXIS_LEFT_TRIGGER];
+  in.right_trigger = pad.axes[GLFW_GAMEPAD_AXIS_RIGHT_TRIGGER];
+  p.fresh.push_back(p.gamepad.update(now, dt, in));
+}
+
+}  // namespace
+
+void set_preview(EditorState& state, bool active) {
+  PreviewState& p = state.preview;
+  p.active = active;
+  state.playing = false;
+  if (!active) {
+    state.frame_figure = true;
+    return;
+  }
+  // Looking along +Z from behind: screen right is the tablet's +x (DESIGN §2).
+  state.camera.yaw = float(M_PI);
+  state.camera.pitch = 0.45f;  // high enough to see the arrows on the ground
+  state.camera.distance = 5;
+  state.camera.target = Eigen::Vector3f(0, 0.9f, 0);
+  state.follow = true;
+  state.frame_figure = false;  // wide enough to see where the figure goes
+}
+
+void choose_source(EditorState& state, PenSource source) {
+  PreviewState& p = state.preview;
+  p.source = source;
+  if (source == PenSource::tablet && !p.tablet) p.tablet = std::make_unique<TabletSource>();
+  if (source != PenSource::tablet) p.tablet.reset();  // frees the device for other programs
+  if (source == PenSource::replay) start_replay(state, p.preview.performance());
+}
+
+void start_replay(EditorState& state, std::vector<PenSample> samples) {
+  PreviewState& p = state.preview;
+  p.source = PenSource::replay;
+  p.tablet.reset();
+  p.replay = TraceReplay(std::move(samples));
+  p.replay_elapsed = 0;
+  p.preview.restart();
+}
+
+void advance_preview(EditorState& state, double dt, double now) {
+  PreviewState& p = state.preview;
+  if (!state.document || !p.preview.sync(*state.document)) return;
+  p.fresh.clear();
+  switch (p.source) {
+    case PenSource::mouse:
+      p.fresh.push_back(p.mouse.update(now, p.mouse_input));
+      break;
+    case PenSource::gamepad:
+      read_gamepad(p, dt, now);
+      break;
+    case PenSource::tablet:
+      if (p.tablet) p.tablet->drain(p.fresh);
+      break;
+    case PenSource::replay:
+      p.replay_elapsed += dt;
+      for (const PenSample& s : p.replay.take(p.replay_elapsed)) p.fresh.push_back(s);
+      break;
+  }
+  p.mouse_input = MouseInput{p.mouse_input.left, p.mouse_input.middle, p.mouse_input.right};
+  if (!p.fresh.empty()) p.pen = p.fresh.back();
+  p.preview.update(dt, p.fresh);
+}
+
+}  // namespace penmime::editor

@@ -1,0 +1,19 @@
+#pragma once
+// Drives the preview each frame: keeps the runtime set in step with the
+// document, reads the chosen pen source and advances the figure.
+
+#include "editor_state.h"
+
+namespace penmime::editor {
+
+// Switches the viewport to the pen preview (camera behind the figure, as the
+// tablet is seen: DESIGN §2) or back to clip playback.
+void set_preview(EditorState& state, bool active);
+// Chooses where pen samples come from; a replay starts the figure again.
+void choose_source(EditorState& state, PenSource source);
+// Replays `samples` (a trace, times from any origin) from a fresh figure.
+void start_replay(EditorState& state, std::vector<PenSample> samples);
+// Advances the preview by `dt` seconds; `now` is the pen clock (seconds).
+void advance_preview(EditorState& state, double dt, double now);
+
+}  // namespace penmime::editor

@@ -17,8 +17,12 @@ using nlohmann::json;
 struct RecipeReader {
   std::string path;
 
+  // Keys and values from the file end up in the message: it stays one line.
   [[noreturn]] void fail(const std::string& where, const std::string& reason) const {
-    throw ImportError(path + ": " + where + ": " + reason);
+    std::string message = path + ": " + where + ": " + reason;
+    std::replace_if(
+        message.begin(), message.end(), [](unsigned char c) { return c < 0x20; }, '?');
+    throw ImportError(message);
   }
 
   void only_keys(const json& object, const std::string& where,
@@ -128,6 +132,9 @@ Recipe parse_recipe(std::string_view text, const std::string& path) {
     root = json::parse(text);
   } catch (const json::parse_error& e) {
     throw_syntax_error(path, text, e);
+  } catch (const json::exception& e) {  // a number beyond double range: out_of_range 406
+    const std::string what = e.what();
+    throw ImportError(path + ": " + what.substr(what.find("] ") + 2));
   }
   const RecipeReader reader{path};
   reader.only_keys(root, "recipe", {"name", "config", "examples"});

@@ -12,6 +12,8 @@
 #include <sstream>
 
 #include "penmime/package.h"
+#include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/recipe.h"
 #include "test_support.h"
 
 namespace penmime {
@@ -317,6 +319,23 @@ TEST_F(MotionSetCommands, RecipeErrorsNameTheLineOrTheElement) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, ::testing::StartsWith(recipe + ": examples[0].module: unknown module 'walk'"));
   EXPECT_FALSE(fs::exists(path("out.pmset.sqlite")));
+}
+
+// A number beyond double range escaped as nlohmann's out_of_range exception
+// (found by fuzz_recipe); a key holding a newline gave a two-line message.
+TEST(RecipeReader, OverflowingNumbersAndControlCharactersGiveOneLine) {
+  const auto error_of = [](const std::string& text) {
+    try {
+      parse_recipe(text, "r.json");
+    } catch (const ImportError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(error_of(R"({"examples": [{"file": "a.bvh", "module": "standing", "units": 6e666}]})"),
+            "r.json: number overflow parsing '6e666'");
+  EXPECT_EQ(error_of("{\"bad\\nkey\": 1, \"examples\": []}"),
+            "r.json: recipe: unknown key 'bad?key' (known: name, config, examples)");
 }
 
 }  // namespace

@@ -14,8 +14,15 @@ std::string sql_text(const std::string& s) {
   return out + "'";
 }
 
+// The set's mesh, shared with the renderer that draws it.
+std::shared_ptr<const SkinnedMesh> read_mesh(MotionSetDb& set) {
+  std::optional<SkinnedMesh> mesh = set.mesh();
+  return mesh ? std::make_shared<const SkinnedMesh>(std::move(*mesh)) : nullptr;
+}
+
 // A fresh, private copy of `path` to edit: VACUUM INTO gives a consistent
-// snapshot even while another process has the set open.
+// snapshot even while another process has the set open. The copy is migrated
+// to the current schema when it is opened; the original only when saved.
 std::string make_working_copy(const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() /
@@ -24,8 +31,13 @@ std::string make_working_copy(const std::string& path) {
   fs::create_directories(dir);
   const std::string working = (dir / fs::path(path).filename()).string();
   fs::remove(working);
-  MotionSetDb original = MotionSetDb::open(path, false);
-  original.db().exec("VACUUM INTO " + sql_text(working));
+  try {
+    MotionSetDb::open(path, false);
+  } catch (const DatabaseError&) {
+    // An older schema, which a read-only open does not migrate: the copy will be.
+  }
+  Database original(path, Database::Mode::read_only);
+  original.exec("VACUUM INTO " + sql_text(working));
   return working;
 }
 
@@ -63,7 +75,8 @@ Document::Document(const std::string& path)
     : path_(path),
       working_path_(make_working_copy(path)),
       working_(MotionSetDb::open(working_path_, true)),
-      contents_(read_contents(working_)) {}
+      contents_(read_contents(working_)),
+      mesh_(read_mesh(working_)) {}
 
 Document::~Document() {
   namespace fs = std::filesystem;
@@ -78,9 +91,10 @@ const Clip& Document::clip(int64_t clip_id) {
 }
 
 void Document::apply(const Edit& edit) {
-  // The clip table holds every frame of every clip: read it only when the edit can change it.
+  // The clip and mesh tables hold every frame and vertex: read them only when the edit can change
+  // them.
   const std::vector<std::string> skip =
-      edit.touches_clips ? std::vector<std::string>{} : std::vector<std::string>{"clip"};
+      edit.touches_clips ? std::vector<std::string>{} : std::vector<std::string>{"clip", "mesh"};
   const Snapshot before = read_snapshot(working_.db(), skip);
   edit.apply(working_);
   Change change = difference(before, read_snapshot(working_.db(), skip));
@@ -107,7 +121,10 @@ void Document::redo() {
 }
 
 void Document::changed(bool clips) {
-  if (clips) clips_.clear();  // an undone import may give a clip id to another clip later
+  if (clips) {
+    clips_.clear();  // an undone import may give a clip id to another clip later
+    mesh_ = read_mesh(working_);
+  }
   contents_ = read_contents(working_);
   ++revision_;
 }
@@ -115,6 +132,7 @@ void Document::changed(bool clips) {
 void Document::save() {
   // The original receives the working copy's rows in one transaction: a crash
   // leaves it at the last save, never half-written.
+  MotionSetDb::open(path_, true);  // an older original is migrated first, to hold every table
   Database original(path_, Database::Mode::read_write);
   original.exec("ATTACH DATABASE " + sql_text(working_path_) + " AS working");
   {

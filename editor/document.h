@@ -39,6 +39,8 @@ class Document {
   const SetContents& contents() { return contents_; }
   // Frames of a clip, loaded once per session.
   const Clip& clip(int64_t clip_id);
+  // The set's skinned mesh (nullptr without one), read again when clips change.
+  const std::shared_ptr<const SkinnedMesh>& mesh() const { return mesh_; }
   // Increases with every change of the set (edit, undo, redo).
   int revision() const { return revision_; }
 
@@ -71,6 +73,7 @@ class Document {
   MotionSetDb working_;
   SetContents contents_;
   std::map<int64_t, Clip> clips_;
+  std::shared_ptr<const SkinnedMesh> mesh_;
   std::vector<Step> undo_, redo_;
   int64_t next_step_id_ = 1, saved_state_ = 0;
   int revision_ = 0, validated_revision_ = -1;

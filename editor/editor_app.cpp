@@ -308,9 +308,12 @@ int run_editor(const AppOptions& options) {
       if (last_frame || quit) break;
     }
     if (fixed_step && exit_code == 0)
-      std::printf("{\"frames\":%zu,\"frame_ms_median\":%.2f,\"frame_ms_max\":%.2f}\n",
-                  frame_ms.size(), median(frame_ms),
-                  frame_ms.empty() ? 0.0 : *std::max_element(frame_ms.begin(), frame_ms.end()));
+      std::printf(
+          "{\"frames\":%zu,\"frame_ms_median\":%.2f,\"frame_ms_max\":%.2f,\"viewport_triangles\":"
+          "%ld,\"viewport_draw_calls\":%d}\n",
+          frame_ms.size(), median(frame_ms),
+          frame_ms.empty() ? 0.0 : *std::max_element(frame_ms.begin(), frame_ms.end()),
+          renderer.stats().triangles, renderer.stats().draw_calls);
   }
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();

@@ -48,6 +48,7 @@ FigureDrawing figure_at(EditorState& state) {
   std::vector<Eigen::Affine3f> world(clip.joint_count());
   forward_kinematics(clip.skeleton, pose, clip.root_parent, world);
   for (const Eigen::Affine3f& w : world) out.joints.push_back(w.translation());
+  out.world = std::move(world);
   out.parents = clip.skeleton.parents;
   // A joint whose translation is animated (Bandai's Hips under a static
   // joint_Root) hangs freely from its parent: the offset is no bone.
@@ -67,6 +68,7 @@ FigureDrawing preview_figure(const Figure& figure) {
   FigureDrawing out;
   const MotionSet& set = figure.motion_set();
   for (const Eigen::Affine3f& w : figure.world_transforms()) out.joints.push_back(w.translation());
+  out.world.assign(figure.world_transforms().begin(), figure.world_transforms().end());
   out.parents = set.skeleton.parents;
   out.highlighted.assign(out.joints.size(), false);
   const std::array<bool, 2> contacts = figure.contacts();
@@ -113,7 +115,8 @@ void navigate(EditorState& state, const FigureDrawing& figure, float height) {
     zoom(state.camera, io.MouseWheel);
   if (ImGui::IsWindowFocused() && ImGui::IsKeyPressed(GLFW_KEY_F)) state.frame_figure = true;
   if (state.frame_figure && !figure.joints.empty()) {
-    frame_points(state.camera, figure.joints);
+    frame_points(state.camera,
+                 figure.mesh ? posed_bounds(*figure.mesh, figure.world) : figure.joints);
     state.frame_figure = false;
   } else if (state.follow && !figure.joints.empty()) {
     // Follow over the ground only, so that jumps and crouches stay readable.
@@ -140,6 +143,10 @@ void toolbar(EditorState& state) {
     if (ImGui::Combo("##source", &source, kPenSourceNames)) choose_source(state, PenSource(source));
     ImGui::SameLine();
   }
+  if (state.document && state.document->mesh()) {
+    ImGui::Checkbox("mesh", &state.show_mesh);  // off: the skeleton's capsules
+    ImGui::SameLine();
+  }
   ImGui::Checkbox("follow", &state.follow);
   ImGui::SameLine();
   if (mouse_is_pen(state))
@@ -160,6 +167,7 @@ void viewport_panel(EditorState& state, Renderer& renderer) {
   FigureDrawing figure = live                   ? preview_figure(*live)
                          : state.preview.active ? FigureDrawing{}
                                                 : figure_at(state);
+  if (state.show_mesh && state.document) figure.mesh = state.document->mesh();
   const ImVec2 corner = ImGui::GetCursorScreenPos();
   ImGui::InvisibleButton("view", ImVec2(float(width), float(height)),
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonMiddle |

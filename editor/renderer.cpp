@@ -1,140 +1,240 @@
 #include "renderer.h"
 
-#include <Eigen/Geometry>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 
 namespace penmime::editor {
 namespace {
 
-const char* const kVertexShader = R"(#version 330 core
-layout(location = 0) in vec3 position;
-layout(location = 1) in vec3 normal;
-uniform mat4 model;
+// Lit surfaces: a key light plus a sky/ground ambient and a rim.
+const char* const kLitFragmentShader = R"(#version 330 core
+in vec3 world_normal;
+in vec3 world_position;
+in vec3 surface_color;
+uniform vec3 eye;
+out vec4 out_color;
+void main() {
+  vec3 n = normalize(world_normal);
+  vec3 key = normalize(vec3(0.4, 0.9, 0.5));
+  float diffuse = max(dot(n, key), 0.0);
+  float sky = 0.5 + 0.5 * n.y;
+  vec3 v = normalize(eye - world_position);
+  float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0);
+  out_color = vec4(surface_color * (0.25 + 0.25 * sky + 0.6 * diffuse) + 0.15 * rim, 1.0);
+}
+)";
+
+// One instance per bone or joint ball: the unit ball's lower half is moved to
+// `a`, its upper half to `b`, and the ring between them becomes the side.
+const char* const kCapsuleVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 unit;
+layout(location = 1) in float end;
+layout(location = 2) in vec4 a_radius;
+layout(location = 3) in vec3 b;
+layout(location = 4) in vec3 color;
 uniform mat4 view_projection;
 out vec3 world_normal;
 out vec3 world_position;
+out vec3 surface_color;
 void main() {
-  vec4 w = model * vec4(position, 1.0);
+  vec3 a = a_radius.xyz;
+  float len = length(b - a);
+  vec3 y = len > 1e-5 ? (b - a) / len : vec3(0.0, 1.0, 0.0);
+  vec3 helper = abs(y.y) < 0.99 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+  vec3 x = normalize(cross(helper, y));
+  vec3 n = mat3(x, y, cross(x, y)) * unit;
+  world_normal = n;
+  world_position = mix(a, b, end) + a_radius.w * n;
+  surface_color = color;
+  gl_Position = view_projection * vec4(world_position, 1.0);
+}
+)";
+
+// Linear blend skinning; joint matrices (world * inverse bind) are four
+// RGBA32F texels each in a texture buffer, so any joint count fits.
+const char* const kMeshVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in uvec4 joints;
+layout(location = 3) in vec4 weights;
+uniform samplerBuffer joint_matrices;
+uniform mat4 view_projection;
+uniform vec3 color;
+out vec3 world_normal;
+out vec3 world_position;
+out vec3 surface_color;
+mat4 joint_matrix(uint j) {
+  int t = int(j) * 4;
+  return mat4(texelFetch(joint_matrices, t), texelFetch(joint_matrices, t + 1),
+              texelFetch(joint_matrices, t + 2), texelFetch(joint_matrices, t + 3));
+}
+void main() {
+  mat4 skin = weights.x * joint_matrix(joints.x) + weights.y * joint_matrix(joints.y) +
+              weights.z * joint_matrix(joints.z) + weights.w * joint_matrix(joints.w);
+  vec4 w = skin * vec4(position, 1.0);
   world_position = w.xyz;
-  world_normal = mat3(model) * normal;
+  world_normal = mat3(skin) * normal;
+  surface_color = color;
   gl_Position = view_projection * w;
 }
 )";
 
-// Lit surfaces: a key light plus a sky/ground ambient; unlit lines fade with
-// distance so that the grid does not alias into noise at the horizon.
-const char* const kFragmentShader = R"(#version 330 core
-in vec3 world_normal;
+// Unlit lines fade with distance so that the grid does not alias into noise at the horizon.
+const char* const kLineVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 color;
+uniform mat4 view_projection;
+out vec3 world_position;
+out vec3 line_color;
+void main() {
+  world_position = position;
+  line_color = color;
+  gl_Position = view_projection * vec4(position, 1.0);
+}
+)";
+const char* const kLineFragmentShader = R"(#version 330 core
 in vec3 world_position;
-uniform vec3 color;
-uniform int lit;
+in vec3 line_color;
 uniform vec3 eye;
 out vec4 out_color;
 void main() {
-  if (lit == 1) {
-    vec3 n = normalize(world_normal);
-    vec3 key = normalize(vec3(0.4, 0.9, 0.5));
-    float diffuse = max(dot(n, key), 0.0);
-    float sky = 0.5 + 0.5 * n.y;
-    vec3 v = normalize(eye - world_position);
-    float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0);
-    out_color = vec4(color * (0.25 + 0.25 * sky + 0.6 * diffuse) + 0.15 * rim, 1.0);
-  } else {
-    float fade = clamp(1.0 - length(world_position.xz - eye.xz) / 25.0, 0.0, 1.0);
-    out_color = vec4(color, fade);
-  }
+  float fade = clamp(1.0 - length(world_position.xz - eye.xz) / 25.0, 0.0, 1.0);
+  out_color = vec4(line_color, fade);
 }
 )";
 
-struct Vertex {
-  float position[3];
-  float normal[3];
+// 12 sides and 4 rings per half: round enough at the viewport's scale for
+// 192 triangles a capsule.
+constexpr int kSlices = 12, kHalfRings = 4;
+
+struct CapsuleVertex {
+  float unit[3];
+  float end;
 };
 
-Vertex vertex(const Eigen::Vector3f& p, const Eigen::Vector3f& n) {
-  return {{p.x(), p.y(), p.z()}, {n.x(), n.y(), n.z()}};
-}
+struct LineVertex {
+  float position[3];
+  float color[3];
+};
 
-std::vector<Vertex> sphere_triangles(int slices, int stacks) {
-  auto point = [&](int i, int k) {
-    const float theta = std::numbers::pi_v<float> * k / stacks;
-    const float phi = 2 * std::numbers::pi_v<float> * i / slices;
-    return Eigen::Vector3f(std::sin(theta) * std::cos(phi), std::cos(theta),
-                           std::sin(theta) * std::sin(phi));
-  };
-  std::vector<Vertex> out;
-  for (int k = 0; k < stacks; ++k)
-    for (int i = 0; i < slices; ++i)
-      for (auto [a, b] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}}) {
-        const Eigen::Vector3f p = point(i + a, k + b);
-        out.push_back(vertex(p, p));
-      }
-  return out;
-}
-
-// Radius 1, from y = 0 to y = 1, without caps (spheres close the capsule).
-std::vector<Vertex> cylinder_triangles(int slices) {
-  std::vector<Vertex> out;
-  for (int i = 0; i < slices; ++i)
-    for (auto [a, y] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}}) {
-      const float phi = 2 * std::numbers::pi_v<float> * (i + a) / slices;
-      const Eigen::Vector3f n(std::cos(phi), 0, std::sin(phi));
-      out.push_back(vertex(n + Eigen::Vector3f(0, float(y), 0), n));
+void capsule_mesh(std::vector<CapsuleVertex>& vertices, std::vector<uint16_t>& indices) {
+  // Rings from the lower pole to the upper one; the equator twice (end 0 and end 1).
+  const int rings = 2 * (kHalfRings + 1);
+  for (int r = 0; r < rings; ++r) {
+    const int upper = r > kHalfRings;
+    const float latitude = std::numbers::pi_v<float> / 2 *
+                           (float(upper ? r - kHalfRings - 1 : r) / kHalfRings - (upper ? 0 : 1));
+    for (int i = 0; i < kSlices; ++i) {
+      const float longitude = 2 * std::numbers::pi_v<float> * i / kSlices;
+      vertices.push_back({{std::cos(latitude) * std::cos(longitude), std::sin(latitude),
+                           std::cos(latitude) * std::sin(longitude)},
+                          float(upper)});
     }
-  return out;
+  }
+  auto at = [](int r, int i) { return uint16_t(r * kSlices + i % kSlices); };
+  for (int r = 0; r + 1 < rings; ++r)
+    for (int i = 0; i < kSlices; ++i) {
+      // Counter-clockwise seen from outside; the pole rings are single points.
+      if (r > 0) indices.insert(indices.end(), {at(r, i), at(r + 1, i), at(r, i + 1)});
+      if (r + 2 < rings)
+        indices.insert(indices.end(), {at(r, i + 1), at(r + 1, i), at(r + 1, i + 1)});
+    }
 }
 
-std::vector<Vertex> grid_lines(int half_extent) {
-  std::vector<Vertex> out;
-  const Eigen::Vector3f up = Eigen::Vector3f::UnitY();
+void add_line(std::vector<LineVertex>& out, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+              const Eigen::Vector3f& c) {
+  out.push_back({{a.x(), a.y(), a.z()}, {c.x(), c.y(), c.z()}});
+  out.push_back({{b.x(), b.y(), b.z()}, {c.x(), c.y(), c.z()}});
+}
+
+// Ground grid, 1 m squares, with the X axis in red and the Z axis in blue.
+std::vector<LineVertex> ground_lines(int half_extent) {
+  std::vector<LineVertex> out;
+  const Eigen::Vector3f grey(0.36f, 0.37f, 0.40f);
   const float e = static_cast<float>(half_extent);
   for (int i = -half_extent; i <= half_extent; ++i) {
-    if (i == 0) continue;  // the axes are drawn in colour
-    out.push_back(vertex({float(i), 0, -e}, up));
-    out.push_back(vertex({float(i), 0, e}, up));
-    out.push_back(vertex({-e, 0, float(i)}, up));
-    out.push_back(vertex({e, 0, float(i)}, up));
+    if (i == 0) continue;
+    add_line(out, {float(i), 0, -e}, {float(i), 0, e}, grey);
+    add_line(out, {-e, 0, float(i)}, {e, 0, float(i)}, grey);
   }
+  add_line(out, {-e, 0, 0}, {e, 0, 0}, {0.75f, 0.25f, 0.25f});
+  add_line(out, {0, 0, -e}, {0, 0, e}, {0.25f, 0.40f, 0.85f});
   return out;
 }
+
+template <typename T>
+GLuint static_buffer(GLenum target, const std::vector<T>& data) {
+  GLuint buffer = 0;
+  glGenBuffers(1, &buffer);
+  glBindBuffer(target, buffer);
+  glBufferData(target, data.size() * sizeof(T), data.data(), GL_STATIC_DRAW);
+  return buffer;
+}
+
+void float_attribute(GLuint location, int size, GLsizei stride, size_t offset, GLuint divisor = 0) {
+  glEnableVertexAttribArray(location);
+  glVertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<const void*>(offset));
+  glVertexAttribDivisor(location, divisor);
+}
+
+const Eigen::Vector3f kBoneColor(0.85f, 0.82f, 0.76f), kContactColor(1.0f, 0.55f, 0.15f),
+    kMeshColor(0.80f, 0.78f, 0.74f);
+constexpr float kBoneRadius = 0.022f;
 
 }  // namespace
 
-Renderer::Renderer() : program_(link_program(kVertexShader, kFragmentShader)) {
-  auto upload = [](const std::vector<Vertex>& vertices, GLenum mode) {
-    Mesh m;
-    m.mode = mode;
-    m.count = static_cast<GLsizei>(vertices.size());
-    glGenVertexArrays(1, &m.vao);
-    glBindVertexArray(m.vao);
-    glGenBuffers(1, &m.vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-    glBufferData(GL_ARRAY_BUFFER, vertices.size() * sizeof(Vertex), vertices.data(),
-                 GL_STATIC_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), nullptr);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
-                          reinterpret_cast<void*>(offsetof(Vertex, normal)));
-    glBindVertexArray(0);
-    return m;
+Renderer::Renderer() {
+  auto program = [](const char* vs, const char* fs) {
+    Program p;
+    p.id = link_program(vs, fs);
+    p.view_projection = glGetUniformLocation(p.id, "view_projection");
+    p.eye = glGetUniformLocation(p.id, "eye");
+    p.color = glGetUniformLocation(p.id, "color");
+    p.joint_matrices = glGetUniformLocation(p.id, "joint_matrices");
+    return p;
   };
-  sphere_ = upload(sphere_triangles(16, 10), GL_TRIANGLES);
-  cylinder_ = upload(cylinder_triangles(16), GL_TRIANGLES);
-  grid_ = upload(grid_lines(20), GL_LINES);
-  axes_ = upload({vertex({-20, 0, 0}, {0, 1, 0}), vertex({20, 0, 0}, {0, 1, 0})}, GL_LINES);
+  capsule_program_ = program(kCapsuleVertexShader, kLitFragmentShader);
+  mesh_program_ = program(kMeshVertexShader, kLitFragmentShader);
+  line_program_ = program(kLineVertexShader, kLineFragmentShader);
+
+  std::vector<CapsuleVertex> vertices;
+  std::vector<uint16_t> indices;
+  capsule_mesh(vertices, indices);
+  capsule_index_count_ = static_cast<GLsizei>(indices.size());
+  glGenVertexArrays(1, &capsule_vao_);
+  glBindVertexArray(capsule_vao_);
+  capsule_vertices_ = static_buffer(GL_ARRAY_BUFFER, vertices);
+  float_attribute(0, 3, sizeof(CapsuleVertex), offsetof(CapsuleVertex, unit));
+  float_attribute(1, 1, sizeof(CapsuleVertex), offsetof(CapsuleVertex, end));
+  capsule_indices_ = static_buffer(GL_ELEMENT_ARRAY_BUFFER, indices);
+  glGenBuffers(1, &instance_buffer_);
+  glBindBuffer(GL_ARRAY_BUFFER, instance_buffer_);
+  float_attribute(2, 4, sizeof(Capsule), offsetof(Capsule, a), 1);
+  float_attribute(3, 3, sizeof(Capsule), offsetof(Capsule, b), 1);
+  float_attribute(4, 3, sizeof(Capsule), offsetof(Capsule, color), 1);
+
+  const std::vector<LineVertex> lines = ground_lines(20);
+  line_vertex_count_ = static_cast<GLsizei>(lines.size());
+  glGenVertexArrays(1, &lines_vao_);
+  glBindVertexArray(lines_vao_);
+  lines_buffer_ = static_buffer(GL_ARRAY_BUFFER, lines);
+  float_attribute(0, 3, sizeof(LineVertex), offsetof(LineVertex, position));
+  float_attribute(1, 3, sizeof(LineVertex), offsetof(LineVertex, color));
+  glBindVertexArray(0);
 }
 
 Renderer::~Renderer() {
-  for (Mesh* m : {&sphere_, &cylinder_, &grid_, &axes_}) {
-    glDeleteBuffers(1, &m->vbo);
-    glDeleteVertexArrays(1, &m->vao);
-  }
+  release_mesh();
+  for (GLuint b : {capsule_vertices_, capsule_indices_, instance_buffer_, lines_buffer_})
+    glDeleteBuffers(1, &b);
+  for (GLuint a : {capsule_vao_, lines_vao_}) glDeleteVertexArrays(1, &a);
   glDeleteFramebuffers(1, &framebuffer_);
   glDeleteTextures(1, &color_);
   glDeleteRenderbuffers(1, &depth_);
-  glDeleteProgram(program_);
+  for (const Program* p : {&capsule_program_, &mesh_program_, &line_program_})
+    glDeleteProgram(p->id);
 }
 
 void Renderer::resize(int width, int height) {
@@ -148,8 +248,9 @@ void Renderer::resize(int width, int height) {
   }
   glBindTexture(GL_TEXTURE_2D, color_);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  // Shown at 1:1 in the viewport: nearest sampling is exact and the cheapest.
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glBindRenderbuffer(GL_RENDERBUFFER, depth_);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
@@ -157,65 +258,148 @@ void Renderer::resize(int width, int height) {
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
 }
 
-void Renderer::draw(const Mesh& mesh, const Eigen::Matrix4f& model, const Eigen::Vector3f& color,
-                    bool lit) {
-  glUniformMatrix4fv(glGetUniformLocation(program_, "model"), 1, GL_FALSE, model.data());
-  glUniform3fv(glGetUniformLocation(program_, "color"), 1, color.data());
-  glUniform1i(glGetUniformLocation(program_, "lit"), lit ? 1 : 0);
-  glBindVertexArray(mesh.vao);
-  glDrawArrays(mesh.mode, 0, mesh.count);
+void Renderer::release_mesh() {
+  for (GLuint b : {skin_.vertices, skin_.indices, skin_.matrices}) glDeleteBuffers(1, &b);
+  glDeleteTextures(1, &skin_.texture);
+  glDeleteVertexArrays(1, &skin_.vao);
+  skin_ = {};
+  uploaded_mesh_.reset();
 }
 
-void Renderer::draw_figure(const FigureDrawing& figure) {
-  const Eigen::Vector3f bone_color(0.85f, 0.82f, 0.76f), contact_color(1.0f, 0.55f, 0.15f);
-  const float radius = 0.022f;
+void Renderer::upload_mesh(const std::shared_ptr<const SkinnedMesh>& mesh) {
+  release_mesh();
+  // Interleaved: position, normal, joints (uint16 x 4), weights.
+  struct Vertex {
+    float position[3], normal[3];
+    uint16_t joints[4];
+    float weights[4];
+  };
+  std::vector<Vertex> vertices(mesh->vertex_count());
+  for (size_t v = 0; v < vertices.size(); ++v) {
+    Vertex& out = vertices[v];
+    for (int k = 0; k < 3; ++k) out.position[k] = mesh->positions[v][k];
+    for (int k = 0; k < 3; ++k) out.normal[k] = mesh->normals[v][k];
+    for (int k = 0; k < 4; ++k) out.joints[k] = mesh->joints[v][k];
+    for (int k = 0; k < 4; ++k) out.weights[k] = mesh->weights[v][k];
+  }
+  glGenVertexArrays(1, &skin_.vao);
+  glBindVertexArray(skin_.vao);
+  skin_.vertices = static_buffer(GL_ARRAY_BUFFER, vertices);
+  float_attribute(0, 3, sizeof(Vertex), offsetof(Vertex, position));
+  float_attribute(1, 3, sizeof(Vertex), offsetof(Vertex, normal));
+  glEnableVertexAttribArray(2);
+  glVertexAttribIPointer(2, 4, GL_UNSIGNED_SHORT, sizeof(Vertex),
+                         reinterpret_cast<const void*>(offsetof(Vertex, joints)));
+  float_attribute(3, 4, sizeof(Vertex), offsetof(Vertex, weights));
+  skin_.indices = static_buffer(GL_ELEMENT_ARRAY_BUFFER, mesh->indices);
+  skin_.index_count = static_cast<GLsizei>(mesh->indices.size());
+  glBindVertexArray(0);
+  glGenBuffers(1, &skin_.matrices);
+  glBindBuffer(GL_TEXTURE_BUFFER, skin_.matrices);
+  glBufferData(GL_TEXTURE_BUFFER, mesh->inverse_binds.size() * sizeof(Eigen::Matrix4f), nullptr,
+               GL_STREAM_DRAW);
+  glGenTextures(1, &skin_.texture);
+  glBindTexture(GL_TEXTURE_BUFFER, skin_.texture);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, skin_.matrices);
+  glBindTexture(GL_TEXTURE_BUFFER, 0);
+  joint_matrices_.resize(mesh->inverse_binds.size());
+  uploaded_mesh_ = mesh;
+}
+
+bool Renderer::draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& view_projection) {
+  const std::shared_ptr<const SkinnedMesh>& mesh = figure.mesh;
+  if (!mesh || figure.world.size() != mesh->inverse_binds.size()) return false;
+  if (mesh != uploaded_mesh_) upload_mesh(mesh);
+  for (size_t j = 0; j < figure.world.size(); ++j)
+    joint_matrices_[j] = figure.world[j].matrix() * mesh->inverse_binds[j];
+  glBindBuffer(GL_TEXTURE_BUFFER, skin_.matrices);
+  glBufferSubData(GL_TEXTURE_BUFFER, 0, joint_matrices_.size() * sizeof(Eigen::Matrix4f),
+                  joint_matrices_.data());
+  glUseProgram(mesh_program_.id);
+  glUniformMatrix4fv(mesh_program_.view_projection, 1, GL_FALSE, view_projection.data());
+  glUniform3fv(mesh_program_.color, 1, kMeshColor.data());
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_BUFFER, skin_.texture);
+  glUniform1i(mesh_program_.joint_matrices, 0);
+  glBindVertexArray(skin_.vao);
+  glDrawElements(GL_TRIANGLES, skin_.index_count, GL_UNSIGNED_INT, nullptr);
+  glBindTexture(GL_TEXTURE_BUFFER, 0);
+  ++stats_.draw_calls;
+  stats_.triangles += skin_.index_count / 3;
+  return true;
+}
+
+void Renderer::add_skeleton(const FigureDrawing& figure, bool feet_only) {
+  auto capsule = [&](const Eigen::Vector3f& a, const Eigen::Vector3f& b, float radius,
+                     const Eigen::Vector3f& c) {
+    instances_.push_back(
+        {{a.x(), a.y(), a.z()}, radius, {b.x(), b.y(), b.z()}, {c.x(), c.y(), c.z()}});
+  };
+  const size_t n = figure.joints.size();
   // A joint on no bone (a static root left behind by its animated child) is not drawn.
-  std::vector<bool> on_bone(figure.joints.size(), false);
-  for (size_t j = 0; j < figure.joints.size(); ++j)
-    if (figure.parents[j] >= 0) on_bone[j] = on_bone[figure.parents[j]] = true;
-  for (size_t j = 0; j < figure.joints.size(); ++j) {
-    if (!on_bone[j]) continue;
+  on_bone_.assign(n, false);
+  for (size_t j = 0; j < n; ++j)
+    if (figure.parents[j] >= 0) on_bone_[j] = on_bone_[figure.parents[j]] = true;
+  for (size_t j = 0; j < n; ++j) {
+    if (!on_bone_[j]) continue;
     const bool hot = j < figure.highlighted.size() && figure.highlighted[j];
-    Eigen::Affine3f ball = Eigen::Translation3f(figure.joints[j]) *
-                           Eigen::Scaling(hot ? radius * 1.8f : radius * 1.25f);
-    draw(sphere_, ball.matrix(), hot ? contact_color : bone_color, true);
-    const int p = figure.parents[j];
-    if (p < 0) continue;
-    const Eigen::Vector3f bone = figure.joints[j] - figure.joints[p];
-    const float length = bone.norm();
-    if (length < 1e-4f) continue;
-    // The unit cylinder runs along +Y: turn +Y onto the bone.
-    const Eigen::Quaternionf turn =
-        Eigen::Quaternionf::FromTwoVectors(Eigen::Vector3f::UnitY(), bone / length);
-    const Eigen::Affine3f capsule = Eigen::Translation3f(figure.joints[p]) * turn *
-                                    Eigen::Scaling(Eigen::Vector3f(radius, length, radius));
-    draw(cylinder_, capsule.matrix(), bone_color, true);
+    if (feet_only && !hot) continue;
+    const Eigen::Vector3f& p = figure.joints[j];
+    capsule(p, p, kBoneRadius * (hot ? 1.8f : 1.25f), hot ? kContactColor : kBoneColor);
+    if (feet_only || figure.parents[j] < 0) continue;
+    const Eigen::Vector3f& parent = figure.joints[figure.parents[j]];
+    if ((p - parent).norm() >= 1e-4f) capsule(parent, p, kBoneRadius, kBoneColor);
   }
 }
 
 GLuint Renderer::render(const Camera& camera, const FigureDrawing& figure, int width, int height) {
+  stats_ = {};
   resize(width, height);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
   glViewport(0, 0, width, height);
   glClearColor(0.16f, 0.17f, 0.19f, 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glUseProgram(program_);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_BLEND);
   const Eigen::Matrix4f view_projection =
       camera.projection(float(width) / float(std::max(height, 1))) * camera.view();
-  glUniformMatrix4fv(glGetUniformLocation(program_, "view_projection"), 1, GL_FALSE,
-                     view_projection.data());
   const Eigen::Vector3f eye = camera.eye();
-  glUniform3fv(glGetUniformLocation(program_, "eye"), 1, eye.data());
 
-  draw(grid_, Eigen::Matrix4f::Identity(), {0.36f, 0.37f, 0.40f}, false);
-  draw(axes_, Eigen::Matrix4f::Identity(), {0.75f, 0.25f, 0.25f}, false);  // X
-  Eigen::Affine3f z_axis(
-      Eigen::AngleAxisf(-std::numbers::pi_v<float> / 2, Eigen::Vector3f::UnitY()));
-  draw(axes_, z_axis.matrix(), {0.25f, 0.40f, 0.85f}, false);  // Z
-  draw_figure(figure);
+  // Opaque figure first, so that the depth test spares the grid's blending behind it.
+  for (const Program* p : {&capsule_program_, &mesh_program_}) {
+    glUseProgram(p->id);
+    glUniform3fv(p->eye, 1, eye.data());
+  }
+  const bool mesh_drawn = draw_mesh(figure, view_projection);
+  instances_.clear();
+  add_skeleton(figure, mesh_drawn);
+  if (!instances_.empty()) {
+    glEnable(GL_CULL_FACE);
+    glUseProgram(capsule_program_.id);
+    glUniformMatrix4fv(capsule_program_.view_projection, 1, GL_FALSE, view_projection.data());
+    glBindBuffer(GL_ARRAY_BUFFER, instance_buffer_);
+    if (instances_.size() > instance_capacity_) {
+      instance_capacity_ = instances_.size();
+      glBufferData(GL_ARRAY_BUFFER, instance_capacity_ * sizeof(Capsule), nullptr, GL_STREAM_DRAW);
+    }
+    glBufferSubData(GL_ARRAY_BUFFER, 0, instances_.size() * sizeof(Capsule), instances_.data());
+    glBindVertexArray(capsule_vao_);
+    glDrawElementsInstanced(GL_TRIANGLES, capsule_index_count_, GL_UNSIGNED_SHORT, nullptr,
+                            static_cast<GLsizei>(instances_.size()));
+    glDisable(GL_CULL_FACE);
+    ++stats_.draw_calls;
+    stats_.triangles += long(capsule_index_count_ / 3) * long(instances_.size());
+  }
+
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glUseProgram(line_program_.id);
+  glUniformMatrix4fv(line_program_.view_projection, 1, GL_FALSE, view_projection.data());
+  glUniform3fv(line_program_.eye, 1, eye.data());
+  glBindVertexArray(lines_vao_);
+  glDrawArrays(GL_LINES, 0, line_vertex_count_);
+  ++stats_.draw_calls;
 
   glBindVertexArray(0);
   glUseProgram(0);

@@ -1,13 +1,21 @@
 #pragma once
-// Draws the 3D scene (ground grid, skeleton as shaded capsules) into an
-// offscreen colour texture that the viewport panel shows. Knows nothing of
-// ImGui or of the motion set: it is handed joint positions.
+// Draws the 3D scene (ground grid, skeleton as shaded capsules or the skinned
+// mesh) into an offscreen colour texture that the viewport panel shows. Knows
+// nothing of ImGui or of the motion set: it is handed joint transforms.
+//
+// Cheap on a software rasteriser (llvmpipe): every buffer but the per-frame
+// capsule instances and joint matrices is uploaded once, the skeleton is one
+// instanced draw of one modestly tessellated capsule, nothing is allocated per
+// frame once the vectors have grown, and there is no multisampling.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
 #include <vector>
 
 #include "camera.h"
 #include "gl.h"
+#include "penmime/pipeline/skinned_mesh.h"
 
 namespace penmime::editor {
 
@@ -15,6 +23,16 @@ struct FigureDrawing {
   std::vector<Eigen::Vector3f> joints;  // world positions
   std::vector<int> parents;             // -1 for the root
   std::vector<bool> highlighted;        // joints drawn in the contact colour (planted feet)
+  // With a mesh and one world transform per joint, the mesh skinned to them is
+  // drawn instead of the capsules (planted feet still show as balls).
+  std::vector<Eigen::Affine3f> world;
+  std::shared_ptr<const SkinnedMesh> mesh;
+};
+
+// What the last render() drew, for the frame-time report and tests.
+struct RenderStats {
+  int draw_calls = 0;
+  long triangles = 0;
 };
 
 class Renderer {
@@ -25,20 +43,41 @@ class Renderer {
 
   // Renders into the offscreen target resized to `width` x `height`; returns its colour texture.
   GLuint render(const Camera& camera, const FigureDrawing& figure, int width, int height);
+  const RenderStats& stats() const { return stats_; }
 
  private:
-  struct Mesh {
-    GLuint vao = 0, vbo = 0;
-    GLsizei count = 0;
-    GLenum mode = GL_TRIANGLES;
+  struct Capsule {  // one instance: a segment a..b swept by a ball
+    float a[3], radius, b[3], color[3];
+  };
+  struct Program {
+    GLuint id = 0;
+    GLint view_projection = -1, eye = -1, color = -1, joint_matrices = -1;
+  };
+  struct SkinBuffers {
+    GLuint vao = 0, vertices = 0, indices = 0, matrices = 0, texture = 0;
+    GLsizei index_count = 0;
   };
   void resize(int width, int height);
-  void draw(const Mesh& mesh, const Eigen::Matrix4f& model, const Eigen::Vector3f& color, bool lit);
-  void draw_figure(const FigureDrawing& figure);
+  void add_skeleton(const FigureDrawing& figure, bool feet_only);
+  bool draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& view_projection);
+  void upload_mesh(const std::shared_ptr<const SkinnedMesh>& mesh);
+  void release_mesh();
 
-  GLuint program_ = 0, framebuffer_ = 0, color_ = 0, depth_ = 0;
+  Program capsule_program_, mesh_program_, line_program_;
+  GLuint framebuffer_ = 0, color_ = 0, depth_ = 0;
   int width_ = 0, height_ = 0;
-  Mesh sphere_, cylinder_, grid_, axes_;
+  GLuint capsule_vao_ = 0, capsule_vertices_ = 0, capsule_indices_ = 0, instance_buffer_ = 0;
+  GLsizei capsule_index_count_ = 0;
+  size_t instance_capacity_ = 0;
+  GLuint lines_vao_ = 0, lines_buffer_ = 0;
+  GLsizei line_vertex_count_ = 0;
+  SkinBuffers skin_;
+  std::shared_ptr<const SkinnedMesh> uploaded_mesh_;  // held, so that its address stays unique
+  // Per-frame scratch, kept to reuse its memory.
+  std::vector<Capsule> instances_;
+  std::vector<bool> on_bone_;
+  std::vector<Eigen::Matrix4f> joint_matrices_;
+  RenderStats stats_;
 };
 
 }  // namespace penmime::editor

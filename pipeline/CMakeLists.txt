@@ -21,6 +21,7 @@ add_library(penmime_pipeline
   src/package_writer.cpp
   src/sqlite.cpp
   src/motion_set_db.cpp
+  src/skinned_mesh.cpp
   src/set_edits.cpp
   src/set_assembly.cpp
   src/set_validation.cpp
@@ -28,10 +29,12 @@ add_library(penmime_pipeline
   src/gltf_writer.cpp
   src/studio_rig.cpp src/studio_animation.cpp src/studio_gait.cpp src/studio_in_place.cpp src/studio_motions.cpp
 )
-# The documented schema is the one executed: embed sql/schema.sql as kSchemaSql.
+# The documented schema is the one executed: embed sql/schema.sql as kSchemaSql
+# and each later version's migration (sql/migration_*.sql) beside it.
 file(READ sql/schema.sql PENMIME_SCHEMA_SQL)
+file(READ sql/migration_2_mesh.sql PENMIME_MIGRATION_2_SQL)
 configure_file(sql/schema_sql.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/schema_sql.h @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS sql/schema.sql)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS sql/schema.sql sql/migration_2_mesh.sql)
 target_include_directories(penmime_pipeline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(penmime_pipeline PRIVATE PENMIME_VERSION="${PROJECT_VERSION}")
 target_include_directories(penmime_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

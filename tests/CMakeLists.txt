@@ -70,4 +70,9 @@ if(PENMIME_EDITOR)
     PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
     PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
   add_dependencies(editor_screenshot_test penmime-editor)
+  penmime_test(editor_render_test unit/editor_render_test.cpp unit/editor_screenshots.cpp)
+  target_link_libraries(editor_render_test PRIVATE PkgConfig::stb SQLite::SQLite3)
+  target_compile_definitions(editor_render_test PRIVATE PENMIME_EDITOR_BIN="$<TARGET_FILE:penmime-editor>"
+    PENMIME_MOTIONSETS="${PROJECT_SOURCE_DIR}/motionsets")
+  add_dependencies(editor_render_test penmime-editor)
 endif()

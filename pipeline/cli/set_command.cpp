@@ -217,6 +217,8 @@ void add_add(CLI::App& set_cmd, CommandBody& body) {
       for (const std::string& c : report.clips_present)
         std::printf("clip %s is already in the set (no change)\n", c.c_str());
       print_list("added examples", report.examples_added);
+      if (!report.mesh_added.empty())
+        std::printf("added the skinned mesh of %s\n", report.mesh_added.c_str());
       print_warnings(report.warnings);
       return 0;
     };

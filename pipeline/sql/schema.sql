@@ -1,4 +1,5 @@
--- penmime motion-set database (*.pmset.sqlite), schema version 1.
+-- penmime motion-set database (*.pmset.sqlite), schema version 1; later
+-- versions add to it through the migrations beside it (migration_*.sql).
 -- One file per motion set; the single source of truth for the editor and the
 -- pipeline (DESIGN §4). The runtime never opens it: `penmime export` turns it
 -- into a package. Opened with foreign_keys=ON and journal_mode=WAL; every

@@ -16,8 +16,8 @@ static_assert(std::endian::native == std::endian::little,
 constexpr int kFloatsPerJointFrame = 7;  // rotation w x y z, translation x y z
 
 // Forward migrations: kMigrations[v] takes a file from version v to v + 1.
-// Version 0 is an empty file; version 1 is schema.sql.
-const char* const kMigrations[] = {kSchemaSql};
+// Version 0 is an empty file; version 1 is schema.sql; 2 adds the skinned mesh.
+const char* const kMigrations[] = {kSchemaSql, kMigration2Sql};
 static_assert(std::size(kMigrations) == kSchemaVersion);
 
 std::vector<float> pack_frames(const Clip& clip) {
@@ -38,6 +38,20 @@ std::vector<T> floats_of(const std::vector<uint8_t>& bytes) {
   return out;
 }
 
+// A BLOB of exactly `count` elements of T (Eigen fixed-size types are plain arrays).
+template <typename T>
+bool read_array(const std::vector<uint8_t>& bytes, size_t count, std::vector<T>& out) {
+  if (bytes.size() != count * sizeof(T)) return false;
+  out.resize(count);
+  std::memcpy(static_cast<void*>(out.data()), bytes.data(), bytes.size());
+  return true;
+}
+
+template <typename T>
+void bind_array(Statement& s, int index, const std::vector<T>& values) {
+  s.bind_blob(index, values.data(), values.size() * sizeof(T));
+}
+
 const char* foot_name(Foot f) {
   return f == Foot::left ? "left" : "right";
 }
@@ -52,7 +66,7 @@ MotionSetDb MotionSetDb::create(const std::string& path, const std::string& name
   {
     Database db(temp, Database::Mode::create);
     Transaction t(db);
-    db.exec(kMigrations[0]);
+    for (const char* migration : kMigrations) db.exec(migration);
     db.prepare(
           "INSERT INTO meta(key, value) VALUES ('schema_version', ?), ('name', ?), ('created_by', "
           "?)")
@@ -361,6 +375,50 @@ void MotionSetDb::replace_contacts(int64_t clip_id, const std::vector<FootContac
         .bind(3, int64_t{c.first_frame})
         .bind(4, int64_t{c.last_frame})
         .run();
+}
+
+std::optional<SkinnedMesh> MotionSetDb::mesh() {
+  Statement s = db_->prepare(
+      "SELECT vertex_count, index_count, positions, normals, joints, weights, indices, "
+      "inverse_binds FROM mesh");
+  if (!s.step()) return std::nullopt;
+  SkinnedMesh m;
+  const size_t vertices = static_cast<size_t>(s.integer(0));
+  const size_t indices = static_cast<size_t>(s.integer(1));
+  const size_t joints = static_cast<size_t>(skeleton().joint_count());
+  const bool whole =
+      read_array(s.blob(2), vertices, m.positions) && read_array(s.blob(3), vertices, m.normals) &&
+      read_array(s.blob(4), vertices, m.joints) && read_array(s.blob(5), vertices, m.weights) &&
+      read_array(s.blob(6), indices, m.indices) && read_array(s.blob(7), joints, m.inverse_binds);
+  const std::string problem = whole ? skinned_mesh_problem(m, int(joints)) : "a wrong BLOB size";
+  if (!problem.empty()) throw DatabaseError(path() + ": the mesh is damaged: " + problem);
+  return m;
+}
+
+void MotionSetDb::insert_mesh(const SkinnedMesh& mesh, const std::string& source_path,
+                              const std::string& content_hash) {
+  const std::string problem = skinned_mesh_problem(mesh, skeleton().joint_count());
+  if (!problem.empty())
+    throw DatabaseError(path() + ": the mesh of " + source_path +
+                        " does not fit the set: " + problem);
+  Statement s = db_->prepare(
+      "INSERT INTO mesh(id, source_path, content_hash, vertex_count, index_count, positions, "
+      "normals, joints, weights, indices, inverse_binds) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  s.bind(1, source_path).bind(2, content_hash);
+  s.bind(3, static_cast<int64_t>(mesh.vertex_count()));
+  s.bind(4, static_cast<int64_t>(mesh.indices.size()));
+  bind_array(s, 5, mesh.positions);
+  bind_array(s, 6, mesh.normals);
+  bind_array(s, 7, mesh.joints);
+  bind_array(s, 8, mesh.weights);
+  bind_array(s, 9, mesh.indices);
+  bind_array(s, 10, mesh.inverse_binds);
+  s.run();
+}
+
+std::string MotionSetDb::mesh_source_hash() {
+  Statement s = db_->prepare("SELECT content_hash FROM mesh");
+  return s.step() ? s.text(0) : std::string();
 }
 
 InterfaceConfig MotionSetDb::config() {

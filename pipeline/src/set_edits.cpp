@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "penmime/pipeline/example_parameters.h"
@@ -10,6 +11,7 @@
 #include "penmime/pipeline/import.h"
 #include "penmime/pipeline/keyframes.h"
 #include "penmime/pipeline/leg_joints.h"
+#include "penmime/pipeline/skinned_mesh.h"
 
 namespace penmime {
 namespace {
@@ -35,7 +37,8 @@ std::string world_frame_json(const WorldFrame& frame) {
 struct ImportedClip {
   Clip clip;
   std::string source_path, content_hash, world_frame;
-  std::optional<int64_t> id;  // set when the set already holds it
+  std::optional<int64_t> id;                // set when the set already holds it
+  std::shared_ptr<const SkinnedMesh> mesh;  // its file's skinned mesh, if any
 };
 
 std::vector<ImportedClip> import_clips(const AddRequest& request, const Progress& progress) {
@@ -46,11 +49,15 @@ std::vector<ImportedClip> import_clips(const AddRequest& request, const Progress
     Asset asset = import_file(path);
     const WorldFrame frame = detect_world_frame(asset, request.world);
     apply_world_frame(asset, frame);
+    std::shared_ptr<const SkinnedMesh> mesh;
+    if (std::optional<SkinnedMesh> m = skinned_mesh(asset))
+      mesh = std::make_shared<const SkinnedMesh>(std::move(*m));
     bool found = false;
     for (Clip& clip : asset.clips) {
       if (request.clip && clip.name != *request.clip) continue;
       found = true;
-      out.push_back({std::move(clip), path, hex(asset.content_hash), world_frame_json(frame), {}});
+      out.push_back(
+          {std::move(clip), path, hex(asset.content_hash), world_frame_json(frame), {}, mesh});
     }
     if (!found) {
       std::string names;
@@ -209,6 +216,15 @@ AddReport add_to_set(MotionSetDb& set, const AddRequest& request, const Progress
     c.id = set.insert_clip(c.clip, c.source_path, c.content_hash, c.world_frame);
     set.replace_contacts(*c.id, contacts[i]);
     report.clips_added.push_back(c.clip.name);
+  }
+  // The first file with a skin gives the set its mesh (every clip here has the set's skeleton).
+  if (set.mesh_source_hash().empty()) {
+    const auto skinned = std::find_if(imported.begin(), imported.end(),
+                                      [](const ImportedClip& c) { return c.mesh != nullptr; });
+    if (skinned != imported.end()) {
+      set.insert_mesh(*skinned->mesh, skinned->source_path, skinned->content_hash);
+      report.mesh_added = skinned->source_path;
+    }
   }
   for (const PlannedExample& p : planned) {
     const ImportedClip& c = imported[p.clip];

@@ -12,8 +12,12 @@
 #include <sstream>
 
 #include "penmime/package.h"
+#include "penmime/pipeline/import.h"
 #include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/motion_set_db.h"
 #include "penmime/pipeline/recipe.h"
+#include "penmime/pipeline/skinned_mesh.h"
+#include "penmime/pipeline/world_frame.h"
 #include "test_support.h"
 
 namespace penmime {
@@ -300,9 +304,63 @@ TEST_F(MotionSetCommands, NewerSchemaIsRefusedWithAClearMessage) {
   sqlite3_close(db);
   const auto r = run("set info " + in_quotes(set));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(
-      r.err,
-      set + ": schema version 99 is newer than this penmime understands (1); update penmime\n");
+  EXPECT_EQ(r.err, set + ": schema version 99 is newer than this penmime understands (" +
+                       std::to_string(kSchemaVersion) + "); update penmime\n");
+}
+
+// The robot's mesh as the importer gives it, normalised like its clips.
+SkinnedMesh imported_robot_mesh(const std::string& path) {
+  Asset asset = import_file(path);
+  apply_world_frame(asset, detect_world_frame(asset, {}));
+  return skinned_mesh(asset).value();
+}
+
+TEST_F(MotionSetCommands, SkinnedMeshOfTheFirstGltfRoundTrips) {
+  PENMIME_SHARED_OR_SKIP(robot, "gltf/RobotExpressive.glb");
+  const std::string set = path("robot.pmset.sqlite");
+  ASSERT_EQ(run("set new " + in_quotes(set) + " --name robot").exit_code, 0);
+  const auto r = run("set add " + in_quotes(set) + " " + in_quotes(robot) + " --clip Idle");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, ::testing::HasSubstr("added the skinned mesh of " + robot));
+  const SkinnedMesh expected = imported_robot_mesh(robot);
+  MotionSetDb db = MotionSetDb::open(set, false);
+  const std::optional<SkinnedMesh> mesh = db.mesh();
+  ASSERT_TRUE(mesh);
+  EXPECT_EQ(mesh->vertex_count(), 7214u);  // every primitive of the file (its README)
+  EXPECT_EQ(mesh->indices.size(), 9711u);
+  EXPECT_EQ(mesh->positions, expected.positions);
+  EXPECT_EQ(mesh->normals, expected.normals);
+  EXPECT_EQ(mesh->joints, expected.joints);
+  EXPECT_EQ(mesh->weights, expected.weights);
+  EXPECT_EQ(mesh->indices, expected.indices);
+  EXPECT_EQ(mesh->inverse_binds, expected.inverse_binds);
+  ASSERT_EQ(mesh->inverse_binds.size(), size_t(db.skeleton().joint_count()));
+  for (const Eigen::Vector4f& w : mesh->weights) ASSERT_NEAR(w.sum(), 1.0f, 1e-5f);
+}
+
+TEST_F(MotionSetCommands, VersionOneSetMigratesAndTakesAMesh) {
+  PENMIME_SHARED_OR_SKIP(robot, "gltf/RobotExpressive.glb");
+  // A version 1 file is a version 2 one without the mesh table.
+  const std::string set = walk_set();
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(set.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "DROP TABLE mesh; UPDATE meta SET value = '1' WHERE key = "
+                         "'schema_version'",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  const auto refused = run("set info " + in_quotes(set));
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, ::testing::HasSubstr("needs migrating"));
+  {
+    MotionSetDb migrated = MotionSetDb::open(set, true);
+    EXPECT_FALSE(migrated.mesh());
+  }
+  EXPECT_EQ(run("set info " + in_quotes(set)).exit_code, 0);
+  // Bandai's skeleton is not the robot's: no mesh joins the set.
+  EXPECT_EQ(run("set add " + in_quotes(set) + " " + in_quotes(robot)).exit_code, 2);
+  EXPECT_FALSE(MotionSetDb::open(set, false).mesh());
 }
 
 TEST_F(MotionSetCommands, RecipeErrorsNameTheLineOrTheElement) {

@@ -12,11 +12,12 @@
 #include "penmime/clip.h"
 #include "penmime/motion_set.h"
 #include "penmime/pipeline/clip_annotations.h"
+#include "penmime/pipeline/skinned_mesh.h"
 #include "penmime/pipeline/sqlite.h"
 
 namespace penmime {
 
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;  // 2: the skinned mesh
 
 struct ClipRecord {
   int64_t id = 0;
@@ -82,6 +83,15 @@ class MotionSetDb {
 
   std::vector<FootContact> contacts(int64_t clip_id);
   void replace_contacts(int64_t clip_id, const std::vector<FootContact>& contacts);
+
+  // The figure's skinned mesh, if the set has one (schema version 2).
+  std::optional<SkinnedMesh> mesh();
+  // Stores the set's mesh (from `source_path`); throws DatabaseError when the
+  // set has one already or the mesh does not fit the set's skeleton.
+  void insert_mesh(const SkinnedMesh& mesh, const std::string& source_path,
+                   const std::string& content_hash);
+  // The content hash of the mesh's source file, or "" without a mesh.
+  std::string mesh_source_hash();
 
   InterfaceConfig config();
   // False when `key` is no InterfaceConfig field.

@@ -40,6 +40,7 @@ struct AddRequest {
 struct AddReport {
   std::vector<std::string> clips_added, clips_present;  // clip names
   std::vector<std::string> examples_added;              // example names
+  std::string mesh_added;  // the file that gave the set its skinned mesh, or ""
   std::vector<std::string> warnings;
 };
 

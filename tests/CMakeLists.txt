@@ -61,7 +61,8 @@ if(PENMIME_EDITOR)
   penmime_test(pen_emulation_test unit/pen_emulation_test.cpp)
   target_link_libraries(pen_emulation_test PRIVATE penmime_editor_core)
   target_compile_definitions(pen_emulation_test PRIVATE
-    PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg")
+    PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
+    PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite")
   penmime_test(editor_import_test unit/editor_import_test.cpp)
   target_link_libraries(editor_import_test PRIVATE penmime_editor_core)
   penmime_test(editor_screenshot_test unit/editor_screenshot_test.cpp)

@@ -11,6 +11,7 @@
 #include "pen_emulation.h"
 #include "pen_preview.h"
 #include "penmime/package.h"
+#include "test_support.h"
 
 namespace penmime::editor {
 namespace {
@@ -179,6 +180,54 @@ TEST_F(StudioFigure, PerformanceMotionCoversTheTraceAndComesToRest) {
   const int root = 0;
   EXPECT_GT(motion.translation(motion.frame_count - 1, root).z(),
             motion.translation(0, root).z() + 1.0f);
+}
+
+TEST(PenPreviewSync, ASetWithoutExamplesGivesAReasonNotAFigure) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("preview-empty-" + std::to_string(::getpid()) + ".pmset.sqlite"))
+                               .string();
+  const test::CommandResult made = test::run_penmime("set new '" + path + "' --name empty");
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  {
+    Document document(path);
+    PenPreview preview;
+    EXPECT_FALSE(preview.sync(document));
+    EXPECT_EQ(preview.figure(), nullptr);
+    EXPECT_FALSE(preview.error().empty());
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(PenPreviewSync, TheStudioSetStandsReadyAndFollowsEdits) {
+  if (!std::filesystem::exists(PENMIME_STUDIO_SET))
+    GTEST_SKIP() << "the studio set is not built: " PENMIME_STUDIO_SET;
+  Document document(PENMIME_STUDIO_SET);
+  PenPreview preview;
+  ASSERT_TRUE(preview.sync(document)) << preview.error();
+  EXPECT_EQ(preview.figure()->module(), ModuleKind::standing);
+  const Figure* first = preview.figure();
+  EXPECT_TRUE(preview.sync(document));
+  EXPECT_EQ(preview.figure(), first) << "no change, no new assembly";
+  // A parameter typed in is a change of the set: the preview assembles it again.
+  const ExampleRecord walk =
+      document.contents().examples.at(0);  // a copy: apply() rereads the contents
+  document.apply(set_parameter(walk.name, module_parameters(walk.module).front(), 0.123));
+  ASSERT_TRUE(preview.sync(document)) << preview.error();
+  float value = -1;
+  for (const Module& m : preview.motion_set()->modules)
+    for (const Example& e : m.examples)
+      if (e.name == walk.name) value = e.parameters.front();
+  EXPECT_FLOAT_EQ(value, 0.123f) << "the preview blends the edited set";
+  preview.start_recording();
+  PenSample s;
+  s.in_range = true;
+  for (int k = 1; k <= 3; ++k) {
+    s.t = 10 + k * kFrame;
+    preview.update(kFrame, std::span(&s, 1));
+  }
+  preview.stop_recording();
+  ASSERT_EQ(preview.performance().size(), 3u);
+  EXPECT_DOUBLE_EQ(preview.performance().front().t, 0) << "a recorded trace starts at 0";
 }
 
 TEST(TraceReplay, HandsOverSamplesAsTheClockPasses) {

@@ -65,7 +65,7 @@ if(PENMIME_EDITOR)
     PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite")
   penmime_test(editor_import_test unit/editor_import_test.cpp)
   target_link_libraries(editor_import_test PRIVATE penmime_editor_core)
-  penmime_test(editor_screenshot_test unit/editor_screenshot_test.cpp)
+  penmime_test(editor_screenshot_test unit/editor_screenshot_test.cpp unit/editor_screenshots.cpp)
   target_link_libraries(editor_screenshot_test PRIVATE PkgConfig::stb)
   target_compile_definitions(editor_screenshot_test PRIVATE PENMIME_EDITOR_BIN="$<TARGET_FILE:penmime-editor>"
     PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"

@@ -5,15 +5,14 @@
 // the figure stands, walks and jumps.
 
 #include <gtest/gtest.h>
-#include <stb/stb_image.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <set>
 
+#include "editor_screenshots.h"
 #include "test_support.h"
 
 namespace penmime {
@@ -21,44 +20,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Image {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;
-  const unsigned char* at(int x, int y) const { return &rgb[(size_t(y) * width + x) * 3]; }
-};
-
-Image load_png(const std::string& path) {
-  Image image;
-  int channels = 0;
-  unsigned char* data = stbi_load(path.c_str(), &image.width, &image.height, &channels, 3);
-  if (!data) return image;
-  image.rgb.assign(data, data + size_t(image.width) * image.height * 3);
-  stbi_image_free(data);
-  return image;
-}
-
-// Distinct colours in a rectangle (a flat image has one).
-size_t colours(const Image& image, int x0, int y0, int x1, int y1) {
-  std::set<uint32_t> seen;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) {
-      const unsigned char* p = image.at(x, y);
-      seen.insert(p[0] << 16 | p[1] << 8 | p[2]);
-    }
-  return seen.size();
-}
-
-bool bone_colour(const unsigned char* p) {
-  return p[0] > 120 && p[0] >= p[2] && p[0] - p[2] < 60 && p[1] > 100;
-}
-
-// Pixels of the bone colour (light, warm grey) in the viewport: the figure.
-int figure_pixels(const Image& image, int x0, int y0, int x1, int y1) {
-  int n = 0;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) n += bone_colour(image.at(x, y));
-  return n;
-}
+using test::bone_colour;
+using test::colours;
+using test::figure_pixels;
+using test::Image;
+using test::load_png;
 
 // Pixels that are bone-coloured in one image and not in the other.
 int figure_difference(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {

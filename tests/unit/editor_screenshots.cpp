@@ -28,13 +28,14 @@ size_t colours(const Image& image, int x0, int y0, int x1, int y1) {
   return seen.size();
 }
 
+bool bone_colour(const unsigned char* p) {
+  return p[0] > 120 && p[0] >= p[2] && p[0] - p[2] < 60 && p[1] > 100;
+}
+
 int figure_pixels(const Image& image, int x0, int y0, int x1, int y1) {
   int n = 0;
   for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) {
-      const unsigned char* p = image.at(x, y);
-      if (p[0] > 120 && p[0] >= p[2] && p[0] - p[2] < 60 && p[1] > 100) ++n;
-    }
+    for (int x = x0; x < x1; ++x) n += bone_colour(image.at(x, y));
   return n;
 }
 

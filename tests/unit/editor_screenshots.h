@@ -17,7 +17,9 @@ struct Image {
 Image load_png(const std::string& path);
 // Distinct colours in a rectangle (a flat image has one).
 size_t colours(const Image& image, int x0, int y0, int x1, int y1);
-// Pixels of the bone colour (light, warm grey) in a rectangle: the figure.
+// The bone colour: light, warm grey (the mesh's lit side has it too).
+bool bone_colour(const unsigned char* rgb);
+// Pixels of the bone colour in a rectangle: the figure.
 int figure_pixels(const Image& image, int x0, int y0, int x1, int y1);
 
 // Runs penmime-editor on `set` under a private X server, 1280x720, rendering

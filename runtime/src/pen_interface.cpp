@@ -95,7 +95,7 @@ const PenIntent& PenInterface::update(double now, const CharacterFrame& figure,
     intent_.parameters[int(Parameter::speed)] = 0;
     return intent_;
   }
-  if (clock_ < 0) clock_ = ring_[head_].t - kTick;
+  if (std::isnan(clock_)) clock_ = ring_[head_].t - kTick;
   while (clock_ + kTick <= now) {
     clock_ += kTick;
     tick(pen_at(clock_), figure, current);

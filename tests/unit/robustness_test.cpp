@@ -113,8 +113,18 @@ TEST_F(Robustness, AMillionHostileSamplesNeverBreakTheFigure) {
   float fastest_seen = 0;
   int non_finite_frames = 0, locomotion_frames = 0;
   for (int sent = 0; sent < kSamples; sent += kPerUpdate) {
+    if (pen.chance(0.001)) {  // a gap of seconds: the figure goes on without samples
+      const double gap = pen.uniform(1, 5);
+      for (double waited = 0; waited < gap;) {
+        const double step = pen.uniform(0, 0.1);
+        figure.update(step);
+        if (!all_finite(figure)) ++non_finite_frames;
+        waited += step;
+        window_time += step;
+        device_time += step;
+      }
+    }
     const double dt = pen.uniform(0, 0.1);
-    if (pen.chance(0.001)) device_time += pen.uniform(1, 5);  // a gap of seconds
     for (int k = 0; k < kPerUpdate; ++k)
       batch[k] = pen.next(device_time + dt * (k + 1) / kPerUpdate);
     device_time += dt;
@@ -143,13 +153,17 @@ TEST_F(Robustness, AMillionHostileSamplesNeverBreakTheFigure) {
   // The input stops: within a few seconds the figure stands still.
   constexpr double kFrame = 1 / 60.0;
   for (int frame = 0; frame < 4 * 60; ++frame) figure.update(kFrame);
-  const Eigen::Vector2f before = figure.character_frame().ground_position;
-  for (int frame = 0; frame < 60; ++frame) {
+  // At rest: it stays put for 6 s more. Not "no motion at all": a standing
+  // example's idle sway moves the character frame a few centimetres and back.
+  const Eigen::Vector2f rest = figure.character_frame().ground_position;
+  float farthest = 0;
+  for (int frame = 0; frame < 6 * 60; ++frame) {
     figure.update(kFrame);
     ASSERT_TRUE(all_finite(figure));
+    farthest = std::max(farthest, (figure.character_frame().ground_position - rest).norm());
   }
-  EXPECT_LT((figure.character_frame().ground_position - before).norm(), 0.02f)
-      << "still moving 4 s after the input stopped";
+  EXPECT_LT(farthest, 0.1f) << "still going 4 s after the input stopped, in "
+                            << module_name(figure.module());
   EXPECT_EQ(figure.module(), ModuleKind::standing);
 }
 

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 
@@ -64,7 +65,8 @@ class PenInterface {
   static constexpr int kRing = 256;
   std::array<PenSample, kRing> ring_{};
   int head_ = 0, count_ = 0;
-  double clock_ = -1;             // time of the last tick; < 0 before the first sample
+  // Time of the last tick; NaN before the first sample (sample times may be negative).
+  double clock_ = std::numeric_limits<double>::quiet_NaN();
   double last_sample_time_ = -1;  // when input last arrived (input stops -> rest)
   float previous_pressure_ = 0;
   double forward_until_ = -1;               // a slight forward motion allows a turn until then

@@ -12,7 +12,9 @@
 namespace penmime::studio {
 
 inline constexpr double kGravity = 9.81;  // m/s², for every flight
-inline constexpr double kFps = 60.0;
+// 30 fps, as games ship animation: the runtime interpolates between frames, and
+// half the frames halve the package and its load time.
+inline constexpr double kFps = 30.0;
 
 double smoothstep(double x);  // 0 at x <= 0, 1 at x >= 1, flat at both ends
 

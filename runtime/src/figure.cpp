@@ -1,12 +1,21 @@
 #include "penmime/figure.h"
 
+#include <cmath>
+
 namespace penmime {
 
 Figure::Figure(const MotionSet& set, const FigureOptions& options)
     : set_(set), engine_(set, options.engine), pen_(options.config.value_or(set.config)) {}
 
 void Figure::update(double dt, std::span<const PenSample> samples) {
-  if (!clock_offset_ && !samples.empty()) clock_offset_ = samples.front().t - time_;
+  // Aligned on the first sample with a usable time: a NaN or infinite first
+  // stamp would otherwise leave the clock unusable for good.
+  if (!clock_offset_)
+    for (const PenSample& s : samples)
+      if (std::isfinite(s.t)) {
+        clock_offset_ = s.t - time_;
+        break;
+      }
   pen_.push(samples);
   time_ += dt;
   const PenIntent& intent =

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "penmime/figure.h"
@@ -165,6 +166,29 @@ TEST_F(Robustness, AMillionHostileSamplesNeverBreakTheFigure) {
   EXPECT_LT(farthest, 0.1f) << "still going 4 s after the input stopped, in "
                             << module_name(figure.module());
   EXPECT_EQ(figure.module(), ModuleKind::standing);
+}
+
+// A device whose very first time stamp is broken must not stop the figure's
+// clock for good: it aligns on the first usable stamp instead.
+TEST_F(Robustness, ABrokenFirstTimeStampDoesNotStopTheFigure) {
+  Figure figure(*loaded_.set);
+  constexpr double kFrame = 1.0 / 60;
+  PenSample first;
+  first.t = std::numeric_limits<double>::quiet_NaN();
+  figure.update(kFrame, std::span(&first, 1));
+  // Then a steady stroke, 60 mm/s, from a device clock at 1000 s.
+  for (int frame = 1; frame < 4 * 60; ++frame) {
+    PenSample s;
+    s.t = 1000 + frame * kFrame;
+    s.x = 150;
+    s.y = float(200 - 60 * frame * kFrame);  // away from the user: walk forward
+    s.pressure = 0.4f;
+    s.buttons = 1;
+    s.in_range = true;
+    figure.update(kFrame, std::span(&s, 1));
+  }
+  EXPECT_EQ(figure.module(), ModuleKind::locomotion);
+  EXPECT_GT(figure.character_frame().ground_position.norm(), 1.0f);
 }
 
 }  // namespace

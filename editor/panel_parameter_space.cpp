@@ -5,9 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <span>
 
 #include "panels.h"
+#include "penmime/blend_weights.h"
 
 namespace penmime::editor {
 namespace {
@@ -16,6 +18,65 @@ struct PlotPoint {
   const ExampleRecord* example;
   double x, y;
 };
+
+// The module's fitted blend, for shading where it extrapolates, with the
+// values of the parameters that are not on the plot's axes.
+struct Coverage {
+  const Module* module;
+  ParameterValues fixed;
+  Parameter x, y;
+};
+
+// How far the runtime's blend extrapolates at `p` (Parameter order): the
+// most negative cardinal weight (0 among the examples), and how far `p` lies
+// beyond the examples' box along the parameters `along`, in units of the fade
+// margin (past 1 the runtime clamps).
+struct Extrapolation {
+  float negative_weight = 0, beyond_box = 0;
+};
+Extrapolation extrapolation(const Module& module, const ParameterValues& p,
+                            std::span<const Parameter> along) {
+  const BlendBasis& basis = module.basis;
+  float q[kMaxBlendDims], weights[kMaxBlendExamples];
+  float values[kMaxBlendDims];
+  Extrapolation out;
+  for (int d = 0; d < basis.dims; ++d) {
+    values[d] = p[int(module.parameters[d])];
+    q[d] = (values[d] - basis.offset[d]) * basis.scale[d];
+    if (std::find(along.begin(), along.end(), module.parameters[d]) != along.end())
+      out.beyond_box =
+          std::max(out.beyond_box, (std::abs(q[d]) - kBlendExampleHalfWidth) / kBlendMargin);
+  }
+  blend_weights_unclamped(basis, values, weights);
+  for (int e = 0; e < basis.examples; ++e)
+    out.negative_weight = std::max(out.negative_weight, -weights[e]);
+  return out;
+}
+
+// Cells of the plot tinted amber where the blend leans on negative weights,
+// red beyond the examples' range, where the runtime fades to convex weights
+// and then clamps: the places a pen will not get what it asks for.
+void shade_coverage(ImDrawList* draw, const Coverage& c, ImVec2 lo, ImVec2 hi, ImVec2 corner,
+                    ImVec2 extent) {
+  constexpr int kColumns = 40, kRows = 30;
+  const float w = extent.x / kColumns, h = extent.y / kRows;
+  ParameterValues p = c.fixed;
+  for (int i = 0; i < kColumns; ++i)
+    for (int j = 0; j < kRows; ++j) {
+      p[int(c.x)] = lo.x + (hi.x - lo.x) * (i + 0.5f) / kColumns;
+      p[int(c.y)] = hi.y - (hi.y - lo.y) * (j + 0.5f) / kRows;
+      const Parameter axes[] = {c.x, c.y};
+      const Extrapolation e = extrapolation(*c.module, p, axes);
+      ImU32 color = 0;
+      if (e.beyond_box > 0)
+        color = IM_COL32(200, 70, 60, int(40 + 50 * std::min(e.beyond_box, 1.0f)));
+      else if (e.negative_weight > 0.05f)
+        color = IM_COL32(220, 160, 50, int(25 + 70 * std::min(e.negative_weight / 0.3f, 1.0f)));
+      if (color)
+        draw->AddRectFilled(ImVec2(corner.x + i * w, corner.y + j * h),
+                            ImVec2(corner.x + (i + 1) * w, corner.y + (j + 1) * h), color);
+    }
+}
 
 double parameter_value(const std::vector<ParameterRecord>& parameters, Parameter p) {
   for (const ParameterRecord& r : parameters)
@@ -34,9 +95,20 @@ void axis_choices(EditorState& state, const std::vector<Parameter>& axes) {
   }
 }
 
-// `current`: the preview figure's parameter point, if any.
+// The examples' mean parameter values: where the plot's other axes stand
+// when no figure is moving.
+ParameterValues mean_parameters(const Module& module) {
+  ParameterValues mean{};
+  for (const Example& e : module.examples)
+    for (size_t d = 0; d < module.parameters.size(); ++d)
+      mean[int(module.parameters[d])] += e.parameters[d] / float(module.examples.size());
+  return mean;
+}
+
+// `current`: the preview figure's parameter point, if any; `coverage`: the
+// fitted blend, once the set has been assembled.
 void draw_plot(EditorState& state, const std::vector<PlotPoint>& points, const char* x_name,
-               const char* y_name, const ImVec2* current, float height) {
+               const char* y_name, const ImVec2* current, const Coverage* coverage, float height) {
   const ImVec2 size(ImGui::GetContentRegionAvail().x, std::max(height, 80.0f));
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   ImDrawList* draw = ImGui::GetWindowDrawList();
@@ -64,6 +136,10 @@ void draw_plot(EditorState& state, const std::vector<PlotPoint>& points, const c
         origin.x + pad + float((x - lo[0]) / (hi[0] - lo[0])) * (size.x - 2 * pad),
         origin.y + size.y - pad - float((y - lo[1]) / (hi[1] - lo[1])) * (size.y - 2 * pad));
   };
+  if (coverage)
+    shade_coverage(draw, *coverage, ImVec2(lo[0], lo[1]), ImVec2(hi[0], hi[1]),
+                   ImVec2(origin.x + pad, origin.y + pad),
+                   ImVec2(size.x - 2 * pad, size.y - 2 * pad));
   const ImVec2 zero = screen(0, 0);
   const ImU32 axis_color = IM_COL32(90, 90, 95, 255);
   draw->AddLine(ImVec2(origin.x + pad, zero.y), ImVec2(origin.x + size.x - pad, zero.y),
@@ -194,9 +270,21 @@ void parameter_space_panel(EditorState& state) {
                        figure ? figure->parameters()[int(y)] : 0);
   const float row = ImGui::GetTextLineHeight() + 2;
   const float below = module ? (module->examples.size() + 2) * row + 110 : 0;
+  std::optional<Coverage> coverage;
+  if (const MotionSet* set = state.preview.preview.motion_set())
+    if (const Module* m = set->find(state.plot_module)) {
+      coverage = Coverage{m, figure ? figure->parameters() : mean_parameters(*m), x, y};
+      // The slice itself may lie outside the examples along the other axes.
+      std::vector<Parameter> others;
+      for (Parameter p : m->parameters)
+        if (p != x && p != y) others.push_back(p);
+      const bool slice_outside = extrapolation(*m, coverage->fixed, others).beyond_box > 0;
+      ImGui::TextDisabled("amber: negative weights; red: beyond the examples%s",
+                          slice_outside ? "; other axes outside too" : "");
+    }
   draw_plot(state, points, std::string(parameter_name(x)).c_str(),
             std::string(parameter_name(y)).c_str(), module ? &current : nullptr,
-            ImGui::GetContentRegionAvail().y - below);
+            coverage ? &*coverage : nullptr, ImGui::GetContentRegionAvail().y - below);
   if (module) {
     ImGui::TextDisabled("blend weights");
     weight_bars(*module, figure->weights());

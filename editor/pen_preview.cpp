@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "penmime/pipeline/figure_recording.h"
 #include "penmime/pipeline/set_assembly.h"
 
 namespace penmime::editor {
@@ -100,17 +101,9 @@ Clip performance_motion(const MotionSet& set, std::span<const PenSample> samples
   motion.skeleton = set.skeleton;
   motion.frame_time = dt;
   motion.allocate(frames, false);
-  const Skeleton& s = motion.skeleton;
   for (int k = 0; k < frames; ++k) {
     figure.update(dt, replay.take((k + 1) * dt));
-    const auto world = figure.world_transforms();
-    for (int j = 0; j < s.joint_count(); ++j) {
-      const Eigen::Affine3f local =
-          s.parents[j] < 0 ? world[j] : world[s.parents[j]].inverse() * world[j];
-      const size_t i = size_t(k) * s.joint_count() + j;
-      motion.rotations[i] = Eigen::Quaternionf(local.rotation()).normalized();
-      motion.translations[i] = local.translation();
-    }
+    record_frame(figure, motion, k);
   }
   return motion;
 }

@@ -10,6 +10,7 @@ add_library(penmime_pipeline
   src/world_frame.cpp
   src/import.cpp
   src/root_motion.cpp
+  src/figure_recording.cpp
   src/leg_joints.cpp
   src/foot_contacts.cpp
   src/keyframes.cpp

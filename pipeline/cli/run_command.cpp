@@ -12,6 +12,7 @@
 #include "penmime/package.h"
 #include "penmime/pen_trace.h"
 #include "penmime/pipeline/bvh.h"
+#include "penmime/pipeline/figure_recording.h"
 #include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/gltf_writer.h"
 #include "penmime/pipeline/import_error.h"
@@ -59,20 +60,6 @@ nlohmann::ordered_json event_line(const MotionEvent& e) {
       break;
   }
   return j;
-}
-
-// The figure's pose as a frame of `clip`: local transforms from the world ones,
-// so the written motion is exactly what the figure showed.
-void record_frame(const Figure& f, Clip& clip, int frame) {
-  const auto world = f.world_transforms();
-  const Skeleton& s = clip.skeleton;
-  for (int j = 0; j < s.joint_count(); ++j) {
-    const Eigen::Affine3f local =
-        s.parents[j] < 0 ? world[j] : world[s.parents[j]].inverse() * world[j];
-    const size_t i = size_t(frame) * s.joint_count() + j;
-    clip.rotations[i] = Eigen::Quaternionf(local.rotation()).normalized();
-    clip.translations[i] = local.translation();
-  }
 }
 
 struct RunArgs {

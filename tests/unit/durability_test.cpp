@@ -65,11 +65,7 @@ class Durability : public ::testing::Test {
       if (f.empty()) GTEST_SKIP() << "shared test data not found: " PENMIME_SHARED_DATA "/mocap";
       files_.push_back(f);
     }
-    dir_ = fs::temp_directory_path() /
-           ("penmime-durability-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = test::fresh_test_dir("durability");
     base_ = (dir_ / "base.pmset.sqlite").string();
     ASSERT_EQ(run({"set", "new", base_, "--name", "durability"}, -1), 0);
     ASSERT_EQ(

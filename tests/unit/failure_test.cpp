@@ -86,11 +86,7 @@ std::string dump(const std::string& path) {
 class Failure : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("penmime-failure-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = test::fresh_test_dir("failure");
     set_ = (dir_ / "studio.pmset.sqlite").string();
     ASSERT_TRUE(fs::exists(PENMIME_STUDIO_SET)) << PENMIME_STUDIO_SET;
     fs::copy_file(PENMIME_STUDIO_SET, set_);

@@ -50,11 +50,7 @@ class MotionSetCommands : public ::testing::Test {
   void SetUp() override {
     if (test::shared_data("mocap/bandai-1").empty())
       GTEST_SKIP() << "shared test data not found: " PENMIME_SHARED_DATA "/mocap/bandai-1";
-    dir_ = fs::temp_directory_path() /
-           ("penmime-set-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = test::fresh_test_dir("set");
   }
   void TearDown() override { fs::remove_all(dir_); }
 

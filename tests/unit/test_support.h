@@ -13,6 +13,10 @@ namespace penmime::test {
 std::string shared_data(const std::string& relative);
 std::string fixture(const std::string& relative);
 
+// An empty folder of its own for the running test:
+// <tmp>/penmime-<prefix>-<pid>-<test name>, emptied if a crashed run left it.
+std::filesystem::path fresh_test_dir(const std::string& prefix);
+
 struct CommandResult {
   int exit_code = -1;
   std::string out;

@@ -1,6 +1,8 @@
 #include "penmime/character_frame.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace penmime {
 
@@ -16,7 +18,14 @@ Eigen::Affine3f CharacterFrame::to_world() const {
 }
 
 float yaw_of(const Eigen::Vector3f& direction) {
-  return std::atan2(direction.x(), direction.z());
+  const float x = direction.x(), z = direction.z(), ax = std::abs(x), az = std::abs(z);
+  if (ax == 0 && az == 0) return std::atan2(x, z);  // atan2's signed zeros and pi
+  // The angle from +z toward +x, first within the octant nearest the z axis.
+  const float small = std::min(ax, az), large = std::max(ax, az), r = small / large;
+  float angle = r * atan_over_x(r * r);
+  if (ax > az) angle = std::numbers::pi_v<float> / 2 - angle;
+  if (z < 0) angle = std::numbers::pi_v<float> - angle;
+  return std::copysign(angle, x);
 }
 
 RootDecomposition decompose_root(const Eigen::Affine3f& pelvis_world,

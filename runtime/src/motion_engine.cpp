@@ -21,8 +21,11 @@ constexpr int kMaxEvents = 16;
 // Timewarp pieces one advance may take (segment ends, wraps): bounds the work
 // for a degenerate set whose segments are all empty.
 constexpr int kMaxPieces = 64;
-// Examples weighted less than this are left out of the blend (and the rest renormalised).
-constexpr float kNegligibleWeight = 1e-5f;
+// Examples weighted less than kDropWeight are left out of the blend, those up
+// to kFullWeight faded in smoothly (the pose stays continuous as a weight
+// crosses them), and the rest renormalised. At an example's parameters every
+// other weight is 0, so the example is still reproduced exactly.
+constexpr float kDropWeight = 0.002f, kFullWeight = 0.01f;
 constexpr std::array<Parameter, 3> kPosture = {Parameter::tilt, Parameter::bend_stretch,
                                                Parameter::duck};
 
@@ -124,6 +127,7 @@ struct MotionEngine::State {
   float smoothing_step(float dt) const;
   const ParameterValues& blend_parameters() const;
   void update_weights(float dt);
+  float select_active(float drop, float full);
   const RootSample& root_sample(int example, float t);
   float transition_share(float at) const;
   void step_time(float dt);
@@ -229,16 +233,29 @@ void MotionEngine::State::update_weights(float dt) {
   for (int i = 0; i < n; ++i) weights[i] += a * (target[i] - weights[i]);
   weights_settled = true;
 
+  // The weights sum to 1, so what is dropped is small unless a large set
+  // spreads its weight thin: then every example is blended.
+  float total = select_active(kDropWeight, kFullWeight);
+  if (!(total > 0.5f)) total = select_active(0, 0);
+  for (float& w : active_weight) w /= total;
+}
+
+// Fills active / active_weight with the examples weighted at least `drop`
+// (faded in up to `full`); returns their total weight.
+float MotionEngine::State::select_active(float drop, float full) {
   active.clear();
   active_weight.clear();
   float total = 0;
-  for (int i = 0; i < n; ++i) {
-    if (std::abs(weights[i]) < kNegligibleWeight) continue;
-    active.push_back(i);
-    active_weight.push_back(weights[i]);
-    total += weights[i];
+  for (size_t i = 0; i < module->examples.size(); ++i) {
+    const float magnitude = std::abs(weights[i]);
+    const float w = magnitude >= full ? weights[i]
+                                      : weights[i] * smoothstep((magnitude - drop) / (full - drop));
+    if (w == 0) continue;
+    active.push_back(static_cast<int>(i));
+    active_weight.push_back(w);
+    total += w;
   }
-  for (float& w : active_weight) w /= total;
+  return total;
 }
 
 const RootSample& MotionEngine::State::root_sample(int example, float t) {

@@ -57,8 +57,20 @@ EIGEN_ALWAYS_INLINE Quaternion4<P> lerp_aligned4(const Quaternion4<P>& a, const 
           padd(pmul(v, a.z), pmul(s, b.z)), padd(pmul(v, a.w), pmul(s, b.w))};
 }
 
-// RotationBlend::add on four lanes, log_map's two branches computed for all
-// lanes and the right one picked per lane.
+// atan_over_x (pose_blend.h) on four lanes, x² = `ratio`.
+template <typename P>
+EIGEN_ALWAYS_INLINE P atan_over_x4(P ratio) {
+  using simd::padd, simd::pmul, simd::psub, simd::pset1;
+  const P r2 = pmul(ratio, ratio);
+  return padd(psub(pset1<P>(0.9998660f), pmul(pset1<P>(0.3302995f), ratio)),
+              pmul(r2, padd(psub(pset1<P>(0.1801410f), pmul(pset1<P>(0.0851330f), ratio)),
+                            pmul(r2, pset1<P>(0.0208351f)))));
+}
+
+// RotationBlend::add on four lanes. A blend's examples lie within 90° of its
+// reference (the last blend) nearly always: then one reciprocal serves, as
+// atan(s/w)/s = atan_over_x(s²/w²) * w/w². Otherwise log_map's two branches
+// are computed for all lanes and the right one picked per lane.
 template <typename P>
 EIGEN_ALWAYS_INLINE void add4(RotationBlend4& b, const Quaternion4<P>& q, P weight) {
   using simd::padd, simd::pmul, simd::psub, simd::pdiv, simd::pset1, simd::pselect;
@@ -70,21 +82,60 @@ EIGEN_ALWAYS_INLINE void add4(RotationBlend4& b, const Quaternion4<P>& q, P weig
   const P y = padd(psub(pmul(rw, q.y), pmul(ry, q.w)), psub(pmul(rx, q.z), pmul(rz, q.x)));
   const P z = padd(psub(pmul(rw, q.z), pmul(rz, q.w)), psub(pmul(ry, q.x), pmul(rx, q.y)));
   const P s2 = padd(pmul(x, x), padd(pmul(y, y), pmul(z, z))), w2 = pmul(w, w);
-  // Half-angle up to 45° (s2 <= w2): atan(x)/x at s2/w2, over w. Beyond:
-  // sign(w) (pi/2 - |w|/s atan(x)/x at w2/s2) / s. One division serves both ratios.
-  const P ratio = pdiv(simd::pmin(s2, w2), simd::pmax(s2, w2)), r2 = pmul(ratio, ratio);
-  const P atan_x = padd(psub(pset1<P>(0.9998660f), pmul(pset1<P>(0.3302995f), ratio)),
-                        pmul(r2, padd(psub(pset1<P>(0.1801410f), pmul(pset1<P>(0.0851330f), ratio)),
-                                      pmul(r2, pset1<P>(0.0208351f)))));
-  const P inverse_s = pdiv(pset1<P>(1), simd::psqrt(s2));
-  const P large =
-      pmul(psub(pset1<P>(1.5707963f), pmul(pmul(simd::pabs(w), inverse_s), atan_x)), inverse_s);
-  const P zero = pset1<P>(0);
-  const P signed_large = pselect(simd::pcmp_lt(w, zero), simd::pnegate(large), large);
-  const P factor = pmul(weight, pselect(simd::pcmp_le(s2, w2), pdiv(atan_x, w), signed_large));
+  P factor;
+  if (!simd::predux_any(simd::pcmp_lt(w2, s2))) {
+    const P inverse_w2 = pdiv(pset1<P>(1), w2);
+    factor = pmul(pmul(weight, atan_over_x4(pmul(s2, inverse_w2))), pmul(w, inverse_w2));
+  } else {
+    // Beyond 45°: sign(w) (pi/2 - |w|/s atan_over_x(w²/s²)) / s. One division serves both ratios.
+    const P atan_x = atan_over_x4(pdiv(simd::pmin(s2, w2), simd::pmax(s2, w2)));
+    const P inverse_s = pdiv(pset1<P>(1), simd::psqrt(s2));
+    const P large =
+        pmul(psub(pset1<P>(1.5707963f), pmul(pmul(simd::pabs(w), inverse_s), atan_x)), inverse_s);
+    const P signed_large = pselect(simd::pcmp_lt(w, pset1<P>(0)), simd::pnegate(large), large);
+    factor = pmul(weight, pselect(simd::pcmp_le(s2, w2), pdiv(atan_x, w), signed_large));
+  }
   simd::pstoreu(b.tx.data(), padd(simd::ploadu<P>(b.tx.data()), pmul(factor, x)));
   simd::pstoreu(b.ty.data(), padd(simd::ploadu<P>(b.ty.data()), pmul(factor, y)));
   simd::pstoreu(b.tz.data(), padd(simd::ploadu<P>(b.tz.data()), pmul(factor, z)));
+}
+
+// RotationBlend::restart on four lanes when every correction is below
+// 0.25 rad (exp_map's Taylor branch; between frames it nearly always is);
+// false, and nothing changed, otherwise.
+template <typename P>
+EIGEN_ALWAYS_INLINE bool finish4(RotationBlend4& b) {
+  using simd::padd, simd::pmul, simd::psub, simd::pset1;
+  if constexpr (simd::unpacket_traits<P>::size != 4) {
+    return false;
+  } else {
+    const P tx = simd::ploadu<P>(b.tx.data()), ty = simd::ploadu<P>(b.ty.data()),
+            tz = simd::ploadu<P>(b.tz.data());
+    const P a2 = padd(pmul(tx, tx), padd(pmul(ty, ty), pmul(tz, tz)));
+    if (simd::predux_any(simd::pcmp_le(pset1<P>(0.0625f), a2))) return false;
+    const P one = pset1<P>(1);
+    // exp_map's series: e = (c, sinc * t).
+    const P c = psub(
+        one, pmul(a2, psub(pset1<P>(0.5f),
+                           pmul(a2, psub(pset1<P>(1.0f / 24), pmul(a2, pset1<P>(1.0f / 720)))))));
+    const P sinc = psub(
+        one, pmul(a2, psub(pset1<P>(1.0f / 6),
+                           pmul(a2, psub(pset1<P>(1.0f / 120), pmul(a2, pset1<P>(1.0f / 5040)))))));
+    const P ex = pmul(sinc, tx), ey = pmul(sinc, ty), ez = pmul(sinc, tz);
+    const P rx = simd::ploadu<P>(b.x.data()), ry = simd::ploadu<P>(b.y.data()),
+            rz = simd::ploadu<P>(b.z.data()), rw = simd::ploadu<P>(b.w.data());
+    // reference * e, normalised.
+    const P w = psub(pmul(rw, c), padd(pmul(rx, ex), padd(pmul(ry, ey), pmul(rz, ez))));
+    const P x = padd(padd(pmul(rw, ex), pmul(rx, c)), psub(pmul(ry, ez), pmul(rz, ey)));
+    const P y = padd(padd(pmul(rw, ey), pmul(ry, c)), psub(pmul(rz, ex), pmul(rx, ez)));
+    const P z = padd(padd(pmul(rw, ez), pmul(rz, c)), psub(pmul(rx, ey), pmul(ry, ex)));
+    const P inverse_norm = simd::pdiv(one, simd::psqrt(madd4(w, w, x, x, y, y, z, z)));
+    simd::pstoreu(b.x.data(), pmul(x, inverse_norm));
+    simd::pstoreu(b.y.data(), pmul(y, inverse_norm));
+    simd::pstoreu(b.z.data(), pmul(z, inverse_norm));
+    simd::pstoreu(b.w.data(), pmul(w, inverse_norm));
+    return true;
+  }
 }
 
 // Adds the rotations lerped from frames a and b, u of the way.
@@ -149,9 +200,15 @@ RootSample sample_root(const Clip& clip, std::span<const int> chain,
   // so the pelvis is straight above it.
   RootSample out;
   out.frame.ground_position = {position.x(), position.z()};
-  out.frame.yaw = yaw_of(rotation * facing_in_pelvis);
-  const float half = 0.5f * out.frame.yaw;
-  const Eigen::Quaternionf unyaw(std::cos(half), 0, -std::sin(half), 0);
+  const Eigen::Vector3f facing = rotation * facing_in_pelvis;
+  out.frame.yaw = yaw_of(facing);
+  // The rotation by -yaw about y from the facing's direction (cos, sin of
+  // the yaw) by the half-angle formulas, instead of a sin and a cos.
+  const float horizontal = std::sqrt(facing.x() * facing.x() + facing.z() * facing.z());
+  const float cos_yaw = horizontal > 0 ? facing.z() / horizontal : 1.0f;
+  const float cos_half = std::sqrt(std::max(0.0f, 0.5f * (1 + cos_yaw)));
+  const float sin_half = std::copysign(std::sqrt(std::max(0.0f, 0.5f * (1 - cos_yaw))), facing.x());
+  const Eigen::Quaternionf unyaw(cos_half, 0, -sin_half, 0);
   out.pelvis_rotation = unyaw * rotation;
   out.pelvis_offset = {0, position.y(), 0};
   return out;
@@ -209,20 +266,24 @@ void add_to_blend(const Pose& pose, float weight, BlendBuffer& buffer) {
 }
 
 void finish_blend(BlendBuffer& buffer, Pose& out) {
-  for (int j = 0; j < buffer.joints; ++j) {
-    RotationBlend4& g = buffer.rotations[j / 4];
-    const int k = j % 4;
-    RotationBlend blend{Eigen::Quaternionf(g.w[k], g.x[k], g.y[k], g.z[k]),
-                        Eigen::Vector3f(g.tx[k], g.ty[k], g.tz[k])};
-    blend.restart();
-    const Eigen::Quaternionf& r = blend.reference;
-    g.x[k] = r.x();
-    g.y[k] = r.y();
-    g.z[k] = r.z();
-    g.w[k] = r.w();
-    out.rotations[j] = r;
+  for (size_t g = 0; g < buffer.rotations.size(); ++g) {
+    RotationBlend4& b = buffer.rotations[g];
+    const int first = static_cast<int>(4 * g), lanes = std::min(4, buffer.joints - first);
+    if (!finish4<Packet>(b)) {
+      for (int k = 0; k < 4; ++k) {  // padding lanes too, so they settle like the rest
+        RotationBlend blend{Eigen::Quaternionf(b.w[k], b.x[k], b.y[k], b.z[k]),
+                            Eigen::Vector3f(b.tx[k], b.ty[k], b.tz[k])};
+        blend.restart();
+        const Eigen::Quaternionf& r = blend.reference;
+        b.x[k] = r.x();
+        b.y[k] = r.y();
+        b.z[k] = r.z();
+        b.w[k] = r.w();
+      }
+    }
+    b.tx = b.ty = b.tz = Eigen::Array4f::Zero();
+    for (int k = 0; k < lanes; ++k) out.rotations[first + k] = {b.w[k], b.x[k], b.y[k], b.z[k]};
   }
-  for (RotationBlend4& g : buffer.rotations) g.tx = g.ty = g.tz = Eigen::Array4f::Zero();
   std::copy(buffer.translations.begin(), buffer.translations.end(), out.translations.begin());
   std::fill(buffer.translations.begin(), buffer.translations.end(), Eigen::Vector3f::Zero());
 }

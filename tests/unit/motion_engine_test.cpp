@@ -15,6 +15,7 @@
 #include "allocation_counter.h"
 #include "engine_sets.h"
 #include "penmime/blend_weights.h"
+#include "penmime/character_frame.h"
 #include "penmime/motion_engine.h"
 #include "penmime/pose_blend.h"
 #include "penmime/timewarp.h"
@@ -198,6 +199,25 @@ TEST(MotionEngineSynthetic, AdvanceAllocatesNothing) {
   EXPECT_EQ(test::allocations() - before, 0);
 }
 
+// The figure's yaw (root motion, turning rates) comes from yaw_of's
+// polynomial atan2: every direction, the axes and their signed zeros.
+TEST(MotionEngineRootMotion, YawOfMatchesAtan2WithinTwentyMicroradians) {
+  float worst = 0;
+  for (int k = 0; k <= 100000; ++k) {
+    const float a = -3.2f + 6.4f * k / 100000;
+    for (float radius : {1e-6f, 1.0f, 1e4f}) {
+      const Eigen::Vector3f d(radius * std::sin(a), 0.3f, radius * std::cos(a));
+      worst = std::max(worst, std::abs(yaw_of(d) - std::atan2(d.x(), d.z())));
+    }
+  }
+  EXPECT_LT(worst, 2e-5f);
+  for (float x : {0.0f, -0.0f, 1.0f, -1.0f})
+    for (float z : {0.0f, -0.0f, 1.0f, -1.0f})
+      if (x == 0 || z == 0) EXPECT_EQ(yaw_of({x, 0, z}), std::atan2(x, z)) << x << ", " << z;
+}
+
+// Both fast blends, the per-joint RotationBlend (the pelvis) and the
+// four-lane BlendBuffer (every other joint), against atan2 and sin / cos.
 TEST(MotionEngineRotationBlend, FastTangentBlendStaysWithinHalfADegreeOfTheExactOne) {
   PENMIME_SHARED_OR_SKIP(data, "mocap/bandai-1");
   const MotionSet set = test::bandai_set(data + "/..", test::twelve_locomotion_files());
@@ -207,35 +227,47 @@ TEST(MotionEngineRotationBlend, FastTangentBlendStaysWithinHalfADegreeOfTheExact
   std::uniform_real_distribution<float> unit(-0.75f, 0.75f);  // the examples' box and margin
   const int joints = set.skeleton.joint_count(), n = static_cast<int>(m.examples.size());
   std::vector<float> w(n);
+  std::vector<Pose> poses(n);
   std::vector<Eigen::Quaternionf> q(n);
-  float worst = 0;
+  Pose blended;
+  blended.resize(joints, false);
+  BlendBuffer buffer;
+  buffer.resize(joints);
+  float worst_joint = 0, worst_buffer = 0;
   for (int trial = 0; trial < 400; ++trial) {
     float params[kMaxBlendDims] = {};
     for (int k = 0; k < b.dims; ++k)
       params[k] = b.scale[k] != 0 ? b.offset[k] + unit(rng) / b.scale[k] : b.offset[k];
     blend_weights(b, params, w.data());
     const double g = std::uniform_real_distribution<double>(0, segment_count(m))(rng);
+    for (int i = 0; i < n; ++i) {
+      poses[i].resize(joints, false);
+      sample_clip(m.examples[i].motion, example_time(m.examples[i], g), poses[i]);
+    }
+    // The engine blends about the previous frame's result: settled, the mean itself.
+    for (int k = 0; k < 8; ++k) {
+      for (int i = 0; i < n; ++i) add_to_blend(poses[i], w[i], buffer);
+      finish_blend(buffer, blended);
+    }
+    const std::vector<Eigen::Quaternionf> reference = blended.rotations;
+    for (int i = 0; i < n; ++i) add_to_blend(poses[i], w[i], buffer);
+    finish_blend(buffer, blended);
     // The joints from the root to the pelvis are not blended as local
     // rotations: the pelvis is blended in the character frame.
     for (int j = set.pelvis + 1; j < joints; ++j) {
-      for (int i = 0; i < n; ++i) {
-        const Example& e = m.examples[i];
-        Pose pose;
-        pose.resize(joints, false);
-        sample_clip(e.motion, example_time(e, g), pose);
-        q[i] = pose.rotations[j];
-      }
-      // The engine blends about the previous frame's result: settled, the mean itself.
-      Eigen::Quaternionf reference = q[std::max_element(w.begin(), w.end()) - w.begin()];
-      for (int k = 0; k < 8; ++k) reference = blend_rotations_exact(q, w.data(), reference);
-      const float error = blend_rotations(q, w.data(), reference)
-                              .angularDistance(blend_rotations_exact(q, w.data(), reference));
-      worst = std::max(worst, error * kDegrees);
+      for (int i = 0; i < n; ++i) q[i] = poses[i].rotations[j];
+      const Eigen::Quaternionf exact = blend_rotations_exact(q, w.data(), reference[j]);
+      worst_joint =
+          std::max(worst_joint,
+                   blend_rotations(q, w.data(), reference[j]).angularDistance(exact) * kDegrees);
+      worst_buffer = std::max(worst_buffer, blended.rotations[j].angularDistance(exact) * kDegrees);
     }
   }
-  std::cout << "largest fast vs exact exp-map blend difference: " << worst << " deg\n";
-  ::testing::Test::RecordProperty("blend_error_deg", std::to_string(worst));
-  EXPECT_LT(worst, 0.5f);
+  std::cout << "largest fast vs exact exp-map blend difference: " << worst_joint
+            << " deg per joint, " << worst_buffer << " deg in lanes\n";
+  ::testing::Test::RecordProperty("blend_error_deg", std::to_string(worst_buffer));
+  EXPECT_LT(worst_joint, 0.5f);
+  EXPECT_LT(worst_buffer, 0.5f);
 }
 
 // ---------------------------------------------------------------- Bandai

@@ -21,7 +21,16 @@ struct RootDecomposition {
   Eigen::Affine3f pelvis_in_frame;  // pelvis world transform expressed in the character frame
 };
 
-// Yaw of a horizontal direction (its y component is ignored).
+// atan(x) / x for x^2 in [0, 1] (Abramowitz & Stegun 4.4.47, |error of atan| < 1e-5),
+// evaluated in Estrin's order so the products overlap.
+inline float atan_over_x(float x2) {
+  const float x4 = x2 * x2;
+  return (0.9998660f - 0.3302995f * x2) + x4 * ((0.1801410f - 0.0851330f * x2) + x4 * 0.0208351f);
+}
+
+// Yaw of a horizontal direction (its y component is ignored), within 2e-5
+// rad: atan2 by atan_over_x on the octant's ratio (libm's atan2f was a tenth
+// of a figure update).
 float yaw_of(const Eigen::Vector3f& direction);
 
 // Splits the pelvis world transform. `facing_in_pelvis` is the direction, in

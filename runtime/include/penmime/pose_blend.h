@@ -50,13 +50,6 @@ struct RootStep {
 };
 RootStep root_step(const CharacterFrame& a, const CharacterFrame& b);
 
-// atan(x) / x for x^2 in [0, 1] (Abramowitz & Stegun 4.4.47, |error of atan| < 1e-5),
-// evaluated in Estrin's order so the products overlap.
-inline float atan_over_x(float x2) {
-  const float x4 = x2 * x2;
-  return (0.9998660f - 0.3302995f * x2) + x4 * ((0.1801410f - 0.0851330f * x2) + x4 * 0.0208351f);
-}
-
 // Log map of the rotation (w, v) (half-angle times axis; any norm, either sign):
 // atan2(|v|, |w|) * sign(w) * v / |v|.
 inline Eigen::Vector3f log_map(float w, const Eigen::Vector3f& v) {

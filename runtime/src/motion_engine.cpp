@@ -103,8 +103,9 @@ struct MotionEngine::State {
   std::vector<int> active;       // examples blended this frame
   std::vector<float> active_weight;
   std::vector<RootSample> root_cache;
-  KnotTable knots;                     // the current module's
-  std::vector<float> root_cache_time;  // NAN: no sample
+  std::vector<Eigen::Quaternionf> root_parent_rotation;  // the current module's examples
+  KnotTable knots;                                       // the current module's
+  std::vector<float> root_cache_time;                    // NAN: no sample
 
   BlendBuffer buffer;          // its references: the last blend (pose_blend.h)
   RotationBlend pelvis_blend;  // the pelvis in the character frame, likewise
@@ -162,6 +163,7 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
   active.reserve(most);
   active_weight.reserve(most);
   root_cache.resize(most);
+  root_parent_rotation.resize(most);
   root_cache_time.assign(most, NAN);
   knots.reserve(static_cast<int>(most), most_segments);
   buffer.resize(joints);
@@ -208,6 +210,8 @@ void MotionEngine::State::enter(const Module& m, double at) {
   g = at;
   knots.fill(m);
   std::fill(root_cache_time.begin(), root_cache_time.end(), NAN);
+  for (size_t i = 0; i < m.examples.size(); ++i)
+    root_parent_rotation[i] = Eigen::Quaternionf(m.examples[i].motion.root_parent.linear());
 }
 
 // How far this frame's filters move toward their targets.
@@ -261,7 +265,8 @@ float MotionEngine::State::select_active(float drop, float full) {
 const RootSample& MotionEngine::State::root_sample(int example, float t) {
   if (!(std::abs(root_cache_time[example] - t) < 1e-6f)) {
     root_cache[example] =
-        sample_root(module->examples[example].motion, root_chain, set->facing_in_pelvis, t);
+        sample_root(module->examples[example].motion, root_parent_rotation[example], root_chain,
+                    set->facing_in_pelvis, t);
     root_cache_time[example] = t;
   }
   return root_cache[example];
@@ -307,8 +312,8 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
     const int i = active[k];
     const float t0 = knots.example_time(i, g0), t1 = knots.example_time(i, g1);
     if (!(t1 - t0 > 1e-7f)) continue;
-    const CharacterFrame a = root_sample(i, t0).frame;
-    const RootStep step = root_step(a, root_sample(i, t1).frame);
+    const RootSample a = root_sample(i, t0);
+    const RootStep step = root_step(a, root_sample(i, t1));
     velocity += active_weight[k] / (t1 - t0) * step.offset;
     yaw_rate += active_weight[k] / (t1 - t0) * step.yaw;
   }

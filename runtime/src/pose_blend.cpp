@@ -183,12 +183,13 @@ FrameSample locate_frame(const Clip& clip, float t) {
   return {frame, position - frame};
 }
 
-RootSample sample_root(const Clip& clip, std::span<const int> chain,
-                       const Eigen::Vector3f& facing_in_pelvis, float t) {
+RootSample sample_root(const Clip& clip, const Eigen::Quaternionf& parent_rotation,
+                       std::span<const int> chain, const Eigen::Vector3f& facing_in_pelvis,
+                       float t) {
   const FrameSample s = locate_frame(clip, t);
   const int next = std::min(s.frame + 1, clip.frame_count - 1);
   // The pelvis's world transform as a rotation and a position, down the chain.
-  Eigen::Quaternionf rotation(clip.root_parent.linear());
+  Eigen::Quaternionf rotation = parent_rotation;
   Eigen::Vector3f position = clip.root_parent.translation();
   for (int j : chain) {
     position +=
@@ -205,7 +206,9 @@ RootSample sample_root(const Clip& clip, std::span<const int> chain,
   // The rotation by -yaw about y from the facing's direction (cos, sin of
   // the yaw) by the half-angle formulas, instead of a sin and a cos.
   const float horizontal = std::sqrt(facing.x() * facing.x() + facing.z() * facing.z());
-  const float cos_yaw = horizontal > 0 ? facing.z() / horizontal : 1.0f;
+  out.facing = horizontal > 0 ? Eigen::Vector2f(facing.x() / horizontal, facing.z() / horizontal)
+                              : Eigen::Vector2f(0, 1);
+  const float cos_yaw = out.facing.y();
   const float cos_half = std::sqrt(std::max(0.0f, 0.5f * (1 + cos_yaw)));
   const float sin_half = std::copysign(std::sqrt(std::max(0.0f, 0.5f * (1 - cos_yaw))), facing.x());
   const Eigen::Quaternionf unyaw(cos_half, 0, -sin_half, 0);
@@ -214,9 +217,10 @@ RootSample sample_root(const Clip& clip, std::span<const int> chain,
   return out;
 }
 
-RootStep root_step(const CharacterFrame& a, const CharacterFrame& b) {
+RootStep root_step(const RootSample& from, const RootSample& to) {
+  const CharacterFrame &a = from.frame, &b = to.frame;
   const Eigen::Vector2f d = b.ground_position - a.ground_position;  // world (x, z)
-  const float c = std::cos(a.yaw), s = std::sin(a.yaw);
+  const float c = from.facing.y(), s = from.facing.x();
   // World (x, z) = x * (cos, -sin) + z * (sin, cos) for frame-local (x, z).
   RootStep out;
   out.offset = {c * d.x() - s * d.y(), s * d.x() + c * d.y()};

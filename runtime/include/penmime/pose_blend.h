@@ -34,21 +34,24 @@ FrameSample locate_frame(const Clip& clip, float t);
 // An example's root at one time: its character frame and the pelvis in it.
 struct RootSample {
   CharacterFrame frame;
+  Eigen::Vector2f facing = Eigen::Vector2f::UnitY();  // (sin, cos) of frame.yaw
   Eigen::Quaternionf pelvis_rotation = Eigen::Quaternionf::Identity();
   Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();  // y: pelvis height above the ground
 };
 
 // `chain`: the joints from the root down to the pelvis (the pelvis last).
-// The clip's root_parent must be rigid (importers bake any scale into the joints).
-RootSample sample_root(const Clip& clip, std::span<const int> chain,
-                       const Eigen::Vector3f& facing_in_pelvis, float t);
+// The clip's root_parent must be rigid (importers bake any scale into the
+// joints); `parent_rotation` is its rotation, converted once by the caller.
+RootSample sample_root(const Clip& clip, const Eigen::Quaternionf& parent_rotation,
+                       std::span<const int> chain, const Eigen::Vector3f& facing_in_pelvis,
+                       float t);
 
 // Displacement from `a` to `b` in a's frame: (lateral x, forward z) and yaw change.
 struct RootStep {
   Eigen::Vector2f offset = Eigen::Vector2f::Zero();  // (x, z) in a's character frame
   float yaw = 0;                                     // radians, wrapped to (-pi, pi]
 };
-RootStep root_step(const CharacterFrame& a, const CharacterFrame& b);
+RootStep root_step(const RootSample& a, const RootSample& b);
 
 // Log map of the rotation (w, v) (half-angle times axis; any norm, either sign):
 // atan2(|v|, |w|) * sign(w) * v / |v|.

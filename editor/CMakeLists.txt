@@ -19,6 +19,7 @@ add_executable(penmime-editor
   panel_timeline.cpp
   panel_examples.cpp
   panel_parameter_space.cpp
+  coverage_shading.cpp
   panel_viewport.cpp
   file_browser.cpp
   panel_export.cpp

@@ -204,6 +204,19 @@ void panels(EditorState& state, Renderer& renderer) {
   parameter_space_panel(state);
 }
 
+// The default font is drawn at 1:1 on whole pixels, so nearest sampling shows
+// the same glyphs as linear; on a software rasteriser it makes every ImGui
+// pixel cheaper (one texel fetch, not four). Lines then take their
+// antialiasing from geometry, not from the atlas, which nearest would alias.
+void sample_font_atlas_nearest() {
+  ImGui::GetStyle().AntiAliasedLinesUseTex = false;
+  ImGui_ImplOpenGL3_CreateDeviceObjects();  // else made at the first frame
+  glBindTexture(GL_TEXTURE_2D, GLuint(intptr_t(ImGui::GetIO().Fonts->TexID)));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glBindTexture(GL_TEXTURE_2D, 0);
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v[v.size() / 2];
@@ -239,6 +252,7 @@ int run_editor(const AppOptions& options) {
   ImGui::GetStyle().WindowRounding = 3;
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
+  sample_font_atlas_nearest();
 
   int exit_code = 0;
   {

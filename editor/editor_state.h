@@ -10,6 +10,7 @@
 #include <string>
 
 #include "camera.h"
+#include "coverage_shading.h"
 #include "document.h"
 #include "file_browser.h"
 #include "import_job.h"
@@ -46,7 +47,8 @@ struct EditorState {
   bool frame_figure = true;  // frame the figure at the next draw (F)
   KeyframeDrag drag;
   ModuleKind plot_module = ModuleKind::locomotion;
-  int plot_axes[2] = {0, 1};  // indices into module_parameters(plot_module)
+  int plot_axes[2] = {0, 1};         // indices into module_parameters(plot_module)
+  CoverageShading coverage_shading;  // of the parameter-space plot, kept between frames
   int new_keyframe_kind = 0;
   char open_path[1024] = "";  // File > Open
   FileBrowser open_browser;

@@ -4,12 +4,13 @@
 // figure's parameter point and its blend weights, now and over the last seconds.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "panels.h"
-#include "penmime/blend_weights.h"
 
 namespace penmime::editor {
 namespace {
@@ -18,65 +19,6 @@ struct PlotPoint {
   const ExampleRecord* example;
   double x, y;
 };
-
-// The module's fitted blend, for shading where it extrapolates, with the
-// values of the parameters that are not on the plot's axes.
-struct Coverage {
-  const Module* module;
-  ParameterValues fixed;
-  Parameter x, y;
-};
-
-// How far the runtime's blend extrapolates at `p` (Parameter order): the
-// most negative cardinal weight (0 among the examples), and how far `p` lies
-// beyond the examples' box along the parameters `along`, in units of the fade
-// margin (past 1 the runtime clamps).
-struct Extrapolation {
-  float negative_weight = 0, beyond_box = 0;
-};
-Extrapolation extrapolation(const Module& module, const ParameterValues& p,
-                            std::span<const Parameter> along) {
-  const BlendBasis& basis = module.basis;
-  float q[kMaxBlendDims], weights[kMaxBlendExamples];
-  float values[kMaxBlendDims];
-  Extrapolation out;
-  for (int d = 0; d < basis.dims; ++d) {
-    values[d] = p[int(module.parameters[d])];
-    q[d] = (values[d] - basis.offset[d]) * basis.scale[d];
-    if (std::find(along.begin(), along.end(), module.parameters[d]) != along.end())
-      out.beyond_box =
-          std::max(out.beyond_box, (std::abs(q[d]) - kBlendExampleHalfWidth) / kBlendMargin);
-  }
-  blend_weights_unclamped(basis, values, weights);
-  for (int e = 0; e < basis.examples; ++e)
-    out.negative_weight = std::max(out.negative_weight, -weights[e]);
-  return out;
-}
-
-// Cells of the plot tinted amber where the blend leans on negative weights,
-// red beyond the examples' range, where the runtime fades to convex weights
-// and then clamps: the places a pen will not get what it asks for.
-void shade_coverage(ImDrawList* draw, const Coverage& c, ImVec2 lo, ImVec2 hi, ImVec2 corner,
-                    ImVec2 extent) {
-  constexpr int kColumns = 40, kRows = 30;
-  const float w = extent.x / kColumns, h = extent.y / kRows;
-  ParameterValues p = c.fixed;
-  for (int i = 0; i < kColumns; ++i)
-    for (int j = 0; j < kRows; ++j) {
-      p[int(c.x)] = lo.x + (hi.x - lo.x) * (i + 0.5f) / kColumns;
-      p[int(c.y)] = hi.y - (hi.y - lo.y) * (j + 0.5f) / kRows;
-      const Parameter axes[] = {c.x, c.y};
-      const Extrapolation e = extrapolation(*c.module, p, axes);
-      ImU32 color = 0;
-      if (e.beyond_box > 0)
-        color = IM_COL32(200, 70, 60, int(40 + 50 * std::min(e.beyond_box, 1.0f)));
-      else if (e.negative_weight > 0.05f)
-        color = IM_COL32(220, 160, 50, int(25 + 70 * std::min(e.negative_weight / 0.3f, 1.0f)));
-      if (color)
-        draw->AddRectFilled(ImVec2(corner.x + i * w, corner.y + j * h),
-                            ImVec2(corner.x + (i + 1) * w, corner.y + (j + 1) * h), color);
-    }
-}
 
 double parameter_value(const std::vector<ParameterRecord>& parameters, Parameter p) {
   for (const ParameterRecord& r : parameters)
@@ -103,6 +45,25 @@ ParameterValues mean_parameters(const Module& module) {
     for (size_t d = 0; d < module.parameters.size(); ++d)
       mean[int(module.parameters[d])] += e.parameters[d] / float(module.examples.size());
   return mean;
+}
+
+// Where the label of the point at `s` goes: beside it, or as near above or
+// below as it fits without covering a dot or a label already placed
+// (examples on one line, e.g. all the straight walks at angle 0, would pile up).
+ImVec2 label_place(std::vector<ImVec4>& placed, ImVec2 s, ImVec2 size) {
+  const float step = size.y + 1;
+  constexpr int kOffsets[] = {0, -1, 1, -2, 2, -3, 3, -4, 4, -5, 5, -6, 6};
+  for (int k : kOffsets) {
+    const ImVec2 at(s.x + 8, s.y - 7 + k * step);
+    const ImVec4 box(at.x, at.y, at.x + size.x, at.y + size.y);
+    if (std::none_of(placed.begin(), placed.end(), [&](const ImVec4& o) {
+          return box.x < o.z && o.x < box.z && box.y < o.w && o.y < box.w;
+        })) {
+      placed.push_back(box);
+      return at;
+    }
+  }
+  return ImVec2(s.x + 8, s.y - 7);  // no room: beside the point, as before
 }
 
 // `current`: the preview figure's parameter point, if any; `coverage`: the
@@ -137,9 +98,9 @@ void draw_plot(EditorState& state, const std::vector<PlotPoint>& points, const c
         origin.y + size.y - pad - float((y - lo[1]) / (hi[1] - lo[1])) * (size.y - 2 * pad));
   };
   if (coverage)
-    shade_coverage(draw, *coverage, ImVec2(lo[0], lo[1]), ImVec2(hi[0], hi[1]),
-                   ImVec2(origin.x + pad, origin.y + pad),
-                   ImVec2(size.x - 2 * pad, size.y - 2 * pad));
+    state.coverage_shading.draw(draw, state.document->revision(), *coverage, ImVec2(lo[0], lo[1]),
+                                ImVec2(hi[0], hi[1]), ImVec2(origin.x + pad, origin.y + pad),
+                                ImVec2(size.x - 2 * pad, size.y - 2 * pad));
   const ImVec2 zero = screen(0, 0);
   const ImU32 axis_color = IM_COL32(90, 90, 95, 255);
   draw->AddLine(ImVec2(origin.x + pad, zero.y), ImVec2(origin.x + size.x - pad, zero.y),
@@ -153,17 +114,26 @@ void draw_plot(EditorState& state, const std::vector<PlotPoint>& points, const c
   std::snprintf(text, sizeof text, "%s %.2f..%.2f", y_name, lo[1], hi[1]);
   draw->AddText(ImVec2(origin.x + 4, origin.y + 4), IM_COL32(170, 170, 170, 255), text);
   const ImVec2 mouse = ImGui::GetIO().MousePos;
+  // The dots first, so that no dot covers a label; the labels keep off the dots too.
+  std::vector<ImVec4> taken;  // x0, y0, x1, y1 of the dots and of the labels placed
   for (const PlotPoint& p : points) {
     const ImVec2 s = screen(p.x, p.y);
     const bool selected = p.example->name == state.example;
     draw->AddCircleFilled(s, selected ? 7.0f : 5.0f, module_color(p.example->module));
     if (selected) draw->AddCircle(s, 9, IM_COL32_WHITE, 0, 2);
-    draw->AddText(ImVec2(s.x + 8, s.y - 7), IM_COL32(210, 210, 210, 255), p.example->name.c_str());
+    taken.push_back(ImVec4(s.x - 5, s.y - 5, s.x + 5, s.y + 5));
     const float dx = mouse.x - s.x, dy = mouse.y - s.y;
     if (dx * dx + dy * dy < 64) {
       ImGui::SetTooltip("%s\n%s %.3f\n%s %.3f", p.example->name.c_str(), x_name, p.x, y_name, p.y);
       if (clicked) select_example(state, *p.example);
     }
+  }
+  for (const PlotPoint& p : points) {
+    const ImVec2 s = screen(p.x, p.y);
+    const ImVec2 at = label_place(taken, s, ImGui::CalcTextSize(p.example->name.c_str()));
+    if (at.y != s.y - 7)  // moved off its point: a leader says whose it is
+      draw->AddLine(ImVec2(s.x + 4, s.y), ImVec2(at.x, at.y + 7), IM_COL32(150, 150, 150, 160));
+    draw->AddText(at, IM_COL32(210, 210, 210, 255), p.example->name.c_str());
   }
   if (current) {
     const ImVec2 s = screen(current->x, current->y);
@@ -214,13 +184,19 @@ void weight_history_plot(std::span<const History> history, ModuleKind module, fl
     const History& h = history[e];
     // Hues around the module's colour tell the examples apart.
     const ImU32 color = module_color(module, 0.35f + 0.65f * float(e + 1) / float(history.size()));
-    ImVec2 previous;
+    // One polyline; a run of equal values (an idle example's zeros) is one
+    // segment, not one per sample: the same picture with far fewer triangles.
+    std::array<ImVec2, History::kLength> line;
+    int n = 0;
     for (int k = 0; k < History::kLength; ++k) {
       const float v = std::clamp(h.values[(h.next + k) % History::kLength], -0.2f, 1.1f);
       const ImVec2 p(origin.x + size.x * k / (History::kLength - 1), zero - v * (size.y - 12));
-      if (k) draw->AddLine(previous, p, color, 1.5f);
-      previous = p;
+      if (n >= 2 && line[n - 1].y == p.y && line[n - 2].y == p.y)
+        line[n - 1] = p;
+      else
+        line[n++] = p;
     }
+    draw->AddPolyline(line.data(), n, color, ImDrawFlags_None, 1.5f);
   }
   ImGui::Dummy(size);
 }

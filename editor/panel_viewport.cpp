@@ -79,6 +79,11 @@ FigureDrawing preview_figure(const Figure& figure) {
   return out;
 }
 
+// Called by the ImGui renderer between its draw commands.
+void without_blending(const ImDrawList*, const ImDrawCmd*) {
+  glDisable(GL_BLEND);
+}
+
 bool mouse_is_pen(const EditorState& state) {
   return state.preview.active && state.preview.source == PenSource::mouse &&
          state.preview.preview.figure();
@@ -159,7 +164,9 @@ void toolbar(EditorState& state) {
 
 void viewport_panel(EditorState& state, Renderer& renderer) {
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
-  ImGui::Begin("Viewport");
+  // The 3D image covers the whole content region: a background under it would
+  // be filled for nothing (a software rasteriser pays for every pixel).
+  ImGui::Begin("Viewport", nullptr, ImGuiWindowFlags_NoBackground);
   ImGui::PopStyleVar();
   const ImVec2 size = ImGui::GetContentRegionAvail();
   const int width = std::max(int(size.x), 16), height = std::max(int(size.y), 16);
@@ -175,9 +182,12 @@ void viewport_panel(EditorState& state, Renderer& renderer) {
   navigate(state, figure, float(height));
   const GLuint texture = renderer.render(state.camera, figure, width, height);
   // The offscreen image is bottom-up: flip it with the texture coordinates.
-  ImGui::GetWindowDrawList()->AddImage(
-      reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture)), corner,
-      ImVec2(corner.x + width, corner.y + height), ImVec2(0, 1), ImVec2(1, 0));
+  // It is opaque, so it is copied without blending, the cheaper fill.
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  draw->AddCallback(without_blending, nullptr);
+  draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture)), corner,
+                 ImVec2(corner.x + width, corner.y + height), ImVec2(0, 1), ImVec2(1, 0));
+  draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
   if (live)
     draw_pen_gizmos(state.preview, state.camera, corner, ImVec2(float(width), float(height)));
   ImGui::SetCursorScreenPos(ImVec2(corner.x + 8, corner.y + 6));

@@ -14,6 +14,8 @@ option(PENMIME_TABLET "Build runtime/tablet (hidapi)" ON)
 option(PENMIME_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PENMIME_TESTS "Build tests and benchmarks" ON)
 option(PENMIME_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; see scripts/fuzz)" OFF)
+set(PENMIME_ARCH "" CACHE STRING
+    "Instruction set for the whole build, as -march (e.g. x86-64-v3 for AVX2 + FMA, or native); empty: the compiler's default")
 
 if(PENMIME_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -30,6 +32,11 @@ if(PENMIME_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra)
+# For every target alike: one -march across the build keeps inline functions
+# (Eigen's) the same in every object file.
+if(PENMIME_ARCH)
+  add_compile_options(-march=${PENMIME_ARCH})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TinyGLTF REQUIRED)

@@ -139,6 +139,7 @@ struct MotionEngine::State {
   void blend_pose();
   void compose_output(float dt);
   void place_pelvis(float duck);
+  bool within_reach(const Leg& leg, const Eigen::Vector3f& shift) const;
   void plant_feet(float duck, float dt);
   float ground(float x, float z) const {
     return options.ground ? options.ground(options.ground_user, x, z) : 0.0f;
@@ -461,6 +462,16 @@ void MotionEngine::State::place_pelvis(float duck) {
 
 // Each foot's contact point goes where the blend drew it before the duck
 // lowered the pelvis, on the terrain under it; held while in contact.
+// Whether the leg reaches its ankle moved by `shift`, or nearly: a foot
+// pulled up to 2% of the leg's length (the IK straightens the leg, the foot
+// gives a little) is still held.
+bool MotionEngine::State::within_reach(const Leg& leg, const Eigen::Vector3f& shift) const {
+  const Eigen::Vector3f hip = world[leg.hip].translation(), knee = world[leg.knee].translation(),
+                        ankle = world[leg.ankle].translation();
+  const float length = (knee - hip).norm() + (ankle - knee).norm();
+  return (ankle + shift - hip).norm() <= 1.02f * length;
+}
+
 void MotionEngine::State::plant_feet(float duck, float dt) {
   const float ground_here = ground(frame.ground_position.x(), frame.ground_position.y());
   const Eigen::Vector3f bend_axis = frame.facing().cross(Eigen::Vector3f::UnitY());
@@ -471,10 +482,18 @@ void MotionEngine::State::plant_feet(float duck, float dt) {
     Eigen::Vector3f drawn = point;
     drawn.y() += duck + ground(point.x(), point.z()) - ground_here;
     Eigen::Vector3f target = drawn;
-    if (options.foot_constraints)
-      target = foot_target(locks[f], contacts[f], drawn, dt);
-    else
-      locks[f] = {};
+    FootLock& lock = locks[f];
+    if (!contacts[f]) lock.overreached = false;
+    if (options.foot_constraints) {
+      target = foot_target(lock, contacts[f] && !lock.overreached, drawn, dt);
+      if (lock.held && !within_reach(leg, target - point)) {
+        lock.overreached = true;
+        target = foot_target(lock, false, drawn, 0);
+      }
+      contacts[f] = contacts[f] && !lock.overreached;
+    } else {
+      lock = {};
+    }
     if ((target - point).squaredNorm() < 1e-10f) continue;
     const Eigen::Vector3f ankle = target - (point - world[leg.ankle].translation());
     solve_leg_ik(set->skeleton, leg, below_hip[f], ankle, bend_axis, pose, world);

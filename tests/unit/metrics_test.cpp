@@ -60,13 +60,12 @@ TEST_F(StudioMetrics, PoseStaysWhole) {
 TEST_F(StudioMetrics, FootConstraintsKeepPlantedFeetStill) {
   const RunMeasures& r = sweep();
   EXPECT_GT(r.contacts, 20);
-  // The target is 0.5 cm; the engine measures 1.53 cm, all of it from a few
-  // contacts around transitions and jumps where the contact vote outlasts
-  // the blended foot's ground time and the leg cannot reach the held point.
-  // This bound keeps it from getting worse until that is fixed.
-  EXPECT_LE(r.foot_slide_cm.mean, 2.0);
+  // Around transitions and jumps the contact vote can outlast the blended
+  // foot's ground time; a held foot the leg cannot reach is let go, not
+  // dragged (it was: 1.5 cm mean, 20 cm at worst, in a running jump).
+  EXPECT_LE(r.foot_slide_cm.mean, 0.5);
+  EXPECT_LE(r.foot_slide_cm.max, 3.0);
   EXPECT_LT(r.foot_slide_cm.mean, 0.2 * r.foot_slide_cm_unconstrained.mean);
-  EXPECT_LE(r.foot_slide_cm.max, r.foot_slide_cm_unconstrained.max);
 }
 
 TEST_F(StudioMetrics, TransitionsStartAndShowPromptly) {
@@ -130,7 +129,7 @@ TEST_F(StudioMetrics, PenTraceReplaysLikePenmimeRun) {
   EXPECT_GE(r.transitions, 2);  // standing -> locomotion -> standing
   EXPECT_EQ(r.nan_frames, 0);
   EXPECT_EQ(r.bone_length_changes, 0);
-  EXPECT_LE(r.foot_slide_cm.mean, 2.0);
+  EXPECT_LE(r.foot_slide_cm.mean, 0.5);
   EXPECT_LT(r.foot_slide_cm.mean, r.foot_slide_cm_unconstrained.mean);
 }
 

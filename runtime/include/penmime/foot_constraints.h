@@ -5,7 +5,10 @@
 //
 // Entering contact takes the anchor where the foot is at that moment (drawn
 // plus any correction still fading), so the foot never jumps; leaving it
-// eases the correction to zero over kFootRelease seconds.
+// eases the correction to zero over kFootRelease seconds. A foot whose anchor
+// the leg cannot reach any more (the blend carries the body on, as around a
+// take-off) is let go the same way and stays free until its contact ends:
+// held, the stretched leg would drag it along the ground.
 
 #include <Eigen/Core>
 
@@ -18,6 +21,7 @@ struct FootLock {
   Eigen::Vector2f anchor = Eigen::Vector2f::Zero();  // world (x, z) of the contact point while held
   Eigen::Vector2f offset = Eigen::Vector2f::Zero();  // (x, z) correction at lift-off, fading
   float since_release = kFootRelease;                // seconds since lift-off
+  bool overreached = false;  // let go during this contact: out of the leg's reach
 };
 
 // Updates the lock for this frame's contact state and returns where the

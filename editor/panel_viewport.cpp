@@ -79,9 +79,9 @@ FigureDrawing preview_figure(const Figure& figure) {
   return out;
 }
 
-// Called by the ImGui renderer between its draw commands.
-void without_blending(const ImDrawList*, const ImDrawCmd*) {
-  glDisable(GL_BLEND);
+// Called by the ImGui renderer in its place among the draw commands.
+void draw_scene(const ImDrawList*, const ImDrawCmd* command) {
+  static_cast<Renderer*>(command->UserCallbackData)->draw_queued();
 }
 
 bool mouse_is_pen(const EditorState& state) {
@@ -180,13 +180,15 @@ void viewport_panel(EditorState& state, Renderer& renderer) {
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonMiddle |
                              ImGuiButtonFlags_MouseButtonRight);
   navigate(state, figure, float(height));
-  const GLuint texture = renderer.render(state.camera, figure, width, height);
-  // The offscreen image is bottom-up: flip it with the texture coordinates.
-  // It is opaque, so it is copied without blending, the cheaper fill.
+  // The scene is drawn into the window when ImGui renders this window, under
+  // the gizmos and the toolbar drawn next; GL counts y from the bottom.
+  const ImGuiIO& io = ImGui::GetIO();
+  const ImVec2 scale = io.DisplayFramebufferScale;
+  renderer.queue(state.camera, std::move(figure), int(corner.x * scale.x),
+                 int((io.DisplaySize.y - corner.y - float(height)) * scale.y),
+                 int(float(width) * scale.x), int(float(height) * scale.y));
   ImDrawList* draw = ImGui::GetWindowDrawList();
-  draw->AddCallback(without_blending, nullptr);
-  draw->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture)), corner,
-                 ImVec2(corner.x + width, corner.y + height), ImVec2(0, 1), ImVec2(1, 0));
+  draw->AddCallback(draw_scene, &renderer);
   draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
   if (live)
     draw_pen_gizmos(state.preview, state.camera, corner, ImVec2(float(width), float(height)));

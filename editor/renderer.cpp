@@ -1,11 +1,15 @@
 #include "renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <numbers>
+#include <utility>
 
 namespace penmime::editor {
 namespace {
+
+constexpr float kBackground[3] = {0.16f, 0.17f, 0.19f};
 
 // Lit surfaces: a key light plus a sky/ground ambient and a rim.
 const char* const kLitFragmentShader = R"(#version 330 core
@@ -230,32 +234,8 @@ Renderer::~Renderer() {
   for (GLuint b : {capsule_vertices_, capsule_indices_, instance_buffer_, lines_buffer_})
     glDeleteBuffers(1, &b);
   for (GLuint a : {capsule_vao_, lines_vao_}) glDeleteVertexArrays(1, &a);
-  glDeleteFramebuffers(1, &framebuffer_);
-  glDeleteTextures(1, &color_);
-  glDeleteRenderbuffers(1, &depth_);
   for (const Program* p : {&capsule_program_, &mesh_program_, &line_program_})
     glDeleteProgram(p->id);
-}
-
-void Renderer::resize(int width, int height) {
-  if (width == width_ && height == height_ && framebuffer_) return;
-  width_ = width;
-  height_ = height;
-  if (!framebuffer_) {
-    glGenFramebuffers(1, &framebuffer_);
-    glGenTextures(1, &color_);
-    glGenRenderbuffers(1, &depth_);
-  }
-  glBindTexture(GL_TEXTURE_2D, color_);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  // Shown at 1:1 in the viewport: nearest sampling is exact and the cheapest.
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glBindRenderbuffer(GL_RENDERBUFFER, depth_);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_, 0);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
 }
 
 void Renderer::release_mesh() {
@@ -352,13 +332,26 @@ void Renderer::add_skeleton(const FigureDrawing& figure, bool feet_only) {
   }
 }
 
-GLuint Renderer::render(const Camera& camera, const FigureDrawing& figure, int width, int height) {
-  stats_ = {};
-  resize(width, height);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-  glViewport(0, 0, width, height);
-  glClearColor(0.16f, 0.17f, 0.19f, 1);
+void Renderer::queue(const Camera& camera, FigureDrawing figure, int x, int y, int width,
+                     int height) {
+  queued_camera_ = camera;
+  queued_figure_ = std::move(figure);
+  queued_at_ = {x, y, std::max(width, 1), std::max(height, 1)};
+}
+
+void Renderer::draw_queued() {
+  const Rectangle& r = queued_at_;
+  glViewport(r.x, r.y, r.width, r.height);
+  glEnable(GL_SCISSOR_TEST);  // the clear, too, stays inside the rectangle
+  glScissor(r.x, r.y, r.width, r.height);
+  glClearColor(kBackground[0], kBackground[1], kBackground[2], 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  draw_scene(queued_camera_, queued_figure_, r.width, r.height);
+}
+
+void Renderer::draw_scene(const Camera& camera, const FigureDrawing& figure, int width,
+                          int height) {
+  stats_ = {};
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_BLEND);
@@ -404,8 +397,6 @@ GLuint Renderer::render(const Camera& camera, const FigureDrawing& figure, int w
   glBindVertexArray(0);
   glUseProgram(0);
   glDisable(GL_DEPTH_TEST);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  return color_;
 }
 
 }  // namespace penmime::editor

@@ -1,7 +1,8 @@
 #pragma once
 // Draws the 3D scene (ground grid, skeleton as shaded capsules or the skinned
-// mesh) into an offscreen colour texture that the viewport panel shows. Knows
-// nothing of ImGui or of the motion set: it is handed joint transforms.
+// mesh) into a rectangle of the window: the viewport panel's, from an ImGui
+// draw callback. Knows nothing of ImGui or of the motion set: it is handed
+// joint transforms.
 //
 // Cheap on a software rasteriser (llvmpipe): every buffer but the per-frame
 // capsule instances and joint matrices is uploaded once, the skeleton is one
@@ -29,7 +30,7 @@ struct FigureDrawing {
   std::shared_ptr<const SkinnedMesh> mesh;
 };
 
-// What the last render() drew, for the frame-time report and tests.
+// What the last draw_queued() drew, for the frame-time report and tests.
 struct RenderStats {
   int draw_calls = 0;
   long triangles = 0;
@@ -41,8 +42,12 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   ~Renderer();
 
-  // Renders into the offscreen target resized to `width` x `height`; returns its colour texture.
-  GLuint render(const Camera& camera, const FigureDrawing& figure, int width, int height);
+  // Keeps a scene for draw_queued(), which draws it into the bound
+  // framebuffer's rectangle at (x, y) from its bottom-left corner, in pixels:
+  // straight into the window, so a software rasteriser fills it once, not
+  // again for an offscreen copy.
+  void queue(const Camera& camera, FigureDrawing figure, int x, int y, int width, int height);
+  void draw_queued();
   const RenderStats& stats() const { return stats_; }
 
  private:
@@ -57,15 +62,16 @@ class Renderer {
     GLuint vao = 0, vertices = 0, indices = 0, matrices = 0, texture = 0;
     GLsizei index_count = 0;
   };
-  void resize(int width, int height);
+  struct Rectangle {
+    int x = 0, y = 0, width = 0, height = 0;
+  };
+  void draw_scene(const Camera& camera, const FigureDrawing& figure, int width, int height);
   void add_skeleton(const FigureDrawing& figure, bool feet_only);
   bool draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& view_projection);
   void upload_mesh(const std::shared_ptr<const SkinnedMesh>& mesh);
   void release_mesh();
 
   Program capsule_program_, mesh_program_, line_program_;
-  GLuint framebuffer_ = 0, color_ = 0, depth_ = 0;
-  int width_ = 0, height_ = 0;
   GLuint capsule_vao_ = 0, capsule_vertices_ = 0, capsule_indices_ = 0, instance_buffer_ = 0;
   GLsizei capsule_index_count_ = 0;
   size_t instance_capacity_ = 0;
@@ -78,6 +84,9 @@ class Renderer {
   std::vector<bool> on_bone_;
   std::vector<Eigen::Matrix4f> joint_matrices_;
   RenderStats stats_;
+  Camera queued_camera_;
+  FigureDrawing queued_figure_;
+  Rectangle queued_at_;
 };
 
 }  // namespace penmime::editor

@@ -460,8 +460,6 @@ void MotionEngine::State::place_pelvis(float duck) {
   pose.translations[set->pelvis] = local.translation();
 }
 
-// Each foot's contact point goes where the blend drew it before the duck
-// lowered the pelvis, on the terrain under it; held while in contact.
 // Whether the leg reaches its ankle moved by `shift`, or nearly: a foot
 // pulled up to 2% of the leg's length (the IK straightens the leg, the foot
 // gives a little) is still held.
@@ -472,6 +470,9 @@ bool MotionEngine::State::within_reach(const Leg& leg, const Eigen::Vector3f& sh
   return (ankle + shift - hip).norm() <= 1.02f * length;
 }
 
+// Each foot's contact point goes where the blend drew it before the duck
+// lowered the pelvis, on the terrain under it; held while in contact, let go
+// when the leg cannot reach it.
 void MotionEngine::State::plant_feet(float duck, float dt) {
   const float ground_here = ground(frame.ground_position.x(), frame.ground_position.y());
   const Eigen::Vector3f bend_axis = frame.facing().cross(Eigen::Vector3f::UnitY());

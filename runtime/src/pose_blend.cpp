@@ -13,6 +13,9 @@ Eigen::Quaternionf lerp_aligned(const Eigen::Quaternionf& a, const Eigen::Quater
   return Eigen::Quaternionf(Eigen::Vector4f((1 - u) * a.coeffs() + s * b.coeffs()));
 }
 
+// exp_map's Taylor series is exact to float precision below 0.25 rad (squared here).
+constexpr float kSeriesLimit2 = 0.0625f;
+
 // Eigen's packet types carry attributes that template arguments drop; harmless here.
 #pragma GCC diagnostic ignored "-Wignored-attributes"
 
@@ -57,7 +60,7 @@ EIGEN_ALWAYS_INLINE Quaternion4<P> lerp_aligned4(const Quaternion4<P>& a, const 
           padd(pmul(v, a.z), pmul(s, b.z)), padd(pmul(v, a.w), pmul(s, b.w))};
 }
 
-// atan_over_x (pose_blend.h) on four lanes, x² = `ratio`.
+// atan_over_x (character_frame.h) on four lanes, x² = `ratio`.
 template <typename P>
 EIGEN_ALWAYS_INLINE P atan_over_x4(P ratio) {
   using simd::padd, simd::pmul, simd::psub, simd::pset1;
@@ -112,7 +115,7 @@ EIGEN_ALWAYS_INLINE bool finish4(RotationBlend4& b) {
     const P tx = simd::ploadu<P>(b.tx.data()), ty = simd::ploadu<P>(b.ty.data()),
             tz = simd::ploadu<P>(b.tz.data());
     const P a2 = padd(pmul(tx, tx), padd(pmul(ty, ty), pmul(tz, tz)));
-    if (simd::predux_any(simd::pcmp_le(pset1<P>(0.0625f), a2))) return false;
+    if (simd::predux_any(simd::pcmp_le(pset1<P>(kSeriesLimit2), a2))) return false;
     const P one = pset1<P>(1);
     // exp_map's series: e = (c, sinc * t).
     const P c = psub(
@@ -236,7 +239,7 @@ Eigen::Quaternionf exp_map(const Eigen::Vector3f& v) {
   const float a2 = v.squaredNorm();
   // A blend's correction about its reference is mostly small: Taylor series
   // of cos and sin(a)/a, exact to float precision (error < 1e-9) below a = 0.25.
-  if (a2 < 0.0625f) {
+  if (a2 < kSeriesLimit2) {
     const float c = 1 - a2 * (0.5f - a2 * (1.0f / 24 - a2 * (1.0f / 720)));
     const float sinc = 1 - a2 * (1.0f / 6 - a2 * (1.0f / 120 - a2 * (1.0f / 5040)));
     return {c, sinc * v.x(), sinc * v.y(), sinc * v.z()};

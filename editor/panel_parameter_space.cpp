@@ -48,21 +48,23 @@ ParameterValues mean_parameters(const Module& module) {
 }
 
 // Where the label of the point at `s` goes: beside it, or as near above or
-// below as it fits without covering a dot or a label already placed
-// (examples on one line, e.g. all the straight walks at angle 0, would pile up).
-ImVec2 label_place(std::vector<ImVec4>& placed, ImVec2 s, ImVec2 size) {
+// below as it fits inside `plot` without covering a dot or a label already
+// placed (examples on one line, e.g. all the straight walks at angle 0, would pile up).
+ImVec2 label_place(std::vector<ImVec4>& placed, const ImVec4& plot, ImVec2 s, ImVec2 size) {
   const float step = size.y + 1;
   constexpr int kOffsets[] = {0, -1, 1, -2, 2, -3, 3, -4, 4, -5, 5, -6, 6};
-  for (int k : kOffsets) {
-    const ImVec2 at(s.x + 8, s.y - 7 + k * step);
-    const ImVec4 box(at.x, at.y, at.x + size.x, at.y + size.y);
-    if (std::none_of(placed.begin(), placed.end(), [&](const ImVec4& o) {
-          return box.x < o.z && o.x < box.z && box.y < o.w && o.y < box.w;
-        })) {
-      placed.push_back(box);
-      return at;
+  for (int k : kOffsets)
+    for (float x : {s.x + 8, s.x - 8 - size.x}) {  // right of the point, else left
+      const ImVec2 at(x, s.y - 7 + k * step);
+      const ImVec4 box(at.x, at.y, at.x + size.x, at.y + size.y);
+      if (box.x < plot.x || box.z > plot.z || box.y < plot.y || box.w > plot.w) continue;
+      if (std::none_of(placed.begin(), placed.end(), [&](const ImVec4& o) {
+            return box.x < o.z && o.x < box.z && box.y < o.w && o.y < box.w;
+          })) {
+        placed.push_back(box);
+        return at;
+      }
     }
-  }
   return ImVec2(s.x + 8, s.y - 7);  // no room: beside the point, as before
 }
 
@@ -130,9 +132,13 @@ void draw_plot(EditorState& state, const std::vector<PlotPoint>& points, const c
   }
   for (const PlotPoint& p : points) {
     const ImVec2 s = screen(p.x, p.y);
-    const ImVec2 at = label_place(taken, s, ImGui::CalcTextSize(p.example->name.c_str()));
+    const ImVec2 text = ImGui::CalcTextSize(p.example->name.c_str());
+    const ImVec2 at = label_place(
+        taken, ImVec4(origin.x, origin.y, origin.x + size.x, origin.y + size.y), s, text);
+    const bool left = at.x < s.x;
     if (at.y != s.y - 7)  // moved off its point: a leader says whose it is
-      draw->AddLine(ImVec2(s.x + 4, s.y), ImVec2(at.x, at.y + 7), IM_COL32(150, 150, 150, 160));
+      draw->AddLine(ImVec2(left ? s.x - 4 : s.x + 4, s.y),
+                    ImVec2(left ? at.x + text.x : at.x, at.y + 7), IM_COL32(150, 150, 150, 160));
     draw->AddText(at, IM_COL32(210, 210, 210, 255), p.example->name.c_str());
   }
   if (current) {
@@ -255,8 +261,11 @@ void parameter_space_panel(EditorState& state) {
       for (Parameter p : m->parameters)
         if (p != x && p != y) others.push_back(p);
       const bool slice_outside = extrapolation(*m, coverage->fixed, others).beyond_box > 0;
-      ImGui::TextDisabled("amber: negative weights; red: beyond the examples%s",
-                          slice_outside ? "; other axes outside too" : "");
+      // Wrapped: the panel is narrow by default.
+      ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+      ImGui::TextWrapped("amber: negative weights; red: beyond the examples%s",
+                         slice_outside ? "; other axes outside too" : "");
+      ImGui::PopStyleColor();
     }
   draw_plot(state, points, std::string(parameter_name(x)).c_str(),
             std::string(parameter_name(y)).c_str(), module ? &current : nullptr,

@@ -135,6 +135,7 @@ void navigate(EditorState& state, const FigureDrawing& figure, float height) {
 
 // Pen preview or clip playback, the pen source, follow, and how to navigate.
 void toolbar(EditorState& state) {
+  const float left = ImGui::GetCursorPosX();
   PreviewState& p = state.preview;
   int mode = p.active ? 0 : 1;
   bool changed = ImGui::RadioButton("Pen preview", &mode, 0);
@@ -153,11 +154,16 @@ void toolbar(EditorState& state) {
     ImGui::SameLine();
   }
   ImGui::Checkbox("follow", &state.follow);
+  const char* hint = mouse_is_pen(state)
+                         ? "LMB move  RMB tilt  MMB press  wheel pressure  Alt: view"
+                         : "LMB orbit  MMB pan  wheel zoom  F frame";
+  // Beside the controls if it fits, else under them, where they start.
   ImGui::SameLine();
-  if (mouse_is_pen(state))
-    ImGui::TextDisabled("LMB move  RMB tilt  MMB press  wheel pressure  Alt: view");
-  else
-    ImGui::TextDisabled("LMB orbit  MMB pan  wheel zoom  F frame");
+  if (ImGui::CalcTextSize(hint).x > ImGui::GetContentRegionAvail().x - 8) {
+    ImGui::NewLine();
+    ImGui::SetCursorPosX(left);
+  }
+  ImGui::TextDisabled("%s", hint);
 }
 
 }  // namespace

@@ -65,7 +65,7 @@ ImVec2 label_place(std::vector<ImVec4>& placed, const ImVec4& plot, ImVec2 s, Im
         return at;
       }
     }
-  return ImVec2(s.x + 8, s.y - 7);  // no room: beside the point, as before
+  return ImVec2(s.x + 8, s.y - 7);  // no room anywhere: beside the point
 }
 
 // `current`: the preview figure's parameter point, if any; `coverage`: the

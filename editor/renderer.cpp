@@ -346,11 +346,9 @@ void Renderer::draw_queued() {
   glScissor(r.x, r.y, r.width, r.height);
   glClearColor(kBackground[0], kBackground[1], kBackground[2], 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  draw_scene(queued_camera_, queued_figure_, r.width, r.height);
-}
-
-void Renderer::draw_scene(const Camera& camera, const FigureDrawing& figure, int width,
-                          int height) {
+  const Camera& camera = queued_camera_;
+  const FigureDrawing& figure = queued_figure_;
+  const int width = r.width, height = r.height;
   stats_ = {};
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);

@@ -65,7 +65,6 @@ class Renderer {
   struct Rectangle {
     int x = 0, y = 0, width = 0, height = 0;
   };
-  void draw_scene(const Camera& camera, const FigureDrawing& figure, int width, int height);
   void add_skeleton(const FigureDrawing& figure, bool feet_only);
   bool draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& view_projection);
   void upload_mesh(const std::shared_ptr<const SkinnedMesh>& mesh);

@@ -129,13 +129,15 @@ Quaternionf hips_rotation(const BodyPose& b) {
   return ry(b.facing + b.hip_yaw) * rx(b.hip_pitch) * rz(b.hip_roll);
 }
 
-// A frame whose -Y points from `from` to `to` and whose Z is as close to
-// `forward` as that allows: a leg bone with its knee hinge about X.
-Quaternionf bone_frame(const Vector3f& from, const Vector3f& to, const Vector3f& forward) {
+// A frame whose -Y points from `from` to `to`, its X the knee's hinge axis
+// (perpendicular to the bone): the thigh's and the shin's frames then differ
+// by a turn about X alone. Taking Z from a forward direction instead flips
+// the frame when the bone points along it (a running back-kick's shin).
+Quaternionf bone_frame(const Vector3f& from, const Vector3f& to, const Vector3f& hinge) {
   const Vector3f y = (from - to).normalized();
-  const Vector3f z = (forward - forward.dot(y) * y).normalized();
+  const Vector3f x = (hinge - hinge.dot(y) * y).normalized();
   Eigen::Matrix3f m;
-  m << y.cross(z), y, z;
+  m << x, y, x.cross(y);
   return Quaternionf(m);
 }
 
@@ -155,7 +157,8 @@ LegSolution solve_leg(const Vector3f& hip, const Vector3f& target, const Vector3
   const float cos_hip = (a * a + d * d - b * b) / (2 * a * d);
   const Vector3f knee = hip + a * (cos_hip * u + std::sqrt(1 - cos_hip * cos_hip) * v);
   const Vector3f ankle = hip + d * u;
-  return {bone_frame(hip, knee, pole), bone_frame(knee, ankle, pole)};
+  const Vector3f hinge = v.cross(u);  // both bones lie in the plane of u and v
+  return {bone_frame(hip, knee, hinge), bone_frame(knee, ankle, hinge)};
 }
 
 }  // namespace

@@ -235,6 +235,23 @@ TEST_F(StudioSet, KneesAndElbowsBendWithinHumanLimits) {
   std::printf("largest knee flexion %.0f deg, elbow %.0f deg\n", knee_max, elbow_max);
 }
 
+// Joint positions cannot see a bone twisting about itself; a skinned mesh
+// does. The generator once built a running back-kick's shin frame from a
+// forward direction the shin pointed along, and the knee's local rotation
+// flipped by 180° for a frame. A fast run's knee turns 42° a frame at 30 fps.
+TEST_F(StudioSet, NoJointTwistsOrTurnsMoreThanSixtyDegreesBetweenFrames) {
+  double fastest = 0;
+  for (const Analysed& a : *analysed_)
+    for (int f = 1; f < a.clip.frame_count; ++f)
+      for (int j = 0; j < a.clip.joint_count(); ++j) {
+        const double turn = a.clip.rotation(f - 1, j).angularDistance(a.clip.rotation(f, j)) * 180 /
+                            std::numbers::pi;
+        fastest = std::max(fastest, turn);
+        ASSERT_LT(turn, 60) << a.example->name << " frame " << f << " " << a.clip.skeleton.names[j];
+      }
+  std::printf("fastest joint turn between frames: %.1f deg\n", fastest);
+}
+
 // Closest distance between segments p0-p1 and q0-q1 (sampled finely enough for bones).
 double segment_distance(const Vector3f& p0, const Vector3f& p1, const Vector3f& q0,
                         const Vector3f& q1) {

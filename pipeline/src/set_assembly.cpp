@@ -10,6 +10,7 @@
 #include "penmime/pipeline/leg_joints.h"
 #include "penmime/pipeline/root_motion.h"
 #include "penmime/pipeline/set_edits.h"
+#include "penmime/pose_blend.h"
 
 namespace penmime {
 namespace {
@@ -152,6 +153,7 @@ MotionSet assemble_motion_set(MotionSetDb& set, int64_t build_time) {
   out.provenance.build_time = build_time;
   out.provenance.tool_version = "penmime " PENMIME_VERSION;
   out.provenance.set_name = set.name();
+  prepare_blending(out);
   return out;
 }
 

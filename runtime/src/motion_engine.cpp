@@ -45,6 +45,17 @@ bool in_contact(const Example& e, Foot foot, float t) {
   return false;
 }
 
+bool has_tangent_tracks(const Module& m, int joints) {
+  const TangentTracks& t = m.tangent_tracks;
+  if (t.reference.size() != static_cast<size_t>(joints) || t.tangents.size() != m.examples.size())
+    return false;
+  for (size_t i = 0; i < m.examples.size(); ++i)
+    if (t.tangents[i].size() != m.examples[i].motion.rotations.size() ||
+        m.examples[i].motion.joint_count() != joints)
+      return false;
+  return true;
+}
+
 // 1 where the posture layer does a dimension for this module: its examples
 // do not vary in it (scale 0), or it is not one of the module's parameters.
 std::array<float, 3> layer_coverage(const Module& m) {
@@ -107,8 +118,8 @@ struct MotionEngine::State {
   KnotTable knots;                                       // the current module's
   std::vector<float> root_cache_time;                    // NAN: no sample
 
-  BlendBuffer buffer;          // its references: the last blend (pose_blend.h)
-  RotationBlend pelvis_blend;  // the pelvis in the character frame, likewise
+  BlendBuffer buffer;          // about the module's references (pose_blend.h)
+  RotationBlend pelvis_blend;  // the pelvis in the character frame, about its last blend
   Blend current, held;
   bool transition = false;
   float transition_start = 0;
@@ -155,6 +166,9 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
         m.basis.dims != static_cast<int>(m.parameters.size()))
       throw std::invalid_argument("module " + std::string(module_name(m.kind)) +
                                   ": examples and blend basis do not match");
+    if (!has_tangent_tracks(m, s.skeleton.joint_count()))
+      throw std::invalid_argument("module " + std::string(module_name(m.kind)) +
+                                  ": no tangent tracks for this skeleton (prepare_blending)");
     most = std::max(most, m.examples.size());
     most_segments = std::max(most_segments, segment_count(m));
   }
@@ -177,7 +191,7 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
   enter(standing ? *standing : s.modules.front(), 0);
   return_to = module->kind;
   update_weights(0);
-  // A few fixed-point steps so that the first blend's references are settled.
+  // A few fixed-point steps so that the pelvis blend's reference is settled.
   for (int k = 0; k < 4; ++k) blend_pose();
   compose_output(0);
 }
@@ -397,7 +411,7 @@ void MotionEngine::State::blend_pose() {
   for (size_t k = 0; k < active.size(); ++k) {
     const Example& e = module->examples[active[k]];
     const float t = knots.example_time(active[k], g), w = weight(k);
-    add_to_blend(e.motion, t, w, buffer);
+    add_to_blend(*module, active[k], t, w, buffer);
     const RootSample& r = root_sample(active[k], t);
     pelvis_blend.add(r.pelvis_rotation, w);
     offset += w * r.pelvis_offset;
@@ -408,12 +422,12 @@ void MotionEngine::State::blend_pose() {
   for (int d = 0; d < 3; ++d)
     current.layer[d] = (1 - held_share) * coverage[d] + held_share * held.layer[d];
   if (held_share > 0) {
-    add_to_blend(held.pose, held_share, buffer);
+    add_to_blend(held.pose, module->tangent_tracks.reference, held_share, buffer);
     pelvis_blend.add(held.pelvis_rotation, held_share);
     offset += held_share * held.pelvis_offset;
     for (int f = 0; f < 2; ++f) contact[f] += held_share * held.contact[f];
   }
-  finish_blend(buffer, current.pose);
+  finish_blend(buffer, module->tangent_tracks.reference, current.pose);
   pelvis_blend.restart();
   current.pelvis_rotation = pelvis_blend.reference;
   current.pelvis_offset = offset;

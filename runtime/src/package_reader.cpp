@@ -9,6 +9,7 @@
 
 #include "penmime/blend_weights.h"
 #include "penmime/package.h"
+#include "penmime/pose_blend.h"
 
 namespace penmime {
 namespace {
@@ -429,6 +430,7 @@ MotionSet parse(const uint8_t* data, size_t size) {
   read(PackageSection::modules, [&](Reader& in) { read_modules(in, set); });
   read(PackageSection::bases, [&](Reader& in) { read_bases(in, set); });
   read(PackageSection::config, [&](Reader& in) { read_config(in, set.config); });
+  prepare_blending(set);
   return set;
 }
 

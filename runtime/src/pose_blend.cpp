@@ -3,6 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
+#if defined(__SSE__) || defined(_M_X64)
+#include <xmmintrin.h>
+#endif
+
+#include "cpu_clones.h"
 
 namespace penmime {
 namespace {
@@ -13,167 +19,156 @@ Eigen::Quaternionf lerp_aligned(const Eigen::Quaternionf& a, const Eigen::Quater
   return Eigen::Quaternionf(Eigen::Vector4f((1 - u) * a.coeffs() + s * b.coeffs()));
 }
 
-// exp_map's Taylor series is exact to float precision below 0.25 rad (squared here).
-constexpr float kSeriesLimit2 = 0.0625f;
+// exp_map's series (cos and sin(a)/a to a^12) is exact to float precision
+// (error < 1e-8) for half-angles up to pi/2, which covers nearly every blend.
+constexpr float kSeriesLimit2 = 2.4674011f;  // (pi/2)^2
+
+// out_j += wa * a_j + wb * b_j over every joint: one contiguous run of floats.
+void add_weighted(std::vector<Eigen::Vector3f>& out, const Eigen::Vector3f* a,
+                  const Eigen::Vector3f* b, float wa, float wb) {
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
+  float* o = out.data()->data();
+  const float *pa = a->data(), *pb = b->data();
+  for (size_t i = 0; i < 3 * out.size(); ++i) o[i] += wa * pa[i] + wb * pb[i];
+}
+
+// Per joint, the normalised sum of its rotations over the module's
+// examples (every fourth frame: adjacent frames are close), each put on the
+// first one's hemisphere; the first rotation itself if they cancel out.
+std::vector<Eigen::Quaternionf> mean_rotations(const Module& m, int joints) {
+  const Clip& front = m.examples.front().motion;
+  std::vector<Eigen::Vector4f> sum(joints, Eigen::Vector4f::Zero());
+  for (const Example& e : m.examples)
+    for (int f = 0; f < e.motion.frame_count; f += 4) {
+      const Eigen::Quaternionf* q = &e.motion.rotations[static_cast<size_t>(f) * joints];
+      for (int j = 0; j < joints; ++j) {
+        const float side = q[j].coeffs().dot(front.rotations[j].coeffs()) < 0 ? -1.0f : 1.0f;
+        sum[j] += side * q[j].coeffs();
+      }
+    }
+  std::vector<Eigen::Quaternionf> out(joints);
+  for (int j = 0; j < joints; ++j) {
+    const float norm = sum[j].norm();
+    out[j] = norm > 1e-6f ? Eigen::Quaternionf(Eigen::Vector4f(sum[j] / norm)) : front.rotations[j];
+  }
+  return out;
+}
+
+// Flushes denormal floats to zero while it lives (SSE's FTZ and DAZ, on
+// this thread). Rotations stored from matrices carry components like 1e-24,
+// whose products are denormals, each a hundred cycles: they doubled the
+// time to load the studio set.
+struct DenormalsAsZero {
+#if defined(__SSE__) || defined(_M_X64)
+  unsigned int saved = _mm_getcsr();
+  DenormalsAsZero() {
+    _mm_setcsr(saved | 0x8040);
+  }
+  ~DenormalsAsZero() {
+    _mm_setcsr(saved);
+  }
+#endif
+};
 
 // Eigen's packet types carry attributes that template arguments drop; harmless here.
 #pragma GCC diagnostic ignored "-Wignored-attributes"
 
 // Four lanes of floats in one SIMD register, with Eigen's packet primitives
-// (its Array4f select() runs lane by lane, with branches); plain float where
-// Eigen has no four-lane packet.
+// (its Array4f select() runs lane by lane, with branches).
 namespace simd = Eigen::internal;
 using Packet = simd::find_best_packet<float, 4>::type;
-
-// Four quaternions, one per lane.
-template <typename P>
-struct Quaternion4 {
-  P x, y, z, w;
-};
-
-// Joints first .. first + 3 of `q`, transposed into lanes; past the last
-// joint the last one repeats (its lanes are never written back).
-template <typename P>
-EIGEN_ALWAYS_INLINE Quaternion4<P> load4(const Eigen::Quaternionf* q, int first, int joints) {
-  simd::PacketBlock<P, 4> block;
-  for (int k = 0; k < 4; ++k)
-    block.packet[k] = simd::ploadu<P>(q[std::min(first + k, joints - 1)].coeffs().data());
-  simd::ptranspose(block);
-  return {block.packet[0], block.packet[1], block.packet[2], block.packet[3]};
-}
-
-template <typename P>
-EIGEN_ALWAYS_INLINE P madd4(P a, P b, P c, P d, P e, P f, P g, P h) {
-  using simd::padd, simd::pmul;
-  return padd(padd(pmul(a, b), pmul(c, d)), padd(pmul(e, f), pmul(g, h)));
-}
-
-// lerp_aligned on four lanes.
-template <typename P>
-EIGEN_ALWAYS_INLINE Quaternion4<P> lerp_aligned4(const Quaternion4<P>& a, const Quaternion4<P>& b,
-                                                 float u) {
-  using simd::padd, simd::pmul;
-  const P dot = madd4(a.x, b.x, a.y, b.y, a.z, b.z, a.w, b.w);
-  const P pu = simd::pset1<P>(u), v = simd::pset1<P>(1 - u);
-  const P s = simd::pselect(simd::pcmp_lt(dot, simd::pset1<P>(0)), simd::pnegate(pu), pu);
-  return {padd(pmul(v, a.x), pmul(s, b.x)), padd(pmul(v, a.y), pmul(s, b.y)),
-          padd(pmul(v, a.z), pmul(s, b.z)), padd(pmul(v, a.w), pmul(s, b.w))};
-}
 
 // atan_over_x (character_frame.h) on four lanes, x² = `ratio`.
 template <typename P>
 EIGEN_ALWAYS_INLINE P atan_over_x4(P ratio) {
   using simd::padd, simd::pmul, simd::psub, simd::pset1;
+  ratio = simd::pmax(ratio, pset1<P>(1e-12f));
   const P r2 = pmul(ratio, ratio);
   return padd(psub(pset1<P>(0.9998660f), pmul(pset1<P>(0.3302995f), ratio)),
               pmul(r2, padd(psub(pset1<P>(0.1801410f), pmul(pset1<P>(0.0851330f), ratio)),
                             pmul(r2, pset1<P>(0.0208351f)))));
 }
 
-// RotationBlend::add on four lanes. A blend's examples lie within 90° of its
-// reference (the last blend) nearly always: then one reciprocal serves, as
-// atan(s/w)/s = atan_over_x(s²/w²) * w/w². Otherwise log_map's two branches
-// are computed for all lanes and the right one picked per lane.
+// tangent_at on four lanes: q (x, y, z, w per lane) about r, likewise.
 template <typename P>
-EIGEN_ALWAYS_INLINE void add4(RotationBlend4& b, const Quaternion4<P>& q, P weight) {
+EIGEN_ALWAYS_INLINE simd::PacketBlock<P, 4> tangents4(const simd::PacketBlock<P, 4>& r,
+                                                      const simd::PacketBlock<P, 4>& q) {
   using simd::padd, simd::pmul, simd::psub, simd::pdiv, simd::pset1, simd::pselect;
-  const P rx = simd::ploadu<P>(b.x.data()), ry = simd::ploadu<P>(b.y.data()),
-          rz = simd::ploadu<P>(b.z.data()), rw = simd::ploadu<P>(b.w.data());
-  // conj(reference) * q.
-  const P w = madd4(rw, q.w, rx, q.x, ry, q.y, rz, q.z);
-  const P x = padd(psub(pmul(rw, q.x), pmul(rx, q.w)), psub(pmul(rz, q.y), pmul(ry, q.z)));
-  const P y = padd(psub(pmul(rw, q.y), pmul(ry, q.w)), psub(pmul(rx, q.z), pmul(rz, q.x)));
-  const P z = padd(psub(pmul(rw, q.z), pmul(rz, q.w)), psub(pmul(ry, q.x), pmul(rx, q.y)));
+  const P rx = r.packet[0], ry = r.packet[1], rz = r.packet[2], rw = r.packet[3];
+  const P qx = q.packet[0], qy = q.packet[1], qz = q.packet[2], qw = q.packet[3];
+  // conj(r) * q.
+  const P w = padd(padd(pmul(rw, qw), pmul(rx, qx)), padd(pmul(ry, qy), pmul(rz, qz)));
+  const P x = padd(psub(pmul(rw, qx), pmul(rx, qw)), psub(pmul(rz, qy), pmul(ry, qz)));
+  const P y = padd(psub(pmul(rw, qy), pmul(ry, qw)), psub(pmul(rx, qz), pmul(rz, qx)));
+  const P z = padd(psub(pmul(rw, qz), pmul(rz, qw)), psub(pmul(ry, qx), pmul(rx, qy)));
   const P s2 = padd(pmul(x, x), padd(pmul(y, y), pmul(z, z))), w2 = pmul(w, w);
   P factor;
   if (!simd::predux_any(simd::pcmp_lt(w2, s2))) {
+    // Every lane within 90° of its reference, as nearly always:
+    // atan(s/w)/s = atan_over_x(s²/w²) * w/w², one reciprocal.
     const P inverse_w2 = pdiv(pset1<P>(1), w2);
-    factor = pmul(pmul(weight, atan_over_x4(pmul(s2, inverse_w2))), pmul(w, inverse_w2));
+    factor = pmul(atan_over_x4(pmul(s2, inverse_w2)), pmul(w, inverse_w2));
   } else {
-    // Beyond 45°: sign(w) (pi/2 - |w|/s atan_over_x(w²/s²)) / s. One division serves both ratios.
+    // log_map's two branches, picked per lane; one division serves both
+    // ratios: sign(w) (pi/2 - |w|/s atan_over_x(w²/s²)) / s beyond 90°.
     const P atan_x = atan_over_x4(pdiv(simd::pmin(s2, w2), simd::pmax(s2, w2)));
     const P inverse_s = pdiv(pset1<P>(1), simd::psqrt(s2));
     const P large =
         pmul(psub(pset1<P>(1.5707963f), pmul(pmul(simd::pabs(w), inverse_s), atan_x)), inverse_s);
     const P signed_large = pselect(simd::pcmp_lt(w, pset1<P>(0)), simd::pnegate(large), large);
-    factor = pmul(weight, pselect(simd::pcmp_le(s2, w2), pdiv(atan_x, w), signed_large));
+    factor = pselect(simd::pcmp_le(s2, w2), pdiv(atan_x, w), signed_large);
   }
-  simd::pstoreu(b.tx.data(), padd(simd::ploadu<P>(b.tx.data()), pmul(factor, x)));
-  simd::pstoreu(b.ty.data(), padd(simd::ploadu<P>(b.ty.data()), pmul(factor, y)));
-  simd::pstoreu(b.tz.data(), padd(simd::ploadu<P>(b.tz.data()), pmul(factor, z)));
+  simd::PacketBlock<P, 4> out;
+  out.packet[0] = pmul(factor, x);
+  out.packet[1] = pmul(factor, y);
+  out.packet[2] = pmul(factor, z);
+  out.packet[3] = pset1<P>(0);
+  return out;
 }
 
-// RotationBlend::restart on four lanes when every correction is below
-// 0.25 rad (exp_map's Taylor branch; between frames it nearly always is);
-// false, and nothing changed, otherwise.
-template <typename P>
-EIGEN_ALWAYS_INLINE bool finish4(RotationBlend4& b) {
-  using simd::padd, simd::pmul, simd::psub, simd::pset1;
-  if constexpr (simd::unpacket_traits<P>::size != 4) {
-    return false;
-  } else {
-    const P tx = simd::ploadu<P>(b.tx.data()), ty = simd::ploadu<P>(b.ty.data()),
-            tz = simd::ploadu<P>(b.tz.data());
-    const P a2 = padd(pmul(tx, tx), padd(pmul(ty, ty), pmul(tz, tz)));
-    if (simd::predux_any(simd::pcmp_le(pset1<P>(kSeriesLimit2), a2))) return false;
-    const P one = pset1<P>(1);
-    // exp_map's series: e = (c, sinc * t).
-    const P c = psub(
-        one, pmul(a2, psub(pset1<P>(0.5f),
-                           pmul(a2, psub(pset1<P>(1.0f / 24), pmul(a2, pset1<P>(1.0f / 720)))))));
-    const P sinc = psub(
-        one, pmul(a2, psub(pset1<P>(1.0f / 6),
-                           pmul(a2, psub(pset1<P>(1.0f / 120), pmul(a2, pset1<P>(1.0f / 5040)))))));
-    const P ex = pmul(sinc, tx), ey = pmul(sinc, ty), ez = pmul(sinc, tz);
-    const P rx = simd::ploadu<P>(b.x.data()), ry = simd::ploadu<P>(b.y.data()),
-            rz = simd::ploadu<P>(b.z.data()), rw = simd::ploadu<P>(b.w.data());
-    // reference * e, normalised.
-    const P w = psub(pmul(rw, c), padd(pmul(rx, ex), padd(pmul(ry, ey), pmul(rz, ez))));
-    const P x = padd(padd(pmul(rw, ex), pmul(rx, c)), psub(pmul(ry, ez), pmul(rz, ey)));
-    const P y = padd(padd(pmul(rw, ey), pmul(ry, c)), psub(pmul(rz, ex), pmul(rx, ez)));
-    const P z = padd(padd(pmul(rw, ez), pmul(rz, c)), psub(pmul(rx, ey), pmul(ry, ex)));
-    const P inverse_norm = simd::pdiv(one, simd::psqrt(madd4(w, w, x, x, y, y, z, z)));
-    simd::pstoreu(b.x.data(), pmul(x, inverse_norm));
-    simd::pstoreu(b.y.data(), pmul(y, inverse_norm));
-    simd::pstoreu(b.z.data(), pmul(z, inverse_norm));
-    simd::pstoreu(b.w.data(), pmul(w, inverse_norm));
-    return true;
-  }
-}
-
-// Adds the rotations lerped from frames a and b, u of the way.
-template <typename P>
-void add_rotations(BlendBuffer& buffer, const Eigen::Quaternionf* qa, const Eigen::Quaternionf* qb,
-                   float u, float weight) {
-  const int joints = buffer.joints;
-  if constexpr (simd::unpacket_traits<P>::size == 4) {
-    const P w = simd::pset1<P>(weight);
-    for (size_t g = 0; g < buffer.rotations.size(); ++g) {
-      const int first = static_cast<int>(4 * g);
-      add4(buffer.rotations[g],
-           lerp_aligned4(load4<P>(qa, first, joints), load4<P>(qb, first, joints), u), w);
+// A clip's rotations as tangents about `reference` (one per joint), four
+// consecutive rotations of the frame-major array at a time. Block b's
+// references repeat with period joints / gcd(joints, 4), so they are
+// transposed once per clip.
+PENMIME_CPU_CLONES void clip_tangents(const Clip& clip,
+                                      const std::vector<Eigen::Quaternionf>& reference,
+                                      std::vector<Eigen::Vector3f>& out) {
+  const int joints = clip.joint_count();
+  const size_t n = clip.rotations.size();
+  out.resize(n);
+  size_t k = 0;
+  if constexpr (simd::unpacket_traits<Packet>::size == 4) {
+    const int period = joints / std::gcd(joints, 4);
+    std::vector<simd::PacketBlock<Packet, 4>> references(period);
+    for (int b = 0; b < period; ++b) {
+      for (int lane = 0; lane < 4; ++lane)
+        references[b].packet[lane] =
+            simd::ploadu<Packet>(reference[(4 * b + lane) % joints].coeffs().data());
+      simd::ptranspose(references[b]);
     }
-  } else {
-    for (int j = 0; j < joints; ++j) {
-      RotationBlend4& g = buffer.rotations[j / 4];
-      const int k = j % 4;
-      RotationBlend blend{Eigen::Quaternionf(g.w[k], g.x[k], g.y[k], g.z[k]),
-                          Eigen::Vector3f(g.tx[k], g.ty[k], g.tz[k])};
-      blend.add(lerp_aligned(qa[j], qb[j], u), weight);
-      g.tx[k] = blend.tangent.x();
-      g.ty[k] = blend.tangent.y();
-      g.tz[k] = blend.tangent.z();
+    // Each lane's result is stored as four floats, the fourth overwritten by
+    // the next lane: the last block stays for the scalar loop.
+    for (int b = 0; k + 4 < n; k += 4, b = b + 1 == period ? 0 : b + 1) {
+      simd::PacketBlock<Packet, 4> q;
+      for (int lane = 0; lane < 4; ++lane)
+        q.packet[lane] = simd::ploadu<Packet>(clip.rotations[k + lane].coeffs().data());
+      simd::ptranspose(q);
+      simd::PacketBlock<Packet, 4> t = tangents4(references[b], q);
+      simd::ptranspose(t);
+      for (int lane = 0; lane < 4; ++lane) simd::pstoreu(out[k + lane].data(), t.packet[lane]);
     }
   }
+  for (; k < n; ++k) out[k] = tangent_at(reference[k % joints], clip.rotations[k]);
 }
 
-// translations += wa * a + wb * b over every joint: one contiguous run of floats.
-void add_translations(BlendBuffer& buffer, const Eigen::Vector3f* a, const Eigen::Vector3f* b,
-                      float wa, float wb) {
-  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
-  float* out = buffer.translations.data()->data();
-  const float *pa = a->data(), *pb = b->data();
-  for (int i = 0; i < 3 * buffer.joints; ++i) out[i] += wa * pa[i] + wb * pb[i];
+TangentTracks tangent_tracks(const Module& m, int joints) {
+  TangentTracks out;
+  if (m.examples.empty() || m.examples.front().motion.frame_count == 0) return out;
+  out.reference = mean_rotations(m, joints);
+  out.tangents.resize(m.examples.size());
+  for (size_t i = 0; i < m.examples.size(); ++i)
+    clip_tangents(m.examples[i].motion, out.reference, out.tangents[i]);
+  return out;
 }
 
 }  // namespace
@@ -237,11 +232,21 @@ RootStep root_step(const RootSample& from, const RootSample& to) {
 
 Eigen::Quaternionf exp_map(const Eigen::Vector3f& v) {
   const float a2 = v.squaredNorm();
-  // A blend's correction about its reference is mostly small: Taylor series
-  // of cos and sin(a)/a, exact to float precision (error < 1e-9) below a = 0.25.
+  // cos and sinc are 1 in float below 1e-12, and the series' powers of a2
+  // would be denormals there.
+  if (a2 < 1e-12f) return {1, v.x(), v.y(), v.z()};
   if (a2 < kSeriesLimit2) {
-    const float c = 1 - a2 * (0.5f - a2 * (1.0f / 24 - a2 * (1.0f / 720)));
-    const float sinc = 1 - a2 * (1.0f / 6 - a2 * (1.0f / 120 - a2 * (1.0f / 5040)));
+    const float c =
+        1 - a2 * (1.0f / 2 -
+                  a2 * (1.0f / 24 -
+                        a2 * (1.0f / 720 - a2 * (1.0f / 40320 - a2 * (1.0f / 3628800 -
+                                                                      a2 * (1.0f / 479001600))))));
+    const float sinc =
+        1 -
+        a2 * (1.0f / 6 -
+              a2 * (1.0f / 120 -
+                    a2 * (1.0f / 5040 - a2 * (1.0f / 362880 -
+                                              a2 * (1.0f / 39916800 - a2 * (1.0f / 6227020800))))));
     return {c, sinc * v.x(), sinc * v.y(), sinc * v.z()};
   }
   const float angle = std::sqrt(a2);
@@ -249,49 +254,45 @@ Eigen::Quaternionf exp_map(const Eigen::Vector3f& v) {
   return {std::cos(angle), axis.x(), axis.y(), axis.z()};
 }
 
-void BlendBuffer::resize(int count) {
-  joints = count;
-  const Eigen::Array4f zero = Eigen::Array4f::Zero(), one = Eigen::Array4f::Ones();
-  rotations.assign((count + 3) / 4, RotationBlend4{zero, zero, zero, one, zero, zero, zero});
-  translations.assign(count, Eigen::Vector3f::Zero());
+void prepare_blending(MotionSet& set) {
+  const DenormalsAsZero scope;
+  const int joints = set.skeleton.joint_count();
+  for (Module& m : set.modules) {
+    bool fits = !m.examples.empty();
+    for (const Example& e : m.examples) fits = fits && e.motion.joint_count() == joints;
+    m.tangent_tracks = fits ? tangent_tracks(m, joints) : TangentTracks{};
+  }
 }
 
-void add_to_blend(const Clip& clip, float t, float weight, BlendBuffer& buffer) {
+void BlendBuffer::resize(int joints) {
+  tangents.assign(joints, Eigen::Vector3f::Zero());
+  translations.assign(joints, Eigen::Vector3f::Zero());
+}
+
+void add_to_blend(const Module& m, int example, float t, float weight, BlendBuffer& buffer) {
+  const Clip& clip = m.examples[example].motion;
   const FrameSample s = locate_frame(clip, t);
   const int joints = clip.joint_count();
   const size_t a = static_cast<size_t>(s.frame) * joints;
   const size_t b = static_cast<size_t>(std::min(s.frame + 1, clip.frame_count - 1)) * joints;
-  add_rotations<Packet>(buffer, &clip.rotations[a], &clip.rotations[b], s.u, weight);
-  add_translations(buffer, &clip.translations[a], &clip.translations[b], weight * (1 - s.u),
-                   weight * s.u);
+  const std::vector<Eigen::Vector3f>& tangents = m.tangent_tracks.tangents[example];
+  const float wa = weight * (1 - s.u), wb = weight * s.u;
+  add_weighted(buffer.tangents, &tangents[a], &tangents[b], wa, wb);
+  add_weighted(buffer.translations, &clip.translations[a], &clip.translations[b], wa, wb);
 }
 
-void add_to_blend(const Pose& pose, float weight, BlendBuffer& buffer) {
-  // Both frames the same pose: lerp_aligned of a quaternion with itself is itself.
-  add_rotations<Packet>(buffer, pose.rotations.data(), pose.rotations.data(), 0, weight);
-  add_translations(buffer, pose.translations.data(), pose.translations.data(), weight, 0);
+void add_to_blend(const Pose& pose, std::span<const Eigen::Quaternionf> reference, float weight,
+                  BlendBuffer& buffer) {
+  for (size_t j = 0; j < buffer.tangents.size(); ++j)
+    buffer.tangents[j] += weight * tangent_at(reference[j], pose.rotations[j]);
+  add_weighted(buffer.translations, pose.translations.data(), pose.translations.data(), weight, 0);
 }
 
-void finish_blend(BlendBuffer& buffer, Pose& out) {
-  for (size_t g = 0; g < buffer.rotations.size(); ++g) {
-    RotationBlend4& b = buffer.rotations[g];
-    const int first = static_cast<int>(4 * g), lanes = std::min(4, buffer.joints - first);
-    if (!finish4<Packet>(b)) {
-      for (int k = 0; k < 4; ++k) {  // padding lanes too, so they settle like the rest
-        RotationBlend blend{Eigen::Quaternionf(b.w[k], b.x[k], b.y[k], b.z[k]),
-                            Eigen::Vector3f(b.tx[k], b.ty[k], b.tz[k])};
-        blend.restart();
-        const Eigen::Quaternionf& r = blend.reference;
-        b.x[k] = r.x();
-        b.y[k] = r.y();
-        b.z[k] = r.z();
-        b.w[k] = r.w();
-      }
-    }
-    b.tx = b.ty = b.tz = Eigen::Array4f::Zero();
-    for (int k = 0; k < lanes; ++k) out.rotations[first + k] = {b.w[k], b.x[k], b.y[k], b.z[k]};
-  }
+void finish_blend(BlendBuffer& buffer, std::span<const Eigen::Quaternionf> reference, Pose& out) {
+  for (size_t j = 0; j < buffer.tangents.size(); ++j)
+    out.rotations[j] = (reference[j] * exp_map(buffer.tangents[j])).normalized();
   std::copy(buffer.translations.begin(), buffer.translations.end(), out.translations.begin());
+  std::fill(buffer.tangents.begin(), buffer.tangents.end(), Eigen::Vector3f::Zero());
   std::fill(buffer.translations.begin(), buffer.translations.end(), Eigen::Vector3f::Zero());
 }
 

@@ -137,8 +137,9 @@ void BM_EngineSampleBlend_12(benchmark::State& state) {
   double g = 0;
   for (auto _ : state) {
     g = std::fmod(g + 0.01, segment_count(m));
-    for (const Example& e : m.examples) add_to_blend(e.motion, example_time(e, g), w, buffer);
-    finish_blend(buffer, out);
+    for (size_t i = 0; i < m.examples.size(); ++i)
+      add_to_blend(m, static_cast<int>(i), example_time(m.examples[i], g), w, buffer);
+    finish_blend(buffer, m.tangent_tracks.reference, out);
     benchmark::DoNotOptimize(out.rotations.data());
   }
 }

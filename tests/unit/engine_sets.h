@@ -16,6 +16,7 @@
 #include "penmime/pipeline/motion_set_db.h"
 #include "penmime/pipeline/recipe.h"
 #include "penmime/pipeline/set_assembly.h"
+#include "penmime/pose_blend.h"
 
 namespace penmime::test {
 
@@ -126,6 +127,7 @@ inline MotionSet walker_set(const std::vector<WalkerSpec>& specs, int joints = 1
   }
   m.basis = fit_blend_basis(points);
   set.modules.push_back(std::move(m));
+  prepare_blending(set);
   return set;
 }
 
@@ -155,6 +157,7 @@ inline void add_standing(MotionSet& set, const Example& source, float seconds = 
   m.examples.push_back(std::move(e));
   m.basis = fit_blend_basis({{0, 0, 0}});
   set.modules.push_back(std::move(m));
+  prepare_blending(set);
 }
 
 // A standing_jump module of two examples (heights 0.2 and 0.4 m): `source`'s
@@ -197,6 +200,7 @@ inline void add_standing_jumps(MotionSet& set, const Example& source) {
   }
   m.basis = fit_blend_basis({{0.2f}, {0.4f}});
   set.modules.push_back(std::move(m));
+  prepare_blending(set);
 }
 
 // A set built by the pipeline from middle gait cycles of shared Bandai files

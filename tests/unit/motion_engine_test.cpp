@@ -216,12 +216,17 @@ TEST(MotionEngineRootMotion, YawOfMatchesAtan2WithinTwentyMicroradians) {
       if (x == 0 || z == 0) EXPECT_EQ(yaw_of({x, 0, z}), std::atan2(x, z)) << x << ", " << z;
 }
 
-// Both fast blends, the per-joint RotationBlend (the pelvis) and the
-// four-lane BlendBuffer (every other joint), against atan2 and sin / cos.
-TEST(MotionEngineRotationBlend, FastTangentBlendStaysWithinHalfADegreeOfTheExactOne) {
+// Every joint but the pelvis is blended from tangent tracks about the
+// module's references: against the exact exp-map blend about the same
+// references (atan2, sin, cos, from slerped frames) it must stay within
+// DESIGN's 0.5°, and it must stay near the weighted spherical mean (the blend
+// about its own result), which a badly placed reference would leave. The
+// pelvis's RotationBlend (fast log map about its last blend) against the exact one.
+TEST(MotionEngineRotationBlend, TangentTrackBlendStaysWithinHalfADegreeOfTheExactOne) {
   PENMIME_SHARED_OR_SKIP(data, "mocap/bandai-1");
   const MotionSet set = test::bandai_set(data + "/..", test::twelve_locomotion_files());
   const Module& m = module_of(set, ModuleKind::locomotion);
+  const std::vector<Eigen::Quaternionf>& reference = m.tangent_tracks.reference;
   std::mt19937 rng(11);
   const BlendBasis& b = m.basis;
   std::uniform_real_distribution<float> unit(-0.75f, 0.75f);  // the examples' box and margin
@@ -233,7 +238,7 @@ TEST(MotionEngineRotationBlend, FastTangentBlendStaysWithinHalfADegreeOfTheExact
   blended.resize(joints, false);
   BlendBuffer buffer;
   buffer.resize(joints);
-  float worst_joint = 0, worst_buffer = 0;
+  float worst_tracks = 0, worst_mean = 0, worst_joint = 0;
   for (int trial = 0; trial < 400; ++trial) {
     float params[kMaxBlendDims] = {};
     for (int k = 0; k < b.dims; ++k)
@@ -241,33 +246,35 @@ TEST(MotionEngineRotationBlend, FastTangentBlendStaysWithinHalfADegreeOfTheExact
     blend_weights(b, params, w.data());
     const double g = std::uniform_real_distribution<double>(0, segment_count(m))(rng);
     for (int i = 0; i < n; ++i) {
+      const float t = example_time(m.examples[i], g);
       poses[i].resize(joints, false);
-      sample_clip(m.examples[i].motion, example_time(m.examples[i], g), poses[i]);
+      sample_clip(m.examples[i].motion, t, poses[i]);
+      add_to_blend(m, i, t, w[i], buffer);
     }
-    // The engine blends about the previous frame's result: settled, the mean itself.
-    for (int k = 0; k < 8; ++k) {
-      for (int i = 0; i < n; ++i) add_to_blend(poses[i], w[i], buffer);
-      finish_blend(buffer, blended);
-    }
-    const std::vector<Eigen::Quaternionf> reference = blended.rotations;
-    for (int i = 0; i < n; ++i) add_to_blend(poses[i], w[i], buffer);
-    finish_blend(buffer, blended);
+    finish_blend(buffer, reference, blended);
     // The joints from the root to the pelvis are not blended as local
     // rotations: the pelvis is blended in the character frame.
     for (int j = set.pelvis + 1; j < joints; ++j) {
       for (int i = 0; i < n; ++i) q[i] = poses[i].rotations[j];
       const Eigen::Quaternionf exact = blend_rotations_exact(q, w.data(), reference[j]);
+      worst_tracks = std::max(worst_tracks, blended.rotations[j].angularDistance(exact) * kDegrees);
+      Eigen::Quaternionf mean = exact;
+      for (int k = 0; k < 10; ++k) mean = blend_rotations_exact(q, w.data(), mean);
+      worst_mean = std::max(worst_mean, exact.angularDistance(mean) * kDegrees);
       worst_joint =
-          std::max(worst_joint,
-                   blend_rotations(q, w.data(), reference[j]).angularDistance(exact) * kDegrees);
-      worst_buffer = std::max(worst_buffer, blended.rotations[j].angularDistance(exact) * kDegrees);
+          std::max(worst_joint, blend_rotations(q, w.data(), mean)
+                                        .angularDistance(blend_rotations_exact(q, w.data(), mean)) *
+                                    kDegrees);
     }
   }
-  std::cout << "largest fast vs exact exp-map blend difference: " << worst_joint
-            << " deg per joint, " << worst_buffer << " deg in lanes\n";
-  ::testing::Test::RecordProperty("blend_error_deg", std::to_string(worst_buffer));
+  std::cout << "tangent-track blend vs exact exp-map blend: " << worst_tracks
+            << " deg, vs spherical mean: " << worst_mean
+            << " deg; pelvis blend vs exact: " << worst_joint << " deg\n";
+  ::testing::Test::RecordProperty("blend_error_deg", std::to_string(worst_tracks));
+  ::testing::Test::RecordProperty("blend_vs_spherical_mean_deg", std::to_string(worst_mean));
+  EXPECT_LT(worst_tracks, 0.5f);
   EXPECT_LT(worst_joint, 0.5f);
-  EXPECT_LT(worst_buffer, 0.5f);
+  EXPECT_LT(worst_mean, 2.0f);
 }
 
 // ---------------------------------------------------------------- Bandai

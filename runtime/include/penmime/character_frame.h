@@ -4,6 +4,7 @@
 // facing direction) and the pelvis offset relative to that frame.
 
 #include <Eigen/Geometry>
+#include <algorithm>
 
 namespace penmime {
 
@@ -22,8 +23,11 @@ struct RootDecomposition {
 };
 
 // atan(x) / x for x^2 in [0, 1] (Abramowitz & Stegun 4.4.47, |error of atan| < 1e-5),
-// evaluated in Estrin's order so the products overlap.
+// evaluated in Estrin's order so the products overlap. x2 below 1e-12 gives
+// the same float as 0: it is raised to that, as x2 * x2 would otherwise be
+// a denormal, a hundred cycles each (joints that barely move).
 inline float atan_over_x(float x2) {
+  x2 = std::max(x2, 1e-12f);
   const float x4 = x2 * x2;
   return (0.9998660f - 0.3302995f * x2) + x4 * ((0.1801410f - 0.0851330f * x2) + x4 * 0.0208351f);
 }

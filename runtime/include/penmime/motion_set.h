@@ -3,7 +3,7 @@
 // their examples, the blending coefficients and the interface configuration.
 // Immutable after loading; many figures share one MotionSet.
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -85,6 +85,14 @@ struct BlendBasis {
   std::vector<float> radial;         // examples * examples, row-major
 };
 
+// A module's rotations as the blend reads them (pose_blend.h), derived from
+// its examples by prepare_blending(): per joint a reference orientation and
+// each example's rotations as log maps about it (half-angle times axis).
+struct TangentTracks {
+  std::vector<Eigen::Quaternionf> reference;           // per joint
+  std::vector<std::vector<Eigen::Vector3f>> tangents;  // per example: frame_count * joints
+};
+
 struct Module {
   ModuleKind kind = ModuleKind::locomotion;
   std::vector<Parameter> parameters;
@@ -92,6 +100,7 @@ struct Module {
   std::vector<int> exit_keyframes;  // indices into the sequence where a transition may start
   std::vector<Example> examples;
   BlendBasis basis;
+  TangentTracks tangent_tracks;
 };
 
 // Pen interface configuration (DESIGN §7): gains, thresholds and filters.

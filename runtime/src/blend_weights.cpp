@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include "cpu_clones.h"
 
 namespace penmime {
 namespace {
@@ -63,7 +64,8 @@ void blend_weights_unclamped(const BlendBasis& basis, const float* params, float
   cardinal_weights(basis, q, weights_out);
 }
 
-void blend_weights(const BlendBasis& basis, const float* params, float* weights_out) {
+PENMIME_CPU_CLONES void blend_weights(const BlendBasis& basis, const float* params,
+                                      float* weights_out) {
   assert(basis.dims <= kMaxBlendDims && basis.examples <= kMaxBlendExamples);
   float q[kMaxBlendDims] = {};
   normalise(basis, params, q);

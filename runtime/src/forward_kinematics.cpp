@@ -1,11 +1,13 @@
 #include "penmime/forward_kinematics.h"
 
 #include <cassert>
+#include "cpu_clones.h"
 
 namespace penmime {
 
-void forward_kinematics(const Skeleton& skeleton, const Pose& pose,
-                        const Eigen::Affine3f& root_parent, std::span<Eigen::Affine3f> world) {
+PENMIME_CPU_CLONES void forward_kinematics(const Skeleton& skeleton, const Pose& pose,
+                                           const Eigen::Affine3f& root_parent,
+                                           std::span<Eigen::Affine3f> world) {
   const int joints = skeleton.joint_count();
   assert(static_cast<int>(world.size()) >= joints && pose.joint_count() == joints);
   const bool scaled = !pose.scales.empty();

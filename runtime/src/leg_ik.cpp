@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include "cpu_clones.h"
 
 namespace penmime {
 namespace {
@@ -26,9 +27,10 @@ float angle_between(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
 
 }  // namespace
 
-void solve_leg_ik(const Skeleton& skeleton, const Leg& leg, std::span<const int> below_hip,
-                  const Eigen::Vector3f& target, const Eigen::Vector3f& bend_axis, Pose& pose,
-                  std::span<Eigen::Affine3f> world) {
+PENMIME_CPU_CLONES void solve_leg_ik(const Skeleton& skeleton, const Leg& leg,
+                                     std::span<const int> below_hip, const Eigen::Vector3f& target,
+                                     const Eigen::Vector3f& bend_axis, Pose& pose,
+                                     std::span<Eigen::Affine3f> world) {
   const Eigen::Vector3f a = world[leg.hip].translation(), b = world[leg.knee].translation(),
                         c = world[leg.ankle].translation();
   const float thigh = (b - a).norm(), shin = (c - b).norm();

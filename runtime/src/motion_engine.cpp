@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "cpu_clones.h"
 #include "penmime/blend_weights.h"
 #include "penmime/foot_constraints.h"
 #include "penmime/forward_kinematics.h"
@@ -541,7 +542,7 @@ void MotionEngine::set_options(const EngineOptions& options) {
   state_->options = options;
 }
 
-void MotionEngine::advance(float dt) {
+PENMIME_CPU_CLONES void MotionEngine::advance(float dt) {
   State& s = *state_;
   if (!(dt > 0)) dt = 0;  // negative or NaN: no time passes
   s.event_count = 0;

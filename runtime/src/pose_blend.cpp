@@ -181,9 +181,10 @@ FrameSample locate_frame(const Clip& clip, float t) {
   return {frame, position - frame};
 }
 
-RootSample sample_root(const Clip& clip, const Eigen::Quaternionf& parent_rotation,
-                       std::span<const int> chain, const Eigen::Vector3f& facing_in_pelvis,
-                       float t) {
+PENMIME_CPU_CLONES RootSample sample_root(const Clip& clip,
+                                          const Eigen::Quaternionf& parent_rotation,
+                                          std::span<const int> chain,
+                                          const Eigen::Vector3f& facing_in_pelvis, float t) {
   const FrameSample s = locate_frame(clip, t);
   const int next = std::min(s.frame + 1, clip.frame_count - 1);
   // The pelvis's world transform as a rotation and a position, down the chain.
@@ -269,7 +270,8 @@ void BlendBuffer::resize(int joints) {
   translations.assign(joints, Eigen::Vector3f::Zero());
 }
 
-void add_to_blend(const Module& m, int example, float t, float weight, BlendBuffer& buffer) {
+PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, float t, float weight,
+                                     BlendBuffer& buffer) {
   const Clip& clip = m.examples[example].motion;
   const FrameSample s = locate_frame(clip, t);
   const int joints = clip.joint_count();
@@ -288,7 +290,8 @@ void add_to_blend(const Pose& pose, std::span<const Eigen::Quaternionf> referenc
   add_weighted(buffer.translations, pose.translations.data(), pose.translations.data(), weight, 0);
 }
 
-void finish_blend(BlendBuffer& buffer, std::span<const Eigen::Quaternionf> reference, Pose& out) {
+PENMIME_CPU_CLONES void finish_blend(BlendBuffer& buffer,
+                                     std::span<const Eigen::Quaternionf> reference, Pose& out) {
   for (size_t j = 0; j < buffer.tangents.size(); ++j)
     out.rotations[j] = (reference[j] * exp_map(buffer.tangents[j])).normalized();
   std::copy(buffer.translations.begin(), buffer.translations.end(), out.translations.begin());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "penmime/pipeline/figure_recording.h"
 #include "penmime/pipeline/set_assembly.h"
@@ -28,12 +29,16 @@ double TraceReplay::duration() const {
 bool PenPreview::sync(Document& document) {
   if (document.revision() == revision_) return figure_ != nullptr;
   revision_ = document.revision();
+  // An edit rebuilds the set and the figure; the new one carries on where the old one stood.
+  std::optional<CharacterFrame> at;
+  if (figure_) at = figure_->character_frame();
   figure_.reset();
   set_.reset();
   error_.clear();
   try {
     set_ = std::make_unique<MotionSet>(assemble_motion_set(document.set(), 0));
     restart();
+    if (at) figure_->place(*at);
   } catch (const std::exception& e) {
     figure_.reset();
     set_.reset();

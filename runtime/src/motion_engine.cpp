@@ -542,6 +542,15 @@ void MotionEngine::set_options(const EngineOptions& options) {
   state_->options = options;
 }
 
+void MotionEngine::place(const CharacterFrame& frame) {
+  State& s = *state_;
+  if (!frame.ground_position.allFinite() || !std::isfinite(frame.yaw)) return;
+  s.frame.ground_position = frame.ground_position;
+  s.frame.yaw = std::remainder(frame.yaw, 2 * std::numbers::pi_v<float>);
+  s.locks = {};
+  s.compose_output(0);
+}
+
 PENMIME_CPU_CLONES void MotionEngine::advance(float dt) {
   State& s = *state_;
   if (!(dt > 0)) dt = 0;  // negative or NaN: no time passes

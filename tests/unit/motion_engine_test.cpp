@@ -184,6 +184,33 @@ TEST(MotionEngineSynthetic, PhaseOnlyMovesForwardWhateverTheParameters) {
   EXPECT_GT(wraps, 10);
 }
 
+// Placing a figure (a spawn point; the editor keeps its figure where it
+// stood when an edit rebuilds the set) moves its whole motion rigidly: it
+// walks as the same figure at the origin would, turned and carried there.
+TEST(MotionEngineSynthetic, APlacedFigureMovesLikeOneAtTheOriginCarriedThere) {
+  const MotionSet set = four_walkers();
+  MotionEngine here(set), there(set);
+  const CharacterFrame spawn{{5, -3}, std::numbers::pi_v<float> / 2};
+  const Eigen::Affine3f carry = spawn.to_world() * here.character_frame().to_world().inverse();
+  there.place(spawn);
+  float worst = 0;
+  for (int k = 0; k < 180; ++k) {
+    for (MotionEngine* e : {&here, &there}) {
+      e->set_parameters(locomotion(1.2f + 0.005f * k, 20));
+      e->advance(1.0f / 60);
+    }
+    for (size_t j = 0; j < here.world_transforms().size(); ++j)
+      worst = std::max(worst, ((carry * here.world_transforms()[j]).translation() -
+                               there.world_transforms()[j].translation())
+                                  .norm());
+  }
+  EXPECT_LT(worst, 1e-3f) << "metres between the placed figure's joints and the carried ones";
+  const float yaw_change = there.character_frame().yaw - here.character_frame().yaw;
+  EXPECT_NEAR(std::remainder(yaw_change - spawn.yaw, 2 * std::numbers::pi_v<float>), 0, 1e-4f);
+  there.place({{NAN, 0}, 0});
+  EXPECT_TRUE(there.character_frame().ground_position.allFinite()) << "a NaN place is ignored";
+}
+
 TEST(MotionEngineSynthetic, AdvanceAllocatesNothing) {
   MotionSet set = four_walkers();
   test::add_standing(set, set.modules[0].examples[0]);

@@ -218,6 +218,22 @@ TEST(PenPreviewSync, TheStudioSetStandsReadyAndFollowsEdits) {
     for (const Example& e : m.examples)
       if (e.name == walk.name) value = e.parameters.front();
   EXPECT_FLOAT_EQ(value, 0.123f) << "the preview blends the edited set";
+  // The rebuilt figure carries on where the old one stood, not at the origin.
+  PenSample stroke;
+  stroke.in_range = true;
+  stroke.pressure = 0.5f;
+  for (int k = 1; k <= 120; ++k) {
+    stroke.t = k * kFrame;
+    stroke.y = -65 * static_cast<float>(stroke.t);  // mm, away from the user: walks forward
+    preview.update(kFrame, std::span(&stroke, 1));
+  }
+  const CharacterFrame before = preview.figure()->character_frame();
+  ASSERT_GT(before.ground_position.norm(), 0.3f) << "the stroke should have moved the figure";
+  document.apply(set_parameter(walk.name, module_parameters(walk.module).front(), 0.124));
+  ASSERT_TRUE(preview.sync(document)) << preview.error();
+  EXPECT_LT((preview.figure()->character_frame().ground_position - before.ground_position).norm(),
+            1e-5f);
+  EXPECT_NEAR(preview.figure()->character_frame().yaw, before.yaw, 1e-5f);
   preview.start_recording();
   PenSample s;
   s.in_range = true;

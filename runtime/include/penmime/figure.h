@@ -28,6 +28,8 @@ class Figure {
   // since the last call. Samples carry their device's clock; the figure's
   // clock is aligned to it at the first sample.
   void update(double dt, std::span<const PenSample> samples = {});
+  // MotionEngine::place.
+  void place(const CharacterFrame& frame) { engine_.place(frame); }
 
   const Pose& pose() const { return engine_.local_pose(); }
   std::span<const Eigen::Affine3f> world_transforms() const { return engine_.world_transforms(); }

@@ -56,7 +56,8 @@ class MotionEngine {
   // `set` must outlive the engine. Starts standing (or the set's first module
   // when it has no standing module) at the origin, facing +Z. Throws
   // std::invalid_argument for a set without modules or with a module whose
-  // blend basis does not match its examples.
+  // blend basis does not match its examples or that has no tangent tracks
+  // (prepare_blending; loading and assembling a set make them).
   explicit MotionEngine(const MotionSet& set, const EngineOptions& options = {});
   ~MotionEngine();
   MotionEngine(MotionEngine&&) noexcept;
@@ -78,6 +79,10 @@ class MotionEngine {
   // it was entered from.
   void request(ModuleKind next);
   void set_options(const EngineOptions& options);
+  // Moves the figure to `frame` (a spawn point, or where it stood before its
+  // set was rebuilt), its motion carrying on from there; held feet are let
+  // go and plant again where they land. Non-finite values are ignored.
+  void place(const CharacterFrame& frame);
 
   // Moves the figure on by dt seconds (negative or NaN: 0). Allocates nothing.
   void advance(float dt);

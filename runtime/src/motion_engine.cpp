@@ -46,12 +46,14 @@ bool in_contact(const Example& e, Foot foot, float t) {
   return false;
 }
 
-bool has_tangent_tracks(const Module& m, int joints) {
-  const TangentTracks& t = m.tangent_tracks;
-  if (t.reference.size() != static_cast<size_t>(joints) || t.tangents.size() != m.examples.size())
+bool has_blend_tracks(const Module& m, int joints) {
+  const BlendTracks& t = m.blend_tracks;
+  if (t.reference.size() != static_cast<size_t>(joints) || t.tangents.size() != m.examples.size() ||
+      t.roots.size() != m.examples.size())
     return false;
   for (size_t i = 0; i < m.examples.size(); ++i)
     if (t.tangents[i].size() != m.examples[i].motion.rotations.size() ||
+        t.roots[i].size() != static_cast<size_t>(m.examples[i].motion.frame_count) ||
         m.examples[i].motion.joint_count() != joints)
       return false;
   return true;
@@ -115,9 +117,8 @@ struct MotionEngine::State {
   std::vector<int> active;       // examples blended this frame
   std::vector<float> active_weight;
   std::vector<RootSample> root_cache;
-  std::vector<Eigen::Quaternionf> root_parent_rotation;  // the current module's examples
-  KnotTable knots;                                       // the current module's
-  std::vector<float> root_cache_time;                    // NAN: no sample
+  KnotTable knots;                     // the current module's
+  std::vector<float> root_cache_time;  // NAN: no sample
 
   BlendBuffer buffer;          // about the module's references (pose_blend.h)
   RotationBlend pelvis_blend;  // the pelvis in the character frame, about its last blend
@@ -167,9 +168,9 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
         m.basis.dims != static_cast<int>(m.parameters.size()))
       throw std::invalid_argument("module " + std::string(module_name(m.kind)) +
                                   ": examples and blend basis do not match");
-    if (!has_tangent_tracks(m, s.skeleton.joint_count()))
+    if (!has_blend_tracks(m, s.skeleton.joint_count()))
       throw std::invalid_argument("module " + std::string(module_name(m.kind)) +
-                                  ": no tangent tracks for this skeleton (prepare_blending)");
+                                  ": no blend tracks for this skeleton (prepare_blending)");
     most = std::max(most, m.examples.size());
     most_segments = std::max(most_segments, segment_count(m));
   }
@@ -179,7 +180,6 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
   active.reserve(most);
   active_weight.reserve(most);
   root_cache.resize(most);
-  root_parent_rotation.resize(most);
   root_cache_time.assign(most, NAN);
   knots.reserve(static_cast<int>(most), most_segments);
   buffer.resize(joints);
@@ -199,8 +199,7 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
 
 void MotionEngine::State::set_up_figure() {
   const Skeleton& sk = set->skeleton;
-  for (int j = set->pelvis; j >= 0; j = sk.parents[j]) root_chain.push_back(j);
-  std::reverse(root_chain.begin(), root_chain.end());
+  root_chain = penmime::root_chain(*set);
   const Clip& first = set->modules.front().examples.front().motion;
   root_parent = first.root_parent;
   frame_pose(first, 0, pose);
@@ -226,8 +225,6 @@ void MotionEngine::State::enter(const Module& m, double at) {
   g = at;
   knots.fill(m);
   std::fill(root_cache_time.begin(), root_cache_time.end(), NAN);
-  for (size_t i = 0; i < m.examples.size(); ++i)
-    root_parent_rotation[i] = Eigen::Quaternionf(m.examples[i].motion.root_parent.linear());
 }
 
 // How far this frame's filters move toward their targets.
@@ -281,8 +278,7 @@ float MotionEngine::State::select_active(float drop, float full) {
 const RootSample& MotionEngine::State::root_sample(int example, float t) {
   if (!(std::abs(root_cache_time[example] - t) < 1e-6f)) {
     root_cache[example] =
-        sample_root(module->examples[example].motion, root_parent_rotation[example], root_chain,
-                    set->facing_in_pelvis, t);
+        sample_root_track(module->examples[example].motion, module->blend_tracks.roots[example], t);
     root_cache_time[example] = t;
   }
   return root_cache[example];
@@ -423,12 +419,12 @@ void MotionEngine::State::blend_pose() {
   for (int d = 0; d < 3; ++d)
     current.layer[d] = (1 - held_share) * coverage[d] + held_share * held.layer[d];
   if (held_share > 0) {
-    add_to_blend(held.pose, module->tangent_tracks.reference, held_share, buffer);
+    add_to_blend(held.pose, module->blend_tracks.reference, held_share, buffer);
     pelvis_blend.add(held.pelvis_rotation, held_share);
     offset += held_share * held.pelvis_offset;
     for (int f = 0; f < 2; ++f) contact[f] += held_share * held.contact[f];
   }
-  finish_blend(buffer, module->tangent_tracks.reference, current.pose);
+  finish_blend(buffer, module->blend_tracks.reference, current.pose);
   pelvis_blend.restart();
   current.pelvis_rotation = pelvis_blend.reference;
   current.pelvis_offset = offset;

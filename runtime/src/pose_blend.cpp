@@ -161,13 +161,19 @@ PENMIME_CPU_CLONES void clip_tangents(const Clip& clip,
   for (; k < n; ++k) out[k] = tangent_at(reference[k % joints], clip.rotations[k]);
 }
 
-TangentTracks tangent_tracks(const Module& m, int joints) {
-  TangentTracks out;
+BlendTracks blend_tracks(const MotionSet& set, const Module& m, std::span<const int> chain) {
+  BlendTracks out;
   if (m.examples.empty() || m.examples.front().motion.frame_count == 0) return out;
-  out.reference = mean_rotations(m, joints);
+  out.reference = mean_rotations(m, set.skeleton.joint_count());
   out.tangents.resize(m.examples.size());
-  for (size_t i = 0; i < m.examples.size(); ++i)
-    clip_tangents(m.examples[i].motion, out.reference, out.tangents[i]);
+  out.roots.resize(m.examples.size());
+  for (size_t i = 0; i < m.examples.size(); ++i) {
+    const Clip& clip = m.examples[i].motion;
+    clip_tangents(clip, out.reference, out.tangents[i]);
+    const Eigen::Quaternionf parent_rotation(clip.root_parent.linear());
+    for (int f = 0; f < clip.frame_count; ++f)
+      out.roots[i].push_back(frame_root(clip, parent_rotation, chain, set.facing_in_pelvis, f));
+  }
   return out;
 }
 
@@ -181,19 +187,22 @@ FrameSample locate_frame(const Clip& clip, float t) {
   return {frame, position - frame};
 }
 
-PENMIME_CPU_CLONES RootSample sample_root(const Clip& clip,
-                                          const Eigen::Quaternionf& parent_rotation,
-                                          std::span<const int> chain,
-                                          const Eigen::Vector3f& facing_in_pelvis, float t) {
-  const FrameSample s = locate_frame(clip, t);
-  const int next = std::min(s.frame + 1, clip.frame_count - 1);
+std::vector<int> root_chain(const MotionSet& set) {
+  std::vector<int> chain;
+  for (int j = set.pelvis; j >= 0; j = set.skeleton.parents[j]) chain.push_back(j);
+  std::reverse(chain.begin(), chain.end());
+  return chain;
+}
+
+RootSample frame_root(const Clip& clip, const Eigen::Quaternionf& parent_rotation,
+                      std::span<const int> chain, const Eigen::Vector3f& facing_in_pelvis,
+                      int frame) {
   // The pelvis's world transform as a rotation and a position, down the chain.
   Eigen::Quaternionf rotation = parent_rotation;
   Eigen::Vector3f position = clip.root_parent.translation();
   for (int j : chain) {
-    position +=
-        rotation * ((1 - s.u) * clip.translation(s.frame, j) + s.u * clip.translation(next, j));
-    rotation = rotation * lerp_aligned(clip.rotation(s.frame, j), clip.rotation(next, j), s.u);
+    position += rotation * clip.translation(frame, j);
+    rotation = rotation * clip.rotation(frame, j);
   }
   rotation.normalize();
   // decompose_root, written for this case: the frame sits under the pelvis,
@@ -213,6 +222,25 @@ PENMIME_CPU_CLONES RootSample sample_root(const Clip& clip,
   const Eigen::Quaternionf unyaw(cos_half, 0, -sin_half, 0);
   out.pelvis_rotation = unyaw * rotation;
   out.pelvis_offset = {0, position.y(), 0};
+  return out;
+}
+
+PENMIME_CPU_CLONES RootSample sample_root_track(const Clip& clip,
+                                                const std::vector<RootSample>& track, float t) {
+  const FrameSample s = locate_frame(clip, t);
+  const RootSample &a = track[s.frame], &b = track[std::min(s.frame + 1, clip.frame_count - 1)];
+  const float u = s.u;
+  RootSample out;
+  out.frame.ground_position =
+      a.frame.ground_position + u * (b.frame.ground_position - a.frame.ground_position);
+  // Across +-pi the yaw goes the short way; root_step wraps what it returns.
+  float turn = b.frame.yaw - a.frame.yaw;
+  if (std::abs(turn) > std::numbers::pi_v<float>)
+    turn = std::remainder(turn, 2 * std::numbers::pi_v<float>);
+  out.frame.yaw = a.frame.yaw + u * turn;
+  out.facing = (a.facing + u * (b.facing - a.facing)).normalized();
+  out.pelvis_rotation = lerp_aligned(a.pelvis_rotation, b.pelvis_rotation, u).normalized();
+  out.pelvis_offset = a.pelvis_offset + u * (b.pelvis_offset - a.pelvis_offset);
   return out;
 }
 
@@ -258,10 +286,11 @@ Eigen::Quaternionf exp_map(const Eigen::Vector3f& v) {
 void prepare_blending(MotionSet& set) {
   const DenormalsAsZero scope;
   const int joints = set.skeleton.joint_count();
+  const std::vector<int> chain = root_chain(set);
   for (Module& m : set.modules) {
     bool fits = !m.examples.empty();
     for (const Example& e : m.examples) fits = fits && e.motion.joint_count() == joints;
-    m.tangent_tracks = fits ? tangent_tracks(m, joints) : TangentTracks{};
+    m.blend_tracks = fits ? blend_tracks(set, m, chain) : BlendTracks{};
   }
 }
 
@@ -277,7 +306,7 @@ PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, float t, floa
   const int joints = clip.joint_count();
   const size_t a = static_cast<size_t>(s.frame) * joints;
   const size_t b = static_cast<size_t>(std::min(s.frame + 1, clip.frame_count - 1)) * joints;
-  const std::vector<Eigen::Vector3f>& tangents = m.tangent_tracks.tangents[example];
+  const std::vector<Eigen::Vector3f>& tangents = m.blend_tracks.tangents[example];
   const float wa = weight * (1 - s.u), wb = weight * s.u;
   add_weighted(buffer.tangents, &tangents[a], &tangents[b], wa, wb);
   add_weighted(buffer.translations, &clip.translations[a], &clip.translations[b], wa, wb);

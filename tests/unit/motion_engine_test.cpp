@@ -253,7 +253,7 @@ TEST(MotionEngineRotationBlend, TangentTrackBlendStaysWithinHalfADegreeOfTheExac
   PENMIME_SHARED_OR_SKIP(data, "mocap/bandai-1");
   const MotionSet set = test::bandai_set(data + "/..", test::twelve_locomotion_files());
   const Module& m = module_of(set, ModuleKind::locomotion);
-  const std::vector<Eigen::Quaternionf>& reference = m.tangent_tracks.reference;
+  const std::vector<Eigen::Quaternionf>& reference = m.blend_tracks.reference;
   std::mt19937 rng(11);
   const BlendBasis& b = m.basis;
   std::uniform_real_distribution<float> unit(-0.75f, 0.75f);  // the examples' box and margin

@@ -17,6 +17,14 @@ struct CharacterFrame {
   Eigen::Affine3f to_world() const;
 };
 
+// An example's root at one time: its character frame and the pelvis in it.
+struct RootSample {
+  CharacterFrame frame;
+  Eigen::Vector2f facing = Eigen::Vector2f::UnitY();  // (sin, cos) of frame.yaw
+  Eigen::Quaternionf pelvis_rotation = Eigen::Quaternionf::Identity();
+  Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();  // y: pelvis height above the ground
+};
+
 struct RootDecomposition {
   CharacterFrame frame;
   Eigen::Affine3f pelvis_in_frame;  // pelvis world transform expressed in the character frame

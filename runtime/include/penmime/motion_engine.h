@@ -56,7 +56,7 @@ class MotionEngine {
   // `set` must outlive the engine. Starts standing (or the set's first module
   // when it has no standing module) at the origin, facing +Z. Throws
   // std::invalid_argument for a set without modules or with a module whose
-  // blend basis does not match its examples or that has no tangent tracks
+  // blend basis does not match its examples or that has no blend tracks
   // (prepare_blending; loading and assembling a set make them).
   explicit MotionEngine(const MotionSet& set, const EngineOptions& options = {});
   ~MotionEngine();

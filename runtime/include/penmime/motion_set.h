@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "penmime/character_frame.h"
 #include "penmime/clip.h"
 #include "penmime/skeleton.h"
 
@@ -85,12 +86,14 @@ struct BlendBasis {
   std::vector<float> radial;         // examples * examples, row-major
 };
 
-// A module's rotations as the blend reads them (pose_blend.h), derived from
-// its examples by prepare_blending(): per joint a reference orientation and
-// each example's rotations as log maps about it (half-angle times axis).
-struct TangentTracks {
+// A module's examples as the blend reads them (pose_blend.h), derived from
+// them by prepare_blending(): per joint a reference orientation and each
+// example's rotations as log maps about it (half-angle times axis), and each
+// example's root per frame.
+struct BlendTracks {
   std::vector<Eigen::Quaternionf> reference;           // per joint
   std::vector<std::vector<Eigen::Vector3f>> tangents;  // per example: frame_count * joints
+  std::vector<std::vector<RootSample>> roots;          // per example: frame_count
 };
 
 struct Module {
@@ -100,7 +103,7 @@ struct Module {
   std::vector<int> exit_keyframes;  // indices into the sequence where a transition may start
   std::vector<Example> examples;
   BlendBasis basis;
-  TangentTracks tangent_tracks;
+  BlendTracks blend_tracks;
 };
 
 // Pen interface configuration (DESIGN §7): gains, thresholds and filters.

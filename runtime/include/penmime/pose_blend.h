@@ -35,20 +35,16 @@ struct FrameSample {
 };
 FrameSample locate_frame(const Clip& clip, float t);
 
-// An example's root at one time: its character frame and the pelvis in it.
-struct RootSample {
-  CharacterFrame frame;
-  Eigen::Vector2f facing = Eigen::Vector2f::UnitY();  // (sin, cos) of frame.yaw
-  Eigen::Quaternionf pelvis_rotation = Eigen::Quaternionf::Identity();
-  Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();  // y: pelvis height above the ground
-};
+// The joints from the skeleton's root down to the set's pelvis (the pelvis last).
+std::vector<int> root_chain(const MotionSet& set);
 
-// `chain`: the joints from the root down to the pelvis (the pelvis last).
-// The clip's root_parent must be rigid (importers bake any scale into the
-// joints); `parent_rotation` is its rotation, converted once by the caller.
-RootSample sample_root(const Clip& clip, const Eigen::Quaternionf& parent_rotation,
-                       std::span<const int> chain, const Eigen::Vector3f& facing_in_pelvis,
-                       float t);
+// An example's root at one of its frames: what prepare_blending puts in the
+// root tracks. `chain` as root_chain gives it. The clip's root_parent must be
+// rigid (importers bake any scale into the joints); `parent_rotation` is its
+// rotation.
+RootSample frame_root(const Clip& clip, const Eigen::Quaternionf& parent_rotation,
+                      std::span<const int> chain, const Eigen::Vector3f& facing_in_pelvis,
+                      int frame);
 
 // Displacement from `a` to `b` in a's frame: (lateral x, forward z) and yaw change.
 struct RootStep {
@@ -93,7 +89,10 @@ struct RotationBlend {
   }
 };
 
-// Fills each module's tangent_tracks from its examples (after loading or
+// An example's root at time t from its root track: the two frames' samples interpolated.
+RootSample sample_root_track(const Clip& clip, const std::vector<RootSample>& track, float t);
+
+// Fills each module's blend_tracks from its examples (after loading or
 // assembling a set, and after changing its examples); MotionEngine needs them.
 void prepare_blending(MotionSet& set);
 

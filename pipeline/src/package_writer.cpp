@@ -6,6 +6,7 @@
 
 #include "penmime/package.h"
 #include "penmime/pipeline/file_write.h"
+#include "penmime/pose_blend.h"
 
 namespace penmime {
 namespace {
@@ -143,6 +144,28 @@ void write_bases(Writer& out, const MotionSet& set) {
   }
 }
 
+void write_root_sample(Writer& out, const RootSample& r) {
+  out.floats(r.frame.ground_position.data(), 2);
+  out.f32(r.frame.yaw);
+  out.floats(r.facing.data(), 2);
+  out.floats(r.pelvis_rotation.coeffs().data(), 4);
+  out.floats(r.pelvis_offset.data(), 3);
+}
+
+// Computed here from the examples written, so they always match them: the
+// runtime reads them instead of computing them at every load.
+void write_blend_tracks(Writer& out, const MotionSet& set) {
+  out.count(set.modules.size());
+  for (const Module& m : set.modules) {
+    const BlendTracks t = make_blend_tracks(set, m);
+    for (const Eigen::Quaternionf& q : t.reference) out.floats(q.coeffs().data(), 4);
+    for (size_t i = 0; i < m.examples.size(); ++i) {
+      out.floats(t.tangents[i].data()->data(), 3 * t.tangents[i].size());
+      for (const RootSample& r : t.roots[i]) write_root_sample(out, r);
+    }
+  }
+}
+
 // Fixed order, but named: readers skip names they do not know.
 void write_config(Writer& out, const InterfaceConfig& c) {
   out.count(std::size(kInterfaceConfigFields));
@@ -165,6 +188,7 @@ std::vector<uint8_t> write_package(const MotionSet& set) {
       {PackageSection::modules, write_modules},
       {PackageSection::bases, write_bases},
       {PackageSection::config, [](Writer& w, const MotionSet& s) { write_config(w, s.config); }},
+      {PackageSection::blend_tracks, write_blend_tracks},
   };
   Writer out;
   out.bytes.assign(kPackageMagic, kPackageMagic + sizeof kPackageMagic);

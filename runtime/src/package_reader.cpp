@@ -45,6 +45,8 @@ std::string_view section_name(uint32_t id) {
       return "bases";
     case PackageSection::config:
       return "config";
+    case PackageSection::blend_tracks:
+      return "blend_tracks";
   }
   return "unknown";
 }
@@ -353,6 +355,47 @@ void read_bases(Reader& in, MotionSet& set) {
   for (Module& m : set.modules) read_basis(in, m, m.basis);
 }
 
+// The log map's half-angle is at most pi/2.
+constexpr float kMaxTangent = 1.6f;
+
+void read_root_samples(Reader& in, std::vector<RootSample>& out, size_t n) {
+  constexpr size_t kFloats = 12;
+  in.need(n, 4 * kFloats, "root samples");
+  out.resize(n);
+  for (RootSample& r : out) {
+    float v[kFloats];
+    in.floats(v, kFloats);
+    if (!all_within(v, kFloats, kMaxDistance))
+      in.fail_here("a root sample is not finite or beyond ±" + std::to_string(int(kMaxDistance)));
+    r.frame.ground_position = {v[0], v[1]};
+    r.frame.yaw = v[2];
+    r.facing = {v[3], v[4]};
+    r.pelvis_rotation = Eigen::Quaternionf(v[8], v[5], v[6], v[7]);
+    r.pelvis_offset = {v[9], v[10], v[11]};
+    if (std::abs(r.facing.squaredNorm() - 1) > 1e-3f ||
+        std::abs(r.pelvis_rotation.squaredNorm() - 1) > 1e-3f)
+      in.fail_here("a root sample's facing or pelvis rotation is not of unit length");
+  }
+}
+
+void read_blend_tracks(Reader& in, MotionSet& set) {
+  const uint32_t n = in.u32();
+  if (n != set.modules.size())
+    in.fail_here(std::to_string(n) + " blend tracks for " + std::to_string(set.modules.size()) +
+                 " modules");
+  for (Module& m : set.modules) {
+    BlendTracks& t = m.blend_tracks;
+    read_rotations(in, t.reference, set.skeleton.joint_count());
+    t.tangents.resize(m.examples.size());
+    t.roots.resize(m.examples.size());
+    for (size_t i = 0; i < m.examples.size(); ++i) {
+      const Clip& clip = m.examples[i].motion;
+      read_vectors(in, t.tangents[i], clip.rotations.size(), "tangents", kMaxTangent);
+      read_root_samples(in, t.roots[i], clip.frame_count);
+    }
+  }
+}
+
 // Named fields: a field this runtime does not know (a newer writer) is
 // skipped; one the package lacks (an older writer) keeps its default.
 void read_config(Reader& in, InterfaceConfig& config) {
@@ -369,7 +412,7 @@ struct SectionEntry {
   uint64_t offset = 0, size = 0;
   bool present = false;
 };
-constexpr int kSectionIds = 7;  // ids 1..6 known
+constexpr int kSectionIds = 8;  // ids 1..7 known
 
 void read_section_table(const uint8_t* data, size_t size, SectionEntry (&sections)[kSectionIds]) {
   const uint32_t count = load_u32(data + 12);
@@ -430,7 +473,10 @@ MotionSet parse(const uint8_t* data, size_t size) {
   read(PackageSection::modules, [&](Reader& in) { read_modules(in, set); });
   read(PackageSection::bases, [&](Reader& in) { read_bases(in, set); });
   read(PackageSection::config, [&](Reader& in) { read_config(in, set.config); });
-  prepare_blending(set);
+  if (sections[static_cast<uint32_t>(PackageSection::blend_tracks)].present)
+    read(PackageSection::blend_tracks, [&](Reader& in) { read_blend_tracks(in, set); });
+  else
+    prepare_blending(set);  // a package from before the section
   return set;
 }
 

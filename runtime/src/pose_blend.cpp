@@ -161,22 +161,6 @@ PENMIME_CPU_CLONES void clip_tangents(const Clip& clip,
   for (; k < n; ++k) out[k] = tangent_at(reference[k % joints], clip.rotations[k]);
 }
 
-BlendTracks blend_tracks(const MotionSet& set, const Module& m, std::span<const int> chain) {
-  BlendTracks out;
-  if (m.examples.empty() || m.examples.front().motion.frame_count == 0) return out;
-  out.reference = mean_rotations(m, set.skeleton.joint_count());
-  out.tangents.resize(m.examples.size());
-  out.roots.resize(m.examples.size());
-  for (size_t i = 0; i < m.examples.size(); ++i) {
-    const Clip& clip = m.examples[i].motion;
-    clip_tangents(clip, out.reference, out.tangents[i]);
-    const Eigen::Quaternionf parent_rotation(clip.root_parent.linear());
-    for (int f = 0; f < clip.frame_count; ++f)
-      out.roots[i].push_back(frame_root(clip, parent_rotation, chain, set.facing_in_pelvis, f));
-  }
-  return out;
-}
-
 }  // namespace
 
 FrameSample locate_frame(const Clip& clip, float t) {
@@ -283,15 +267,31 @@ Eigen::Quaternionf exp_map(const Eigen::Vector3f& v) {
   return {std::cos(angle), axis.x(), axis.y(), axis.z()};
 }
 
-void prepare_blending(MotionSet& set) {
+BlendTracks make_blend_tracks(const MotionSet& set, const Module& m) {
   const DenormalsAsZero scope;
   const int joints = set.skeleton.joint_count();
+  BlendTracks out;
+  bool fits = !m.examples.empty();
+  for (const Example& e : m.examples)
+    fits = fits && e.motion.joint_count() == joints && e.motion.frame_count > 0;
+  if (!fits) return out;
   const std::vector<int> chain = root_chain(set);
-  for (Module& m : set.modules) {
-    bool fits = !m.examples.empty();
-    for (const Example& e : m.examples) fits = fits && e.motion.joint_count() == joints;
-    m.blend_tracks = fits ? blend_tracks(set, m, chain) : BlendTracks{};
+  out.reference = mean_rotations(m, joints);
+  out.tangents.resize(m.examples.size());
+  out.roots.resize(m.examples.size());
+  for (size_t i = 0; i < m.examples.size(); ++i) {
+    const Clip& clip = m.examples[i].motion;
+    clip_tangents(clip, out.reference, out.tangents[i]);
+    const Eigen::Quaternionf parent_rotation(clip.root_parent.linear());
+    out.roots[i].reserve(clip.frame_count);
+    for (int f = 0; f < clip.frame_count; ++f)
+      out.roots[i].push_back(frame_root(clip, parent_rotation, chain, set.facing_in_pelvis, f));
   }
+  return out;
+}
+
+void prepare_blending(MotionSet& set) {
+  for (Module& m : set.modules) m.blend_tracks = make_blend_tracks(set, m);
 }
 
 void BlendBuffer::resize(int joints) {

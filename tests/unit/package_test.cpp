@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 #include <Eigen/Geometry>
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <numeric>
@@ -16,6 +17,7 @@
 #include "penmime/pipeline/blend_basis_fit.h"
 #include "penmime/pipeline/leave_one_out.h"
 #include "penmime/pipeline/package_writer.h"
+#include "penmime/pose_blend.h"
 
 namespace penmime {
 namespace {
@@ -281,7 +283,7 @@ TEST(Package, RefusesEveryResealedTruncation) {
 // every bounds check of every section reader is exercised.
 TEST(Package, RefusesEveryShortenedSection) {
   const std::vector<uint8_t> bytes = write_package(small_set());
-  for (uint32_t id = 1; id <= 6; ++id) {
+  for (uint32_t id = 1; id <= 7; ++id) {
     const SectionSpan s = find_section(bytes, PackageSection(id));
     for (size_t n = 0; n < s.size; ++n) {
       std::vector<uint8_t> b = bytes;
@@ -378,6 +380,69 @@ TEST(Package, RefusesBadSemantics) {
   r = load(b);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error.find("format version 2"), std::string::npos) << r.error;
+}
+
+void expect_same_tracks(const BlendTracks& a, const BlendTracks& b) {
+  ASSERT_EQ(a.reference.size(), b.reference.size());
+  for (size_t j = 0; j < a.reference.size(); ++j)
+    EXPECT_EQ(a.reference[j].coeffs(), b.reference[j].coeffs());
+  EXPECT_EQ(a.tangents, b.tangents);
+  ASSERT_EQ(a.roots.size(), b.roots.size());
+  for (size_t i = 0; i < a.roots.size(); ++i) {
+    ASSERT_EQ(a.roots[i].size(), b.roots[i].size());
+    for (size_t f = 0; f < a.roots[i].size(); ++f) {
+      const RootSample &x = a.roots[i][f], &y = b.roots[i][f];
+      EXPECT_EQ(x.frame.ground_position, y.frame.ground_position);
+      EXPECT_EQ(x.frame.yaw, y.frame.yaw);
+      EXPECT_EQ(x.facing, y.facing);
+      EXPECT_EQ(x.pelvis_rotation.coeffs(), y.pelvis_rotation.coeffs());
+      EXPECT_EQ(x.pelvis_offset, y.pelvis_offset);
+    }
+  }
+}
+
+// The blend tracks a package carries are exactly what the runtime would
+// compute from its examples; a package without them (written before the
+// section existed: its id unknown here) loads with them computed.
+TEST(Package, CarriesTheBlendTracksItsExamplesGive) {
+  const std::vector<uint8_t> bytes = write_package(small_set());
+  const PackageLoadResult stored = load(bytes);
+  ASSERT_TRUE(stored) << stored.error;
+  for (const Module& m : stored.set->modules) {
+    ASSERT_FALSE(m.blend_tracks.reference.empty());
+    expect_same_tracks(m.blend_tracks, make_blend_tracks(*stored.set, m));
+  }
+  std::vector<uint8_t> older = bytes;
+  put_u32(older, find_section(older, PackageSection::blend_tracks).entry, 99);
+  reseal(older);
+  const PackageLoadResult computed = load(older);
+  ASSERT_TRUE(computed) << computed.error;
+  for (size_t m = 0; m < computed.set->modules.size(); ++m)
+    expect_same_tracks(computed.set->modules[m].blend_tracks, stored.set->modules[m].blend_tracks);
+}
+
+TEST(Package, RefusesBrokenBlendTracks) {
+  const std::vector<uint8_t> bytes = write_package(small_set());
+  const MotionSet set = small_set();
+  const SectionSpan s = find_section(bytes, PackageSection::blend_tracks);
+  // The first module's first tangent follows the count and its references.
+  const size_t tangent = s.offset + 4 + 16 * set.skeleton.joint_count();
+  std::vector<uint8_t> b = bytes;
+  put_u32(b, tangent, std::bit_cast<uint32_t>(NAN));
+  reseal(b);
+  PackageLoadResult r = load(b);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error.find("section 'blend_tracks'"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("tangents are not finite"), std::string::npos) << r.error;
+  // Its first root sample's facing (after the example's tangents), doubled.
+  const Clip& clip = set.modules.front().examples.front().motion;
+  const size_t facing = tangent + 12 * clip.rotations.size() + 3 * 4;
+  b = bytes;
+  put_u32(b, facing, std::bit_cast<uint32_t>(2.0f));
+  reseal(b);
+  r = load(b);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error.find("not of unit length"), std::string::npos) << r.error;
 }
 
 TEST(Package, RefusesNonUnitRotations) {

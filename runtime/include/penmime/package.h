@@ -27,6 +27,7 @@ enum class PackageSection : uint32_t {
   modules = 4,
   bases = 5,
   config = 6,
+  blend_tracks = 7,  // optional: without it the reader computes them (prepare_blending)
 };
 
 struct PackageLoadResult {

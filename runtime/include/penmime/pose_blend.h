@@ -92,6 +92,9 @@ struct RotationBlend {
 // An example's root at time t from its root track: the two frames' samples interpolated.
 RootSample sample_root_track(const Clip& clip, const std::vector<RootSample>& track, float t);
 
+// Module m's blend tracks, computed from its examples (m belongs to `set`;
+// empty when an example's skeleton is not the set's).
+BlendTracks make_blend_tracks(const MotionSet& set, const Module& m);
 // Fills each module's blend_tracks from its examples (after loading or
 // assembling a set, and after changing its examples); MotionEngine needs them.
 void prepare_blending(MotionSet& set);

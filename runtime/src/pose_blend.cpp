@@ -89,6 +89,63 @@ EIGEN_ALWAYS_INLINE P atan_over_x4(P ratio) {
                             pmul(r2, pset1<P>(0.0208351f)))));
 }
 
+// k[0] - a2 (k[1] - a2 (... - a2 k[6])): a series in a², by Horner.
+template <typename P>
+EIGEN_ALWAYS_INLINE P series(P a2, const float (&k)[7]) {
+  P x = simd::pset1<P>(k[6]);
+  for (int i = 5; i >= 0; --i) x = simd::psub(simd::pset1<P>(k[i]), simd::pmul(a2, x));
+  return x;
+}
+
+// cos(a) and sin(a)/a from a² (a float or four lanes): their Taylor series
+// to a^12, float-exact for a up to pi/2 (kSeriesLimit2). Below a² = 1e-12
+// both are 1 in float; a² is raised to that, as its powers would be denormals.
+template <typename P>
+EIGEN_ALWAYS_INLINE void cos_sinc(P a2, P& c, P& sinc) {
+  static constexpr float kCos[7] = {
+      1, 1.0f / 2, 1.0f / 24, 1.0f / 720, 1.0f / 40320, 1.0f / 3628800, 1.0f / 479001600};
+  static constexpr float kSinc[7] = {
+      1, 1.0f / 6, 1.0f / 120, 1.0f / 5040, 1.0f / 362880, 1.0f / 39916800, 1.0f / 6227020800};
+  a2 = simd::pmax(a2, simd::pset1<P>(1e-12f));
+  c = series(a2, kCos);
+  sinc = series(a2, kSinc);
+}
+
+// finish_blend's reference * exp(tangent), normalised, for joints 0..3 of
+// the spans; false, and nothing written, when a half-angle is beyond the series.
+template <typename P>
+EIGEN_ALWAYS_INLINE bool finish4(const Eigen::Vector3f* tangent,
+                                 const Eigen::Quaternionf* reference, Eigen::Quaternionf* out) {
+  using simd::padd, simd::pmul, simd::psub, simd::pset1;
+  const float* t = tangent->data();
+  const P tx = simd::pgather<float, P>(t, 3), ty = simd::pgather<float, P>(t + 1, 3),
+          tz = simd::pgather<float, P>(t + 2, 3);
+  const P a2 = padd(pmul(tx, tx), padd(pmul(ty, ty), pmul(tz, tz)));
+  if (simd::predux_any(simd::pcmp_le(pset1<P>(kSeriesLimit2), a2))) return false;
+  P c, sinc;
+  cos_sinc(a2, c, sinc);
+  const P ex = pmul(sinc, tx), ey = pmul(sinc, ty), ez = pmul(sinc, tz);
+  simd::PacketBlock<P, 4> r;
+  for (int k = 0; k < 4; ++k) r.packet[k] = simd::ploadu<P>(reference[k].coeffs().data());
+  simd::ptranspose(r);
+  const P rx = r.packet[0], ry = r.packet[1], rz = r.packet[2], rw = r.packet[3];
+  // reference * (c, e).
+  const P w = psub(pmul(rw, c), padd(pmul(rx, ex), padd(pmul(ry, ey), pmul(rz, ez))));
+  const P x = padd(padd(pmul(rw, ex), pmul(rx, c)), psub(pmul(ry, ez), pmul(rz, ey)));
+  const P y = padd(padd(pmul(rw, ey), pmul(ry, c)), psub(pmul(rz, ex), pmul(rx, ez)));
+  const P z = padd(padd(pmul(rw, ez), pmul(rz, c)), psub(pmul(rx, ey), pmul(ry, ex)));
+  const P inverse_norm = simd::pdiv(
+      pset1<P>(1), simd::psqrt(padd(padd(pmul(w, w), pmul(x, x)), padd(pmul(y, y), pmul(z, z)))));
+  simd::PacketBlock<P, 4> q;
+  q.packet[0] = pmul(x, inverse_norm);
+  q.packet[1] = pmul(y, inverse_norm);
+  q.packet[2] = pmul(z, inverse_norm);
+  q.packet[3] = pmul(w, inverse_norm);
+  simd::ptranspose(q);
+  for (int k = 0; k < 4; ++k) simd::pstoreu(out[k].coeffs().data(), q.packet[k]);
+  return true;
+}
+
 // tangent_at on four lanes: q (x, y, z, w per lane) about r, likewise.
 template <typename P>
 EIGEN_ALWAYS_INLINE simd::PacketBlock<P, 4> tangents4(const simd::PacketBlock<P, 4>& r,
@@ -245,21 +302,9 @@ RootStep root_step(const RootSample& from, const RootSample& to) {
 
 Eigen::Quaternionf exp_map(const Eigen::Vector3f& v) {
   const float a2 = v.squaredNorm();
-  // cos and sinc are 1 in float below 1e-12, and the series' powers of a2
-  // would be denormals there.
-  if (a2 < 1e-12f) return {1, v.x(), v.y(), v.z()};
   if (a2 < kSeriesLimit2) {
-    const float c =
-        1 - a2 * (1.0f / 2 -
-                  a2 * (1.0f / 24 -
-                        a2 * (1.0f / 720 - a2 * (1.0f / 40320 - a2 * (1.0f / 3628800 -
-                                                                      a2 * (1.0f / 479001600))))));
-    const float sinc =
-        1 -
-        a2 * (1.0f / 6 -
-              a2 * (1.0f / 120 -
-                    a2 * (1.0f / 5040 - a2 * (1.0f / 362880 -
-                                              a2 * (1.0f / 39916800 - a2 * (1.0f / 6227020800))))));
+    float c, sinc;
+    cos_sinc(a2, c, sinc);
     return {c, sinc * v.x(), sinc * v.y(), sinc * v.z()};
   }
   const float angle = std::sqrt(a2);
@@ -321,7 +366,14 @@ void add_to_blend(const Pose& pose, std::span<const Eigen::Quaternionf> referenc
 
 PENMIME_CPU_CLONES void finish_blend(BlendBuffer& buffer,
                                      std::span<const Eigen::Quaternionf> reference, Pose& out) {
-  for (size_t j = 0; j < buffer.tangents.size(); ++j)
+  const size_t joints = buffer.tangents.size();
+  size_t j = 0;
+  if constexpr (simd::unpacket_traits<Packet>::size == 4)
+    for (; j + 4 <= joints; j += 4)
+      if (!finish4<Packet>(&buffer.tangents[j], &reference[j], &out.rotations[j]))
+        for (size_t k = j; k < j + 4; ++k)
+          out.rotations[k] = (reference[k] * exp_map(buffer.tangents[k])).normalized();
+  for (; j < joints; ++j)
     out.rotations[j] = (reference[j] * exp_map(buffer.tangents[j])).normalized();
   std::copy(buffer.translations.begin(), buffer.translations.end(), out.translations.begin());
   std::fill(buffer.tangents.begin(), buffer.tangents.end(), Eigen::Vector3f::Zero());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include "cpu_clones.h"
 
 namespace penmime {
@@ -24,22 +25,25 @@ float clamp_to_box(int dims, float* q) {
   return excess / kBlendMargin;
 }
 
+// The B-spline has support 2 (in radii): only the examples near q have a
+// radial term, so only their columns of the radial coefficients are read.
 void cardinal_weights(const BlendBasis& basis, const float* q, float* weights_out) {
   const int n = basis.examples, d = basis.dims;
-  float radial[kMaxBlendExamples];
-  for (int j = 0; j < n; ++j) {
-    const float* point = &basis.points[static_cast<size_t>(j) * d];
-    float distance2 = 0;
-    for (int k = 0; k < d; ++k) distance2 += (q[k] - point[k]) * (q[k] - point[k]);
-    radial[j] = cubic_bspline(std::sqrt(distance2) / basis.radius[j]);
-  }
   for (int i = 0; i < n; ++i) {
     const float* linear = &basis.linear[static_cast<size_t>(i) * (d + 1)];
     float w = linear[d];
     for (int k = 0; k < d; ++k) w += linear[k] * q[k];
-    const float* coefficients = &basis.radial[static_cast<size_t>(i) * n];
-    for (int j = 0; j < n; ++j) w += coefficients[j] * radial[j];
     weights_out[i] = w;
+  }
+  for (int j = 0; j < n; ++j) {
+    const float* point = &basis.points[static_cast<size_t>(j) * d];
+    float distance2 = 0;
+    for (int k = 0; k < d; ++k) distance2 += (q[k] - point[k]) * (q[k] - point[k]);
+    const float radius = basis.radius[j];
+    if (!(distance2 < 4 * radius * radius)) continue;
+    const float radial = cubic_bspline(std::sqrt(distance2) / radius);
+    for (int i = 0; i < n; ++i)
+      weights_out[i] += basis.radial[static_cast<size_t>(i) * n + j] * radial;
   }
 }
 

@@ -39,11 +39,13 @@ float sanitised(float value, float previous) {
   return std::isfinite(value) ? value : previous;
 }
 
-bool in_contact(const Example& e, Foot foot, float t) {
+// Per foot, whether it is down at time t of the example.
+std::array<bool, 2> feet_down(const Example& e, float t) {
   const float half_frame = 0.5f * static_cast<float>(e.motion.frame_time);
+  std::array<bool, 2> down{};
   for (const ContactInterval& c : e.contacts)
-    if (c.foot == foot && t >= c.start - half_frame && t <= c.end + half_frame) return true;
-  return false;
+    down[static_cast<int>(c.foot)] |= t >= c.start - half_frame && t <= c.end + half_frame;
+  return down;
 }
 
 bool has_blend_tracks(const Module& m, int joints) {
@@ -412,8 +414,9 @@ void MotionEngine::State::blend_pose() {
     const RootSample& r = root_sample(active[k], t);
     pelvis_blend.add(r.pelvis_rotation, w);
     offset += w * r.pelvis_offset;
+    const std::array<bool, 2> down = feet_down(e, t);
     for (int f = 0; f < 2; ++f)
-      if (in_contact(e, static_cast<Foot>(f), t)) contact[f] += w;
+      if (down[f]) contact[f] += w;
   }
   const std::array<float, 3> coverage = layer_coverage(*module);
   for (int d = 0; d < 3; ++d)

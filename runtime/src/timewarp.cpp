@@ -44,13 +44,6 @@ void KnotTable::fill(const Module& module) {
       times_[static_cast<size_t>(i) * stride_ + k] = knot_time(module.examples[i], k);
 }
 
-float KnotTable::example_time(int example, double g) const {
-  const int segment = std::clamp(static_cast<int>(std::floor(g)), 0, stride_ - 2);
-  const float u = static_cast<float>(g - segment);
-  const float* knots = &times_[static_cast<size_t>(example) * stride_ + segment];
-  return knots[0] + u * (knots[1] - knots[0]);
-}
-
 float KnotTable::weighted_segment_duration(int segment, const float* weights) const {
   float weighted = 0, shortest = INFINITY;
   for (int i = 0; i < examples_; ++i) {

@@ -9,6 +9,7 @@
 // and g advances by dt over the weighted duration of segment s at this frame's
 // weights, so a change of weights changes the pace, never the phase.
 
+#include <algorithm>
 #include <vector>
 
 #include "penmime/motion_set.h"
@@ -39,7 +40,14 @@ class KnotTable {
   void reserve(int examples, int segments);
   // Fills the table for `module`; allocates nothing within the reserved size.
   void fill(const Module& module);
-  float example_time(int example, double g) const;
+  // Inline: three calls per example and update. The cast truncates toward
+  // zero, which the clamp at 0 makes floor (std::floor is a libm call here).
+  float example_time(int example, double g) const {
+    const int segment = std::clamp(static_cast<int>(g), 0, stride_ - 2);
+    const float u = static_cast<float>(g - segment);
+    const float* knots = &times_[static_cast<size_t>(example) * stride_ + segment];
+    return knots[0] + u * (knots[1] - knots[0]);
+  }
   float weighted_segment_duration(int segment, const float* weights) const;
 
  private:

@@ -159,6 +159,12 @@ void write_blend_tracks(Writer& out, const MotionSet& set) {
   for (const Module& m : set.modules) {
     const BlendTracks t = make_blend_tracks(set, m);
     for (const Eigen::Quaternionf& q : t.reference) out.floats(q.coeffs().data(), 4);
+    out.count(t.moving_translations.size());
+    for (const JointRun& r : t.moving_translations) {
+      out.i32(r.first);
+      out.i32(r.count);
+    }
+    for (const Eigen::Vector3f& v : t.fixed_translation) out.floats(v.data(), 3);
     for (size_t i = 0; i < m.examples.size(); ++i) {
       out.floats(t.tangents[i].data()->data(), 3 * t.tangents[i].size());
       for (const RootSample& r : t.roots[i]) write_root_sample(out, r);

@@ -51,8 +51,11 @@ std::array<bool, 2> feet_down(const Example& e, float t) {
 bool has_blend_tracks(const Module& m, int joints) {
   const BlendTracks& t = m.blend_tracks;
   if (t.reference.size() != static_cast<size_t>(joints) || t.tangents.size() != m.examples.size() ||
-      t.roots.size() != m.examples.size())
+      t.roots.size() != m.examples.size() ||
+      t.fixed_translation.size() != static_cast<size_t>(joints))
     return false;
+  for (const JointRun& r : t.moving_translations)
+    if (r.first < 0 || r.count < 0 || r.count > joints - r.first) return false;
   for (size_t i = 0; i < m.examples.size(); ++i)
     if (t.tangents[i].size() != m.examples[i].motion.rotations.size() ||
         t.roots[i].size() != static_cast<size_t>(m.examples[i].motion.frame_count) ||
@@ -427,7 +430,7 @@ void MotionEngine::State::blend_pose() {
     offset += held_share * held.pelvis_offset;
     for (int f = 0; f < 2; ++f) contact[f] += held_share * held.contact[f];
   }
-  finish_blend(buffer, module->blend_tracks.reference, current.pose);
+  finish_blend(buffer, module->blend_tracks, current.pose);
   pelvis_blend.restart();
   current.pelvis_rotation = pelvis_blend.reference;
   current.pelvis_offset = offset;

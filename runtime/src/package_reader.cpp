@@ -385,7 +385,18 @@ void read_blend_tracks(Reader& in, MotionSet& set) {
                  " modules");
   for (Module& m : set.modules) {
     BlendTracks& t = m.blend_tracks;
-    read_rotations(in, t.reference, set.skeleton.joint_count());
+    const int joints = set.skeleton.joint_count();
+    read_rotations(in, t.reference, joints);
+    t.moving_translations.resize(in.count(8, "moving translation runs"));
+    int next = 0;  // the runs ascend, apart
+    for (JointRun& r : t.moving_translations) {
+      r.first = in.i32();
+      r.count = in.i32();
+      if (r.first < next || r.count < 1 || r.count > joints - r.first)
+        in.fail_here("moving translation runs are not ascending runs of joints");
+      next = r.first + r.count + 1;
+    }
+    read_vectors(in, t.fixed_translation, joints, "fixed translations", kMaxDistance);
     t.tangents.resize(m.examples.size());
     t.roots.resize(m.examples.size());
     for (size_t i = 0; i < m.examples.size(); ++i) {

@@ -23,13 +23,13 @@ Eigen::Quaternionf lerp_aligned(const Eigen::Quaternionf& a, const Eigen::Quater
 // (error < 1e-8) for half-angles up to pi/2, which covers nearly every blend.
 constexpr float kSeriesLimit2 = 2.4674011f;  // (pi/2)^2
 
-// out_j += wa * a_j + wb * b_j over every joint: one contiguous run of floats.
-void add_weighted(std::vector<Eigen::Vector3f>& out, const Eigen::Vector3f* a,
-                  const Eigen::Vector3f* b, float wa, float wb) {
+// out_j += wa * a_j + wb * b_j for n joints: one contiguous run of floats.
+void add_weighted(Eigen::Vector3f* out, const Eigen::Vector3f* a, const Eigen::Vector3f* b,
+                  float wa, float wb, size_t n) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
-  float* o = out.data()->data();
+  float* o = out->data();
   const float *pa = a->data(), *pb = b->data();
-  for (size_t i = 0; i < 3 * out.size(); ++i) o[i] += wa * pa[i] + wb * pb[i];
+  for (size_t i = 0; i < 3 * n; ++i) o[i] += wa * pa[i] + wb * pb[i];
 }
 
 // Per joint, the normalised sum of its rotations over the module's
@@ -69,6 +69,32 @@ struct DenormalsAsZero {
   }
 #endif
 };
+
+// The joints whose translation is not the same in every frame of every
+// example, in runs of consecutive joints, and the translation of the others.
+void fixed_translations(const Module& m, int joints, BlendTracks& out) {
+  const std::vector<Eigen::Vector3f>& first = m.examples.front().motion.translations;
+  std::vector<bool> moving(joints, false);
+  for (const Example& e : m.examples)
+    for (size_t k = 0; k < e.motion.translations.size(); ++k)
+      if (e.motion.translations[k] != first[k % joints]) moving[k % joints] = true;
+  out.fixed_translation.assign(joints, Eigen::Vector3f::Zero());
+  for (int j = 0; j < joints; ++j) {
+    if (!moving[j]) {
+      out.fixed_translation[j] = first[j];
+    } else if (!out.moving_translations.empty() &&
+               out.moving_translations.back().first + out.moving_translations.back().count == j) {
+      ++out.moving_translations.back().count;
+    } else {
+      out.moving_translations.push_back({j, 1});
+    }
+  }
+  // Many short runs cost more than one long one (the loop's set-up per run).
+  if (out.moving_translations.size() > 2) {
+    out.moving_translations = {{0, joints}};
+    out.fixed_translation.assign(joints, Eigen::Vector3f::Zero());
+  }
+}
 
 // Eigen's packet types carry attributes that template arguments drop; harmless here.
 #pragma GCC diagnostic ignored "-Wignored-attributes"
@@ -322,6 +348,7 @@ BlendTracks make_blend_tracks(const MotionSet& set, const Module& m) {
   if (!fits) return out;
   const std::vector<int> chain = root_chain(set);
   out.reference = mean_rotations(m, joints);
+  fixed_translations(m, joints, out);
   out.tangents.resize(m.examples.size());
   out.roots.resize(m.examples.size());
   for (size_t i = 0; i < m.examples.size(); ++i) {
@@ -353,19 +380,23 @@ PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, float t, floa
   const size_t b = static_cast<size_t>(std::min(s.frame + 1, clip.frame_count - 1)) * joints;
   const std::vector<Eigen::Vector3f>& tangents = m.blend_tracks.tangents[example];
   const float wa = weight * (1 - s.u), wb = weight * s.u;
-  add_weighted(buffer.tangents, &tangents[a], &tangents[b], wa, wb);
-  add_weighted(buffer.translations, &clip.translations[a], &clip.translations[b], wa, wb);
+  add_weighted(buffer.tangents.data(), &tangents[a], &tangents[b], wa, wb, joints);
+  for (const JointRun& r : m.blend_tracks.moving_translations)
+    add_weighted(&buffer.translations[r.first], &clip.translations[a + r.first],
+                 &clip.translations[b + r.first], wa, wb, r.count);
+  buffer.track_weight += weight;
 }
 
 void add_to_blend(const Pose& pose, std::span<const Eigen::Quaternionf> reference, float weight,
                   BlendBuffer& buffer) {
   for (size_t j = 0; j < buffer.tangents.size(); ++j)
     buffer.tangents[j] += weight * tangent_at(reference[j], pose.rotations[j]);
-  add_weighted(buffer.translations, pose.translations.data(), pose.translations.data(), weight, 0);
+  add_weighted(buffer.translations.data(), pose.translations.data(), pose.translations.data(),
+               weight, 0, buffer.translations.size());
 }
 
-PENMIME_CPU_CLONES void finish_blend(BlendBuffer& buffer,
-                                     std::span<const Eigen::Quaternionf> reference, Pose& out) {
+PENMIME_CPU_CLONES void finish_blend(BlendBuffer& buffer, const BlendTracks& tracks, Pose& out) {
+  const std::vector<Eigen::Quaternionf>& reference = tracks.reference;
   const size_t joints = buffer.tangents.size();
   size_t j = 0;
   if constexpr (simd::unpacket_traits<Packet>::size == 4)
@@ -375,9 +406,12 @@ PENMIME_CPU_CLONES void finish_blend(BlendBuffer& buffer,
           out.rotations[k] = (reference[k] * exp_map(buffer.tangents[k])).normalized();
   for (; j < joints; ++j)
     out.rotations[j] = (reference[j] * exp_map(buffer.tangents[j])).normalized();
-  std::copy(buffer.translations.begin(), buffer.translations.end(), out.translations.begin());
+  for (size_t k = 0; k < joints; ++k)
+    out.translations[k] =
+        buffer.translations[k] + buffer.track_weight * tracks.fixed_translation[k];
   std::fill(buffer.tangents.begin(), buffer.tangents.end(), Eigen::Vector3f::Zero());
   std::fill(buffer.translations.begin(), buffer.translations.end(), Eigen::Vector3f::Zero());
+  buffer.track_weight = 0;
 }
 
 Eigen::Quaternionf blend_rotations(std::span<const Eigen::Quaternionf> q, const float* weights,

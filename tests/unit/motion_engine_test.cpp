@@ -278,7 +278,7 @@ TEST(MotionEngineRotationBlend, TangentTrackBlendStaysWithinHalfADegreeOfTheExac
       sample_clip(m.examples[i].motion, t, poses[i]);
       add_to_blend(m, i, t, w[i], buffer);
     }
-    finish_blend(buffer, reference, blended);
+    finish_blend(buffer, m.blend_tracks, blended);
     // The joints from the root to the pelvis are not blended as local
     // rotations: the pelvis is blended in the character frame.
     for (int j = set.pelvis + 1; j < joints; ++j) {

@@ -425,8 +425,11 @@ TEST(Package, RefusesBrokenBlendTracks) {
   const std::vector<uint8_t> bytes = write_package(small_set());
   const MotionSet set = small_set();
   const SectionSpan s = find_section(bytes, PackageSection::blend_tracks);
-  // The first module's first tangent follows the count and its references.
-  const size_t tangent = s.offset + 4 + 16 * set.skeleton.joint_count();
+  // The first module's first tangent follows the count, its references, its
+  // moving translation joints and its fixed translations.
+  const size_t moving = make_blend_tracks(set, set.modules.front()).moving_translations.size();
+  const size_t tangent = s.offset + 4 + 16 * set.skeleton.joint_count() + 4 + 8 * moving +
+                         12 * set.skeleton.joint_count();
   std::vector<uint8_t> b = bytes;
   put_u32(b, tangent, std::bit_cast<uint32_t>(NAN));
   reseal(b);

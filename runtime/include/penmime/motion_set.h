@@ -89,9 +89,16 @@ struct BlendBasis {
 // A module's examples as the blend reads them (pose_blend.h), derived from
 // them by prepare_blending(): per joint a reference orientation and each
 // example's rotations as log maps about it (half-angle times axis), and each
-// example's root per frame.
+// example's root per frame. Most joints' translations never change (a BVH
+// animates the root's only): the blend sums only the others.
+struct JointRun {
+  int first = 0, count = 0;  // joints first .. first + count - 1
+};
+
 struct BlendTracks {
   std::vector<Eigen::Quaternionf> reference;           // per joint
+  std::vector<JointRun> moving_translations;           // the joints whose translation changes
+  std::vector<Eigen::Vector3f> fixed_translation;      // per joint; zero for the moving ones
   std::vector<std::vector<Eigen::Vector3f>> tangents;  // per example: frame_count * joints
   std::vector<std::vector<RootSample>> roots;          // per example: frame_count
 };

@@ -104,6 +104,7 @@ void prepare_blending(MotionSet& set);
 // calls must sum to 1.
 struct BlendBuffer {
   std::vector<Eigen::Vector3f> tangents, translations;
+  float track_weight = 0;  // of the examples added: their fixed translations count at the end
 
   void resize(int joints);
 };
@@ -114,8 +115,9 @@ void add_to_blend(const Module& m, int example, float t, float weight, BlendBuff
 // Adds a pose (a transition's held posture): its log maps about `reference`.
 void add_to_blend(const Pose& pose, std::span<const Eigen::Quaternionf> reference, float weight,
                   BlendBuffer& buffer);
-// Writes the blend, reference_j * exp(tangent_j) per joint, and empties the buffer.
-void finish_blend(BlendBuffer& buffer, std::span<const Eigen::Quaternionf> reference, Pose& out);
+// Writes the blend, reference_j * exp(tangent_j) per joint, and empties the
+// buffer; `tracks` are those of the module the examples came from.
+void finish_blend(BlendBuffer& buffer, const BlendTracks& tracks, Pose& out);
 
 // One joint's blend of n rotations about `reference`, as the buffer does it.
 Eigen::Quaternionf blend_rotations(std::span<const Eigen::Quaternionf> q, const float* weights,

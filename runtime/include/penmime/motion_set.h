@@ -87,7 +87,7 @@ struct BlendBasis {
 };
 
 // A module's examples as the blend reads them (pose_blend.h), derived from
-// them by prepare_blending(): per joint a reference orientation and each
+// them by make_blend_tracks() (a package carries them): per joint a reference orientation and each
 // example's rotations as log maps about it (half-angle times axis), and each
 // example's root per frame. Most joints' translations never change (a BVH
 // animates the root's only): the blend sums only the others.

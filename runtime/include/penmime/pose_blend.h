@@ -5,10 +5,10 @@
 // of Park et al.), the pelvis in the character frame.
 //
 // The reference of a joint is fixed per module: the mean of its rotations
-// over every frame of the module's examples. Each example's rotations are
-// then a fixed track of tangents (log maps about the reference), computed
-// once when the set is loaded, and an update reads and sums them like
-// translations: no log map per example and joint. Against the weighted
+// over the module's examples. Each example's rotations are then a fixed
+// track of tangents (log maps about the reference), computed once (by the
+// package writer, or when a set is assembled), and an update reads and sums
+// them like translations: no log map per example and joint. Against the weighted
 // spherical mean (the blend about its own result, what the engine did
 // before) it differs by 0.003° at the median and 1.3° at most on the shared
 // Bandai data (400 random parameter points, margin included), 0.4° at most

@@ -61,9 +61,6 @@ inline Eigen::Vector3f log_map(float w, const Eigen::Vector3f& v) {
   const float s = std::sqrt(s2), w_over_s = std::abs(w) / s;
   return std::copysign((1.5707963f - w_over_s * atan_over_x(w_over_s * w_over_s)) / s, w) * v;
 }
-inline Eigen::Vector3f log_map(const Eigen::Quaternionf& q) {
-  return log_map(q.w(), q.vec());
-}
 Eigen::Quaternionf exp_map(const Eigen::Vector3f& half_angle_axis);
 
 // log_map of reference^-1 q: q in the tangent space at `reference`.
@@ -119,7 +116,7 @@ void add_to_blend(const Pose& pose, std::span<const Eigen::Quaternionf> referenc
 // buffer; `tracks` are those of the module the examples came from.
 void finish_blend(BlendBuffer& buffer, const BlendTracks& tracks, Pose& out);
 
-// One joint's blend of n rotations about `reference`, as the buffer does it.
+// One joint's blend of n rotations about `reference`, as RotationBlend does it (the pelvis).
 Eigen::Quaternionf blend_rotations(std::span<const Eigen::Quaternionf> q, const float* weights,
                                    const Eigen::Quaternionf& reference);
 // The same with the exact log map (std::atan2): what the fast one is checked against.

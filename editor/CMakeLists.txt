@@ -20,6 +20,7 @@ add_executable(penmime-editor
   panel_examples.cpp
   panel_parameter_space.cpp
   coverage_shading.cpp
+  history_plot.cpp
   panel_viewport.cpp
   file_browser.cpp
   panel_export.cpp

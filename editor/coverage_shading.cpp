@@ -46,28 +46,39 @@ void CoverageShading::compute(const Coverage& c, ImVec2 lo, ImVec2 hi) {
     }
 }
 
+CoverageShading::~CoverageShading() {
+  if (texture_) glDeleteTextures(1, &texture_);
+}
+
+void CoverageShading::upload() {
+  if (!texture_) {
+    glGenTextures(1, &texture_);
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    // Nearest: the cells keep their edges, as samples of the blend should.
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  // IM_COL32 keeps red in the lowest byte: RGBA bytes in memory.
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kColumns, kRows, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               colors_.data());
+  glBindTexture(GL_TEXTURE_2D, 0);
+}
+
 void CoverageShading::draw(ImDrawList* draw, int revision, const Coverage& c, ImVec2 lo, ImVec2 hi,
                            ImVec2 corner, ImVec2 extent) {
   Key key{revision, c.module, c.x, c.y, {}, lo.x, lo.y, hi.x, hi.y};
   for (Parameter p : c.module->parameters)
     if (p != c.x && p != c.y) key.others[int(p)] = c.fixed[int(p)];
-  if (!(key == key_)) {
+  if (!(key == key_) || !texture_) {
     compute(c, lo, hi);
+    upload();
     key_ = key;
   }
-  // A run of cells of one colour along a row is one rectangle: the same
-  // picture, far fewer triangles for the rasteriser.
-  const float w = extent.x / kColumns, h = extent.y / kRows;
-  for (int j = 0; j < kRows; ++j)
-    for (int i = 0; i < kColumns;) {
-      const ImU32 color = colors_[j * kColumns + i];
-      int end = i + 1;
-      while (end < kColumns && colors_[j * kColumns + end] == color) ++end;
-      if (color)
-        draw->AddRectFilled(ImVec2(corner.x + i * w, corner.y + j * h),
-                            ImVec2(corner.x + end * w, corner.y + (j + 1) * h), color);
-      i = end;
-    }
+  draw->AddImage(ImTextureID(intptr_t(texture_)), corner,
+                 ImVec2(corner.x + extent.x, corner.y + extent.y));
 }
 
 }  // namespace penmime::editor

@@ -9,6 +9,8 @@
 #include <array>
 #include <span>
 
+#include "gl.h"
+
 #include "penmime/motion_engine.h"
 #include "penmime/motion_set.h"
 
@@ -32,8 +34,15 @@ struct Extrapolation {
 Extrapolation extrapolation(const Module& module, const ParameterValues& p,
                             std::span<const Parameter> along);
 
+// The cells are a small texture drawn as one image: on a software rasteriser
+// a thousand rectangles cost a millisecond a frame, one textured quad nothing.
 class CoverageShading {
  public:
+  CoverageShading() = default;
+  CoverageShading(const CoverageShading&) = delete;
+  CoverageShading& operator=(const CoverageShading&) = delete;
+  ~CoverageShading();
+
   // Draws the cells of `c` over the plot's range lo..hi (parameter units),
   // placed at `corner` with `extent` (pixels). `revision` is the document's:
   // a new one means a new blend, even at the same address.
@@ -51,8 +60,10 @@ class CoverageShading {
     bool operator==(const Key&) const = default;
   };
   void compute(const Coverage& c, ImVec2 lo, ImVec2 hi);
+  void upload();
 
   Key key_;
+  GLuint texture_ = 0;  // made at the first draw, when there is a GL context
   std::array<ImU32, kColumns * kRows> colors_{};  // row-major, top row first; 0: no tint
 };
 

@@ -4,12 +4,12 @@
 // figure's parameter point and its blend weights, now and over the last seconds.
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <optional>
 #include <span>
 #include <vector>
 
+#include "history_plot.h"
 #include "panels.h"
 
 namespace penmime::editor {
@@ -184,25 +184,15 @@ void weight_history_plot(std::span<const History> history, ModuleKind module, fl
   const ImVec2 size(ImGui::GetContentRegionAvail().x, std::max(height, 40.0f));
   draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y),
                       IM_COL32(30, 31, 35, 255));
-  const float zero = origin.y + size.y - 6;
+  // Weights from -0.2 (a radial basis gives small negative ones) to 1.1, inside a 3 px margin.
+  const float lo = -0.2f, hi = 1.1f, margin = 3;
+  const ImVec2 inner(origin.x, origin.y + margin), inner_size(size.x, size.y - 2 * margin);
+  const float zero = inner.y + inner_size.y * hi / (hi - lo);
   draw->AddLine(ImVec2(origin.x, zero), ImVec2(origin.x + size.x, zero), IM_COL32(90, 90, 95, 255));
   for (size_t e = 0; e < history.size(); ++e) {
-    const History& h = history[e];
     // Hues around the module's colour tell the examples apart.
     const ImU32 color = module_color(module, 0.35f + 0.65f * float(e + 1) / float(history.size()));
-    // One polyline; a run of equal values (an idle example's zeros) is one
-    // segment, not one per sample: the same picture with far fewer triangles.
-    std::array<ImVec2, History::kLength> line;
-    int n = 0;
-    for (int k = 0; k < History::kLength; ++k) {
-      const float v = std::clamp(h.values[(h.next + k) % History::kLength], -0.2f, 1.1f);
-      const ImVec2 p(origin.x + size.x * k / (History::kLength - 1), zero - v * (size.y - 12));
-      if (n >= 2 && line[n - 1].y == p.y && line[n - 2].y == p.y)
-        line[n - 1] = p;
-      else
-        line[n++] = p;
-    }
-    draw->AddPolyline(line.data(), n, color, ImDrawFlags_None, 1.5f);
+    add_history_line(draw, history[e], inner, inner_size, lo, hi, color, 1.5f);
   }
   ImGui::Dummy(size);
 }

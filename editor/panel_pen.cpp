@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "history_plot.h"
 #include "panels.h"
 #include "pen_input.h"
 #include "penmime/pen_trace.h"
@@ -154,10 +155,24 @@ void parameter_plots(const PenPreview& preview) {
     // A flat line still gets a span, so that noise does not fill the plot.
     const float span = std::max(*hi - *lo, k == int(Parameter::speed) ? 0.5f : 1.0f);
     const float mid = (*hi + *lo) / 2;
+    // Drawn as PlotLines draws, but as one polyline with flat runs merged.
     ImGui::PushID(k);
-    ImGui::PlotLines("##p", h.values.data(), History::kLength, h.next, label,
-                     mid - span / 2 - 0.01f, mid + span / 2 + 0.01f,
-                     ImVec2(ImGui::GetContentRegionAvail().x, row));  // PlotLines takes no -1
+    const ImVec2 origin = ImGui::GetCursorScreenPos(), size(ImGui::GetContentRegionAvail().x, row);
+    ImGui::InvisibleButton("##p", size);
+    const ImGuiStyle& style = ImGui::GetStyle();
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y),
+                        ImGui::GetColorU32(ImGuiCol_FrameBg), style.FrameRounding);
+    const ImVec2 pad = style.FramePadding;
+    add_history_line(draw, h, ImVec2(origin.x + pad.x, origin.y + pad.y),
+                     ImVec2(size.x - 2 * pad.x, size.y - 2 * pad.y), mid - span / 2 - 0.01f,
+                     mid + span / 2 + 0.01f, ImGui::GetColorU32(ImGuiCol_PlotLines), 1.0f);
+    const float text = ImGui::CalcTextSize(label).x;
+    draw->AddText(ImVec2(origin.x + (size.x - text) / 2, origin.y + pad.y),
+                  ImGui::GetColorU32(ImGuiCol_Text), label);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("%.3f", history_value_at(h, origin.x + pad.x, size.x - 2 * pad.x,
+                                                 ImGui::GetIO().MousePos.x));
     ImGui::PopID();
   }
 }

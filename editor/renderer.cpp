@@ -24,7 +24,8 @@ void main() {
   float diffuse = max(dot(n, key), 0.0);
   float sky = 0.5 + 0.5 * n.y;
   vec3 v = normalize(eye - world_position);
-  float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0);
+  float edge = 1.0 - max(dot(n, v), 0.0);
+  float rim = edge * edge * edge;
   out_color = vec4(surface_color * (0.25 + 0.25 * sky + 0.6 * diffuse) + 0.15 * rim, 1.0);
 }
 )";
@@ -108,9 +109,16 @@ void main() {
 }
 )";
 
-// 12 sides and 4 rings per half: round enough at the viewport's scale for
-// 192 triangles a capsule.
-constexpr int kSlices = 12, kHalfRings = 4;
+// Two tessellations of the unit capsule. A bone a few pixels thick (the
+// figure framed whole) shows no facet at 8 sides, 2 rings per half (64
+// triangles; at most a third of a pixel off the round one at 4 px radius); a
+// close-up gets 12 sides, 4 rings per half (192). On a software rasteriser
+// every triangle costs, however small.
+struct CapsuleDetail {
+  int slices, half_rings;
+};
+constexpr CapsuleDetail kCoarseCapsule{8, 2}, kFineCapsule{12, 4};
+constexpr float kFineCapsuleFromPixels = 6;  // on-screen bone radius where the fine mesh starts
 
 struct CapsuleVertex {
   float unit[3];
@@ -122,23 +130,27 @@ struct LineVertex {
   float color[3];
 };
 
-void capsule_mesh(std::vector<CapsuleVertex>& vertices, std::vector<uint16_t>& indices) {
+// Appends one capsule's mesh; indices count from the first vertex appended.
+void capsule_mesh(CapsuleDetail detail, std::vector<CapsuleVertex>& vertices,
+                  std::vector<uint16_t>& indices) {
+  const auto [slices, half_rings] = detail;
+  const int first = int(vertices.size());
   // Rings from the lower pole to the upper one; the equator twice (end 0 and end 1).
-  const int rings = 2 * (kHalfRings + 1);
+  const int rings = 2 * (half_rings + 1);
   for (int r = 0; r < rings; ++r) {
-    const int upper = r > kHalfRings;
+    const int upper = r > half_rings;
     const float latitude = std::numbers::pi_v<float> / 2 *
-                           (float(upper ? r - kHalfRings - 1 : r) / kHalfRings - (upper ? 0 : 1));
-    for (int i = 0; i < kSlices; ++i) {
-      const float longitude = 2 * std::numbers::pi_v<float> * i / kSlices;
+                           (float(upper ? r - half_rings - 1 : r) / half_rings - (upper ? 0 : 1));
+    for (int i = 0; i < slices; ++i) {
+      const float longitude = 2 * std::numbers::pi_v<float> * i / slices;
       vertices.push_back({{std::cos(latitude) * std::cos(longitude), std::sin(latitude),
                            std::cos(latitude) * std::sin(longitude)},
                           float(upper)});
     }
   }
-  auto at = [](int r, int i) { return uint16_t(r * kSlices + i % kSlices); };
+  auto at = [&](int r, int i) { return uint16_t(first + r * slices + i % slices); };
   for (int r = 0; r + 1 < rings; ++r)
-    for (int i = 0; i < kSlices; ++i) {
+    for (int i = 0; i < slices; ++i) {
       // Counter-clockwise seen from outside; the pole rings are single points.
       if (r > 0) indices.insert(indices.end(), {at(r, i), at(r + 1, i), at(r, i + 1)});
       if (r + 2 < rings)
@@ -205,8 +217,10 @@ Renderer::Renderer() {
 
   std::vector<CapsuleVertex> vertices;
   std::vector<uint16_t> indices;
-  capsule_mesh(vertices, indices);
-  capsule_index_count_ = static_cast<GLsizei>(indices.size());
+  capsule_mesh(kCoarseCapsule, vertices, indices);
+  coarse_capsule_index_count_ = static_cast<GLsizei>(indices.size());
+  capsule_mesh(kFineCapsule, vertices, indices);
+  fine_capsule_index_count_ = static_cast<GLsizei>(indices.size()) - coarse_capsule_index_count_;
   glGenVertexArrays(1, &capsule_vao_);
   glBindVertexArray(capsule_vao_);
   capsule_vertices_ = static_buffer(GL_ARRAY_BUFFER, vertices);
@@ -375,12 +389,19 @@ void Renderer::draw_queued() {
       glBufferData(GL_ARRAY_BUFFER, instance_capacity_ * sizeof(Capsule), nullptr, GL_STREAM_DRAW);
     }
     glBufferSubData(GL_ARRAY_BUFFER, 0, instances_.size() * sizeof(Capsule), instances_.data());
+    // The bones' radius in pixels at the camera's target, where the figure is.
+    const float bone_pixels =
+        kBoneRadius * float(height) / (2 * camera.distance * std::tan(camera.fov_y / 2));
+    const bool fine = bone_pixels >= kFineCapsuleFromPixels;
+    const GLsizei count = fine ? fine_capsule_index_count_ : coarse_capsule_index_count_;
+    const size_t first = fine ? size_t(coarse_capsule_index_count_) * sizeof(uint16_t) : 0;
     glBindVertexArray(capsule_vao_);
-    glDrawElementsInstanced(GL_TRIANGLES, capsule_index_count_, GL_UNSIGNED_SHORT, nullptr,
+    glDrawElementsInstanced(GL_TRIANGLES, count, GL_UNSIGNED_SHORT,
+                            reinterpret_cast<const void*>(first),
                             static_cast<GLsizei>(instances_.size()));
     glDisable(GL_CULL_FACE);
     ++stats_.draw_calls;
-    stats_.triangles += long(capsule_index_count_ / 3) * long(instances_.size());
+    stats_.triangles += long(count / 3) * long(instances_.size());
   }
 
   glEnable(GL_BLEND);

@@ -6,7 +6,7 @@
 //
 // Cheap on a software rasteriser (llvmpipe): every buffer but the per-frame
 // capsule instances and joint matrices is uploaded once, the skeleton is one
-// instanced draw of one modestly tessellated capsule, nothing is allocated per
+// instanced draw of a capsule tessellated for its size on screen, nothing is allocated per
 // frame once the vectors have grown, and there is no multisampling.
 
 #include <Eigen/Core>
@@ -72,7 +72,7 @@ class Renderer {
 
   Program capsule_program_, mesh_program_, line_program_;
   GLuint capsule_vao_ = 0, capsule_vertices_ = 0, capsule_indices_ = 0, instance_buffer_ = 0;
-  GLsizei capsule_index_count_ = 0;
+  GLsizei coarse_capsule_index_count_ = 0, fine_capsule_index_count_ = 0;  // coarse first
   size_t instance_capacity_ = 0;
   GLuint lines_vao_ = 0, lines_buffer_ = 0;
   GLsizei line_vertex_count_ = 0;

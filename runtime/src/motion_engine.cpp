@@ -51,7 +51,7 @@ std::array<bool, 2> feet_down(const Example& e, float t) {
 bool has_blend_tracks(const Module& m, int joints) {
   const BlendTracks& t = m.blend_tracks;
   if (t.reference.size() != static_cast<size_t>(joints) || t.tangents.size() != m.examples.size() ||
-      t.roots.size() != m.examples.size() ||
+      t.roots.size() != m.examples.size() || t.root_frames.size() != m.examples.size() ||
       t.fixed_translation.size() != static_cast<size_t>(joints))
     return false;
   for (const JointRun& r : t.moving_translations)
@@ -59,6 +59,7 @@ bool has_blend_tracks(const Module& m, int joints) {
   for (size_t i = 0; i < m.examples.size(); ++i)
     if (t.tangents[i].size() != m.examples[i].motion.rotations.size() ||
         t.roots[i].size() != static_cast<size_t>(m.examples[i].motion.frame_count) ||
+        t.root_frames[i].size() != t.roots[i].size() ||
         m.examples[i].motion.joint_count() != joints)
       return false;
   return true;
@@ -121,12 +122,9 @@ struct MotionEngine::State {
   bool weights_settled = false;  // false: jump straight to the target (a module's start)
   std::vector<int> active;       // examples blended this frame
   std::vector<float> active_weight;
-  std::vector<RootSample> root_cache;
-  KnotTable knots;                     // the current module's
-  std::vector<float> root_cache_time;  // NAN: no sample
+  KnotTable knots;  // the current module's
 
-  BlendBuffer buffer;          // about the module's references (pose_blend.h)
-  RotationBlend pelvis_blend;  // the pelvis in the character frame, about its last blend
+  BlendBuffer buffer;  // about the module's references (pose_blend.h)
   Blend current, held;
   bool transition = false;
   float transition_start = 0;
@@ -147,7 +145,6 @@ struct MotionEngine::State {
   const ParameterValues& blend_parameters() const;
   void update_weights(float dt);
   float select_active(float drop, float full);
-  const RootSample& root_sample(int example, float t);
   float transition_share(float at) const;
   void step_time(float dt);
   void integrate_root(double g0, double g1, float seconds, float held_share);
@@ -184,8 +181,6 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
   target.assign(most, 0);
   active.reserve(most);
   active_weight.reserve(most);
-  root_cache.resize(most);
-  root_cache_time.assign(most, NAN);
   knots.reserve(static_cast<int>(most), most_segments);
   buffer.resize(joints);
   const bool scaled = s.modules.front().examples.front().motion.has_scales();
@@ -197,8 +192,7 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
   enter(standing ? *standing : s.modules.front(), 0);
   return_to = module->kind;
   update_weights(0);
-  // A few fixed-point steps so that the pelvis blend's reference is settled.
-  for (int k = 0; k < 4; ++k) blend_pose();
+  blend_pose();
   compose_output(0);
 }
 
@@ -229,7 +223,6 @@ void MotionEngine::State::enter(const Module& m, double at) {
   module = &m;
   g = at;
   knots.fill(m);
-  std::fill(root_cache_time.begin(), root_cache_time.end(), NAN);
 }
 
 // How far this frame's filters move toward their targets.
@@ -280,15 +273,6 @@ float MotionEngine::State::select_active(float drop, float full) {
   return total;
 }
 
-const RootSample& MotionEngine::State::root_sample(int example, float t) {
-  if (!(std::abs(root_cache_time[example] - t) < 1e-6f)) {
-    root_cache[example] =
-        sample_root_track(module->examples[example].motion, module->blend_tracks.roots[example], t);
-    root_cache_time[example] = t;
-  }
-  return root_cache[example];
-}
-
 // Weight of the held posture at engine time `at`.
 float MotionEngine::State::transition_share(float at) const {
   if (!transition || !(options.transition_time > 0)) return 0;
@@ -329,8 +313,8 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
     const int i = active[k];
     const float t0 = knots.example_time(i, g0), t1 = knots.example_time(i, g1);
     if (!(t1 - t0 > 1e-7f)) continue;
-    const RootSample a = root_sample(i, t0);
-    const RootStep step = root_step(a, root_sample(i, t1));
+    const RootStep step =
+        root_step_between(module->examples[i].motion, module->blend_tracks.root_frames[i], t0, t1);
     velocity += active_weight[k] / (t1 - t0) * step.offset;
     yaw_rate += active_weight[k] / (t1 - t0) * step.yaw;
   }
@@ -408,15 +392,12 @@ void MotionEngine::State::blend_pose() {
   const float held_share = transition_share(time);
   if (held_share == 0) transition = false;
   auto weight = [&](size_t k) { return (1 - held_share) * active_weight[k]; };
-  Eigen::Vector3f offset = Eigen::Vector3f::Zero();
+  const BlendTracks& tracks = module->blend_tracks;
   std::array<float, 2> contact{};
   for (size_t k = 0; k < active.size(); ++k) {
     const Example& e = module->examples[active[k]];
     const float t = knots.example_time(active[k], g), w = weight(k);
     add_to_blend(*module, active[k], t, w, buffer);
-    const RootSample& r = root_sample(active[k], t);
-    pelvis_blend.add(r.pelvis_rotation, w);
-    offset += w * r.pelvis_offset;
     const std::array<bool, 2> down = feet_down(e, t);
     for (int f = 0; f < 2; ++f)
       if (down[f]) contact[f] += w;
@@ -425,15 +406,12 @@ void MotionEngine::State::blend_pose() {
   for (int d = 0; d < 3; ++d)
     current.layer[d] = (1 - held_share) * coverage[d] + held_share * held.layer[d];
   if (held_share > 0) {
-    add_to_blend(held.pose, module->blend_tracks.reference, held_share, buffer);
-    pelvis_blend.add(held.pelvis_rotation, held_share);
-    offset += held_share * held.pelvis_offset;
+    add_to_blend(held.pose, held.pelvis_rotation, held.pelvis_offset, tracks, held_share, buffer);
     for (int f = 0; f < 2; ++f) contact[f] += held_share * held.contact[f];
   }
-  finish_blend(buffer, module->blend_tracks, current.pose);
-  pelvis_blend.restart();
-  current.pelvis_rotation = pelvis_blend.reference;
-  current.pelvis_offset = offset;
+  const PelvisBlend pelvis = finish_blend(buffer, tracks, current.pose);
+  current.pelvis_rotation = pelvis.rotation;
+  current.pelvis_offset = pelvis.offset;
   current.contact = contact;
 }
 

@@ -13,12 +13,6 @@
 namespace penmime {
 namespace {
 
-// (1 - u) a + u b with b on a's hemisphere.
-Eigen::Quaternionf lerp_aligned(const Eigen::Quaternionf& a, const Eigen::Quaternionf& b, float u) {
-  const float s = a.coeffs().dot(b.coeffs()) < 0 ? -u : u;
-  return Eigen::Quaternionf(Eigen::Vector4f((1 - u) * a.coeffs() + s * b.coeffs()));
-}
-
 // exp_map's series (cos and sin(a)/a to a^12) is exact to float precision
 // (error < 1e-8) for half-angles up to pi/2, which covers nearly every blend.
 constexpr float kSeriesLimit2 = 2.4674011f;  // (pi/2)^2
@@ -246,14 +240,6 @@ PENMIME_CPU_CLONES void clip_tangents(const Clip& clip,
 
 }  // namespace
 
-FrameSample locate_frame(const Clip& clip, float t) {
-  if (clip.frame_count <= 1) return {0, 0};
-  const float position =
-      std::clamp(t / static_cast<float>(clip.frame_time), 0.0f, float(clip.frame_count - 1));
-  const int frame = std::min(static_cast<int>(position), clip.frame_count - 2);
-  return {frame, position - frame};
-}
-
 std::vector<int> root_chain(const MotionSet& set) {
   std::vector<int> chain;
   for (int j = set.pelvis; j >= 0; j = set.skeleton.parents[j]) chain.push_back(j);
@@ -292,25 +278,6 @@ RootSample frame_root(const Clip& clip, const Eigen::Quaternionf& parent_rotatio
   return out;
 }
 
-PENMIME_CPU_CLONES RootSample sample_root_track(const Clip& clip,
-                                                const std::vector<RootSample>& track, float t) {
-  const FrameSample s = locate_frame(clip, t);
-  const RootSample &a = track[s.frame], &b = track[std::min(s.frame + 1, clip.frame_count - 1)];
-  const float u = s.u;
-  RootSample out;
-  out.frame.ground_position =
-      a.frame.ground_position + u * (b.frame.ground_position - a.frame.ground_position);
-  // Across +-pi the yaw goes the short way; root_step wraps what it returns.
-  float turn = b.frame.yaw - a.frame.yaw;
-  if (std::abs(turn) > std::numbers::pi_v<float>)
-    turn = std::remainder(turn, 2 * std::numbers::pi_v<float>);
-  out.frame.yaw = a.frame.yaw + u * turn;
-  out.facing = (a.facing + u * (b.facing - a.facing)).normalized();
-  out.pelvis_rotation = lerp_aligned(a.pelvis_rotation, b.pelvis_rotation, u).normalized();
-  out.pelvis_offset = a.pelvis_offset + u * (b.pelvis_offset - a.pelvis_offset);
-  return out;
-}
-
 RootStep root_step(const RootSample& from, const RootSample& to) {
   const CharacterFrame &a = from.frame, &b = to.frame;
   const Eigen::Vector2f d = b.ground_position - a.ground_position;  // world (x, z)
@@ -338,6 +305,65 @@ Eigen::Quaternionf exp_map(const Eigen::Vector3f& v) {
   return {std::cos(angle), axis.x(), axis.y(), axis.z()};
 }
 
+void derive_root_frames(BlendTracks& tracks) {
+  // The pelvis reference: the normalised mean of the pelvis rotations (every
+  // fourth frame, on the first one's hemisphere), as for the joints.
+  Eigen::Vector4f sum = Eigen::Vector4f::Zero();
+  const RootSample* front = nullptr;
+  for (const std::vector<RootSample>& track : tracks.roots)
+    for (size_t f = 0; f < track.size(); f += 4) {
+      if (!front) front = &track[f];
+      const Eigen::Vector4f& q = track[f].pelvis_rotation.coeffs();
+      sum += q.dot(front->pelvis_rotation.coeffs()) < 0 ? -q : q;
+    }
+  tracks.pelvis_reference = sum.norm() > 1e-6f
+                                ? Eigen::Quaternionf(Eigen::Vector4f(sum.normalized()))
+                            : front ? front->pelvis_rotation
+                                    : Eigen::Quaternionf::Identity();
+  tracks.root_frames.resize(tracks.roots.size());
+  for (size_t i = 0; i < tracks.roots.size(); ++i) {
+    const std::vector<RootSample>& track = tracks.roots[i];
+    std::vector<RootFrame>& out = tracks.root_frames[i];
+    out.resize(track.size());
+    for (size_t f = 0; f < track.size(); ++f) {
+      if (f + 1 < track.size()) {
+        const RootStep step = root_step(track[f], track[f + 1]);
+        out[f].step = step.offset;
+        out[f].turn = step.yaw;
+      }
+      out[f].pelvis_tangent = tangent_at(tracks.pelvis_reference, track[f].pelvis_rotation);
+      out[f].pelvis_offset = track[f].pelvis_offset;
+    }
+  }
+}
+
+PENMIME_CPU_CLONES RootStep root_step_between(const Clip& clip,
+                                              const std::vector<RootFrame>& motion, float t0,
+                                              float t1) {
+  const FrameSample a = locate_frame(clip, t0), b = locate_frame(clip, t1);
+  RootStep out;
+  // The yaw at t0 relative to frame f's: a frame's step (x, z) turns into
+  // t0's frame by it. A few degrees between neighbouring frames.
+  float yaw = a.u * motion[a.frame].turn;
+  for (int f = a.frame; f <= b.frame; ++f) {
+    const RootFrame& m = motion[f];
+    const float share = (f == b.frame ? b.u : 1.0f) - (f == a.frame ? a.u : 0.0f);
+    float c, s;
+    if (yaw * yaw < kSeriesLimit2) {
+      float sinc;
+      cos_sinc(yaw * yaw, c, sinc);
+      s = sinc * yaw;
+    } else {
+      c = std::cos(yaw), s = std::sin(yaw);
+    }
+    out.offset +=
+        share * Eigen::Vector2f(c * m.step.x() - s * m.step.y(), s * m.step.x() + c * m.step.y());
+    out.yaw += share * m.turn;
+    yaw -= m.turn;
+  }
+  return out;
+}
+
 BlendTracks make_blend_tracks(const MotionSet& set, const Module& m) {
   const DenormalsAsZero scope;
   const int joints = set.skeleton.joint_count();
@@ -359,6 +385,7 @@ BlendTracks make_blend_tracks(const MotionSet& set, const Module& m) {
     for (int f = 0; f < clip.frame_count; ++f)
       out.roots[i].push_back(frame_root(clip, parent_rotation, chain, set.facing_in_pelvis, f));
   }
+  derive_root_frames(out);
   return out;
 }
 
@@ -381,21 +408,29 @@ PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, float t, floa
   const std::vector<Eigen::Vector3f>& tangents = m.blend_tracks.tangents[example];
   const float wa = weight * (1 - s.u), wb = weight * s.u;
   add_weighted(buffer.tangents.data(), &tangents[a], &tangents[b], wa, wb, joints);
+  const std::vector<RootFrame>& root = m.blend_tracks.root_frames[example];
+  const RootFrame &ra = root[s.frame], &rb = root[std::min(s.frame + 1, clip.frame_count - 1)];
+  buffer.pelvis_tangent += wa * ra.pelvis_tangent + wb * rb.pelvis_tangent;
+  buffer.pelvis_offset += wa * ra.pelvis_offset + wb * rb.pelvis_offset;
   for (const JointRun& r : m.blend_tracks.moving_translations)
     add_weighted(&buffer.translations[r.first], &clip.translations[a + r.first],
                  &clip.translations[b + r.first], wa, wb, r.count);
   buffer.track_weight += weight;
 }
 
-void add_to_blend(const Pose& pose, std::span<const Eigen::Quaternionf> reference, float weight,
+void add_to_blend(const Pose& pose, const Eigen::Quaternionf& pelvis_rotation,
+                  const Eigen::Vector3f& pelvis_offset, const BlendTracks& tracks, float weight,
                   BlendBuffer& buffer) {
   for (size_t j = 0; j < buffer.tangents.size(); ++j)
-    buffer.tangents[j] += weight * tangent_at(reference[j], pose.rotations[j]);
+    buffer.tangents[j] += weight * tangent_at(tracks.reference[j], pose.rotations[j]);
+  buffer.pelvis_tangent += weight * tangent_at(tracks.pelvis_reference, pelvis_rotation);
+  buffer.pelvis_offset += weight * pelvis_offset;
   add_weighted(buffer.translations.data(), pose.translations.data(), pose.translations.data(),
                weight, 0, buffer.translations.size());
 }
 
-PENMIME_CPU_CLONES void finish_blend(BlendBuffer& buffer, const BlendTracks& tracks, Pose& out) {
+PENMIME_CPU_CLONES PelvisBlend finish_blend(BlendBuffer& buffer, const BlendTracks& tracks,
+                                            Pose& out) {
   const std::vector<Eigen::Quaternionf>& reference = tracks.reference;
   const size_t joints = buffer.tangents.size();
   size_t j = 0;
@@ -411,14 +446,12 @@ PENMIME_CPU_CLONES void finish_blend(BlendBuffer& buffer, const BlendTracks& tra
         buffer.translations[k] + buffer.track_weight * tracks.fixed_translation[k];
   std::fill(buffer.tangents.begin(), buffer.tangents.end(), Eigen::Vector3f::Zero());
   std::fill(buffer.translations.begin(), buffer.translations.end(), Eigen::Vector3f::Zero());
+  const PelvisBlend pelvis{(tracks.pelvis_reference * exp_map(buffer.pelvis_tangent)).normalized(),
+                           buffer.pelvis_offset};
+  buffer.pelvis_tangent.setZero();
+  buffer.pelvis_offset.setZero();
   buffer.track_weight = 0;
-}
-
-Eigen::Quaternionf blend_rotations(std::span<const Eigen::Quaternionf> q, const float* weights,
-                                   const Eigen::Quaternionf& reference) {
-  RotationBlend blend{reference};
-  for (size_t i = 0; i < q.size(); ++i) blend.add(q[i], weights[i]);
-  return blend.result();
+  return pelvis;
 }
 
 Eigen::Quaternionf blend_rotations_exact(std::span<const Eigen::Quaternionf> q,

@@ -243,12 +243,12 @@ TEST(MotionEngineRootMotion, YawOfMatchesAtan2WithinTwentyMicroradians) {
       if (x == 0 || z == 0) EXPECT_EQ(yaw_of({x, 0, z}), std::atan2(x, z)) << x << ", " << z;
 }
 
-// Every joint but the pelvis is blended from tangent tracks about the
-// module's references: against the exact exp-map blend about the same
-// references (atan2, sin, cos, from slerped frames) it must stay within
-// DESIGN's 0.5°, and it must stay near the weighted spherical mean (the blend
-// about its own result), which a badly placed reference would leave. The
-// pelvis's RotationBlend (fast log map about its last blend) against the exact one.
+// Every joint, and the pelvis in the character frame, is blended from
+// tangent tracks about the module's references: against the exact exp-map
+// blend about the same references (atan2, sin, cos, from slerped frames) it
+// must stay within DESIGN's 0.5°, and it must stay near the weighted
+// spherical mean (the blend about its own result), which a badly placed
+// reference would leave.
 TEST(MotionEngineRotationBlend, TangentTrackBlendStaysWithinHalfADegreeOfTheExactOne) {
   PENMIME_SHARED_OR_SKIP(data, "mocap/bandai-1");
   const MotionSet set = test::bandai_set(data + "/..", test::twelve_locomotion_files());
@@ -260,12 +260,20 @@ TEST(MotionEngineRotationBlend, TangentTrackBlendStaysWithinHalfADegreeOfTheExac
   const int joints = set.skeleton.joint_count(), n = static_cast<int>(m.examples.size());
   std::vector<float> w(n);
   std::vector<Pose> poses(n);
-  std::vector<Eigen::Quaternionf> q(n);
+  std::vector<Eigen::Quaternionf> q(n), pelvis(n);
   Pose blended;
   blended.resize(joints, false);
   BlendBuffer buffer;
   buffer.resize(joints);
-  float worst_tracks = 0, worst_mean = 0, worst_joint = 0;
+  float worst_tracks = 0, worst_mean = 0;
+  auto check = [&](std::span<const Eigen::Quaternionf> q, const Eigen::Quaternionf& reference,
+                   const Eigen::Quaternionf& blended) {
+    const Eigen::Quaternionf exact = blend_rotations_exact(q, w.data(), reference);
+    worst_tracks = std::max(worst_tracks, blended.angularDistance(exact) * kDegrees);
+    Eigen::Quaternionf mean = exact;
+    for (int k = 0; k < 10; ++k) mean = blend_rotations_exact(q, w.data(), mean);
+    worst_mean = std::max(worst_mean, exact.angularDistance(mean) * kDegrees);
+  };
   for (int trial = 0; trial < 400; ++trial) {
     float params[kMaxBlendDims] = {};
     for (int k = 0; k < b.dims; ++k)
@@ -277,30 +285,24 @@ TEST(MotionEngineRotationBlend, TangentTrackBlendStaysWithinHalfADegreeOfTheExac
       poses[i].resize(joints, false);
       sample_clip(m.examples[i].motion, t, poses[i]);
       add_to_blend(m, i, t, w[i], buffer);
+      const FrameSample s = locate_frame(m.examples[i].motion, t);
+      const std::vector<RootSample>& roots = m.blend_tracks.roots[i];
+      pelvis[i] = roots[s.frame].pelvis_rotation.slerp(s.u, roots[s.frame + 1].pelvis_rotation);
     }
-    finish_blend(buffer, m.blend_tracks, blended);
+    check(pelvis, m.blend_tracks.pelvis_reference,
+          finish_blend(buffer, m.blend_tracks, blended).rotation);
     // The joints from the root to the pelvis are not blended as local
     // rotations: the pelvis is blended in the character frame.
     for (int j = set.pelvis + 1; j < joints; ++j) {
       for (int i = 0; i < n; ++i) q[i] = poses[i].rotations[j];
-      const Eigen::Quaternionf exact = blend_rotations_exact(q, w.data(), reference[j]);
-      worst_tracks = std::max(worst_tracks, blended.rotations[j].angularDistance(exact) * kDegrees);
-      Eigen::Quaternionf mean = exact;
-      for (int k = 0; k < 10; ++k) mean = blend_rotations_exact(q, w.data(), mean);
-      worst_mean = std::max(worst_mean, exact.angularDistance(mean) * kDegrees);
-      worst_joint =
-          std::max(worst_joint, blend_rotations(q, w.data(), mean)
-                                        .angularDistance(blend_rotations_exact(q, w.data(), mean)) *
-                                    kDegrees);
+      check(q, reference[j], blended.rotations[j]);
     }
   }
   std::cout << "tangent-track blend vs exact exp-map blend: " << worst_tracks
-            << " deg, vs spherical mean: " << worst_mean
-            << " deg; pelvis blend vs exact: " << worst_joint << " deg\n";
+            << " deg, vs spherical mean: " << worst_mean << " deg\n";
   ::testing::Test::RecordProperty("blend_error_deg", std::to_string(worst_tracks));
   ::testing::Test::RecordProperty("blend_vs_spherical_mean_deg", std::to_string(worst_mean));
   EXPECT_LT(worst_tracks, 0.5f);
-  EXPECT_LT(worst_joint, 0.5f);
   EXPECT_LT(worst_mean, 2.0f);
 }
 

@@ -25,6 +25,16 @@ struct RootSample {
   Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();  // y: pelvis height above the ground
 };
 
+// An example's root motion over one frame, as an update sums it: derived
+// from the root samples of frame f and f + 1 (derive_root_frames).
+struct RootFrame {
+  Eigen::Vector2f step =
+      Eigen::Vector2f::Zero();  // (x, z) to frame f + 1, in f's frame; 0 at the last
+  float turn = 0;               // yaw change to frame f + 1 (rad); 0 at the last
+  Eigen::Vector3f pelvis_tangent = Eigen::Vector3f::Zero();  // about the module's pelvis reference
+  Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();   // as RootSample's
+};
+
 struct RootDecomposition {
   CharacterFrame frame;
   Eigen::Affine3f pelvis_in_frame;  // pelvis world transform expressed in the character frame

@@ -101,6 +101,9 @@ struct BlendTracks {
   std::vector<Eigen::Vector3f> fixed_translation;      // per joint; zero for the moving ones
   std::vector<std::vector<Eigen::Vector3f>> tangents;  // per example: frame_count * joints
   std::vector<std::vector<RootSample>> roots;          // per example: frame_count
+  // Derived from `roots` by derive_root_frames (a package does not carry them).
+  Eigen::Quaternionf pelvis_reference = Eigen::Quaternionf::Identity();  // in the character frame
+  std::vector<std::vector<RootFrame>> root_frames;                       // per example: frame_count
 };
 
 struct Module {

@@ -13,10 +13,12 @@
 // before) it differs by 0.003° at the median and 1.3° at most on the shared
 // Bandai data (400 random parameter points, margin included), 0.4° at most
 // on the studio set; motion_engine_test bounds it.
-// The pelvis, blended from root samples in the character frame, keeps the
-// spherical mean: its reference is its previous blend (RotationBlend).
+// The pelvis in the character frame is blended the same way, about a
+// reference of its own (BlendTracks::pelvis_reference), and the root's
+// motion as the sum of per-frame steps (RootFrame).
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <vector>
@@ -33,7 +35,14 @@ struct FrameSample {
   int frame = 0;
   float u = 0;
 };
-FrameSample locate_frame(const Clip& clip, float t);
+// Inline: an update calls it three times per example.
+inline FrameSample locate_frame(const Clip& clip, float t) {
+  if (clip.frame_count <= 1) return {0, 0};
+  const float position =
+      std::clamp(t / static_cast<float>(clip.frame_time), 0.0f, float(clip.frame_count - 1));
+  const int frame = std::min(static_cast<int>(position), clip.frame_count - 2);
+  return {frame, position - frame};
+}
 
 // The joints from the skeleton's root down to the set's pelvis (the pelvis last).
 std::vector<int> root_chain(const MotionSet& set);
@@ -70,24 +79,15 @@ inline Eigen::Vector3f tangent_at(const Eigen::Quaternionf& reference,
   return log_map(d.w(), d.vec());
 }
 
-// One joint's accumulator: weight * log(reference^-1 q), hemisphere-aligned.
-struct RotationBlend {
-  Eigen::Quaternionf reference = Eigen::Quaternionf::Identity();
-  Eigen::Vector3f tangent = Eigen::Vector3f::Zero();
+// Fills tracks.pelvis_reference and tracks.root_frames from tracks.roots
+// (after make_blend_tracks computes them or a package reader reads them).
+void derive_root_frames(BlendTracks& tracks);
 
-  void add(const Eigen::Quaternionf& q, float weight) {
-    tangent += weight * tangent_at(reference, q);
-  }
-  Eigen::Quaternionf result() const { return (reference * exp_map(tangent)).normalized(); }
-  // Starts the next blend about this one's result.
-  void restart() {
-    reference = result();
-    tangent.setZero();
-  }
-};
-
-// An example's root at time t from its root track: the two frames' samples interpolated.
-RootSample sample_root_track(const Clip& clip, const std::vector<RootSample>& track, float t);
+// An example's root displacement from time t0 to t1 (t0 <= t1) in its
+// character frame at t0: as root_step of the root samples at t0 and t1, from
+// the frames' steps, each turned by the yaw between its frame and t0.
+RootStep root_step_between(const Clip& clip, const std::vector<RootFrame>& motion, float t0,
+                           float t1);
 
 // Module m's blend tracks, computed from its examples (m belongs to `set`;
 // empty when an example's skeleton is not the set's).
@@ -97,10 +97,12 @@ BlendTracks make_blend_tracks(const MotionSet& set, const Module& m);
 void prepare_blending(MotionSet& set);
 
 // Running weighted sums of one pose per joint, tangents about the module's
-// references; the weights of everything added between two finish_blend()
-// calls must sum to 1.
+// references, and of the pelvis in the character frame; the weights of
+// everything added between two finish_blend() calls must sum to 1.
 struct BlendBuffer {
   std::vector<Eigen::Vector3f> tangents, translations;
+  Eigen::Vector3f pelvis_tangent = Eigen::Vector3f::Zero();  // about tracks.pelvis_reference
+  Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();
   float track_weight = 0;  // of the examples added: their fixed translations count at the end
 
   void resize(int joints);
@@ -109,17 +111,24 @@ struct BlendBuffer {
 // Adds example `example` of `m` at time t (frames interpolated linearly:
 // adjacent frames are close).
 void add_to_blend(const Module& m, int example, float t, float weight, BlendBuffer& buffer);
-// Adds a pose (a transition's held posture): its log maps about `reference`.
-void add_to_blend(const Pose& pose, std::span<const Eigen::Quaternionf> reference, float weight,
+// Adds a posture (a transition's held one): its log maps about the references
+// of `tracks`, and its pelvis in the character frame.
+void add_to_blend(const Pose& pose, const Eigen::Quaternionf& pelvis_rotation,
+                  const Eigen::Vector3f& pelvis_offset, const BlendTracks& tracks, float weight,
                   BlendBuffer& buffer);
-// Writes the blend, reference_j * exp(tangent_j) per joint, and empties the
-// buffer; `tracks` are those of the module the examples came from.
-void finish_blend(BlendBuffer& buffer, const BlendTracks& tracks, Pose& out);
 
-// One joint's blend of n rotations about `reference`, as RotationBlend does it (the pelvis).
-Eigen::Quaternionf blend_rotations(std::span<const Eigen::Quaternionf> q, const float* weights,
-                                   const Eigen::Quaternionf& reference);
-// The same with the exact log map (std::atan2): what the fast one is checked against.
+// The blended pelvis in the character frame.
+struct PelvisBlend {
+  Eigen::Quaternionf rotation = Eigen::Quaternionf::Identity();
+  Eigen::Vector3f offset = Eigen::Vector3f::Zero();  // y: height above the ground
+};
+// Writes the blend, reference_j * exp(tangent_j) per joint, returns the
+// pelvis's, and empties the buffer; `tracks` are those of the module the
+// examples came from.
+PelvisBlend finish_blend(BlendBuffer& buffer, const BlendTracks& tracks, Pose& out);
+
+// One joint's exp-map blend of n rotations about `reference` with the exact
+// log map (std::atan2): what the blend tracks are checked against.
 Eigen::Quaternionf blend_rotations_exact(std::span<const Eigen::Quaternionf> q,
                                          const float* weights, const Eigen::Quaternionf& reference);
 

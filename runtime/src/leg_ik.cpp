@@ -3,26 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include "cpu_clones.h"
+#include "penmime/forward_kinematics.h"
 
 namespace penmime {
 namespace {
-
-Eigen::Affine3f local_transform(const Pose& pose, int j) {
-  Eigen::Affine3f m = Eigen::Affine3f::Identity();
-  m.linear() = pose.rotations[j].toRotationMatrix();
-  if (!pose.scales.empty()) m.linear() *= pose.scales[j].asDiagonal();
-  m.translation() = pose.translations[j];
-  return m;
-}
 
 // Turns joint j by the world rotation r: local' = local * (world^-1 r world).
 void rotate_in_world(const Eigen::Quaternionf& r, const Eigen::Quaternionf& world_rotation,
                      Eigen::Quaternionf& local) {
   local = (local * (world_rotation.conjugate() * r * world_rotation)).normalized();
-}
-
-float angle_between(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
 }  // namespace
@@ -42,12 +31,21 @@ PENMIME_CPU_CLONES void solve_leg_ik(const Skeleton& skeleton, const Leg& leg,
   const float margin = 1e-4f * (thigh + shin);
   const float reach =
       std::clamp((target - a).norm(), std::abs(thigh - shin) + margin, thigh + shin - margin);
-  const float cos_knee = (thigh * thigh + shin * shin - reach * reach) / (2 * thigh * shin);
-  const float knee_now = angle_between(a - b, c - b);
-  const float knee_wanted = std::acos(std::clamp(cos_knee, -1.0f, 1.0f));
-  Eigen::Vector3f normal = (a - b).cross(c - b);
-  normal = normal.norm() > 1e-6f * thigh * shin ? normal.normalized() : bend_axis;
-  const Eigen::Quaternionf knee_turn(Eigen::AngleAxisf(knee_wanted - knee_now, normal));
+  // The knee turns by wanted - now about the knee plane's normal, both
+  // angles known by their cosine and sine: the turn's cosine and sine by the
+  // difference formulas, and its quaternion (1 + cos, sin * axis) normalised
+  // (the half-angle), with no trigonometric call.
+  const float cos_wanted =
+      std::clamp((thigh * thigh + shin * shin - reach * reach) / (2 * thigh * shin), -1.0f, 1.0f);
+  const float sin_wanted = std::sqrt(1 - cos_wanted * cos_wanted);
+  const Eigen::Vector3f u = a - b, v = c - b, cross = u.cross(v);
+  const float cos_now = u.dot(v) / (thigh * shin), sin_now = cross.norm() / (thigh * shin);
+  const float cos_turn = cos_wanted * cos_now + sin_wanted * sin_now;
+  const float sin_turn = sin_wanted * cos_now - cos_wanted * sin_now;
+  const Eigen::Vector3f normal = sin_now > 1e-6f ? Eigen::Vector3f(cross.normalized()) : bend_axis;
+  const Eigen::Vector3f axis = sin_turn * normal;
+  const Eigen::Quaternionf knee_turn =
+      Eigen::Quaternionf(1 + cos_turn, axis.x(), axis.y(), axis.z()).normalized();
   rotate_in_world(knee_turn, Eigen::Quaternionf(world[leg.knee].linear()),
                   pose.rotations[leg.knee]);
 
@@ -56,14 +54,14 @@ PENMIME_CPU_CLONES void solve_leg_ik(const Skeleton& skeleton, const Leg& leg,
   const Eigen::Quaternionf hip_turn = Eigen::Quaternionf::FromTwoVectors(ankle - a, target - a);
   rotate_in_world(hip_turn, Eigen::Quaternionf(world[leg.hip].linear()), pose.rotations[leg.hip]);
 
-  world[leg.hip] = world[hip_parent] * local_transform(pose, leg.hip);
+  joint_world(world[hip_parent], pose, leg.hip, world[leg.hip]);
   for (int j : below_hip) {
     if (j == leg.ankle) {
       // Keep the foot's world orientation: only the leg above it moved.
       const Eigen::Matrix3f parent = world[skeleton.parents[j]].linear();
       pose.rotations[j] = Eigen::Quaternionf(parent.transpose() * foot).normalized();
     }
-    world[j] = world[skeleton.parents[j]] * local_transform(pose, j);
+    joint_world(world[skeleton.parents[j]], pose, j, world[j]);
   }
 }
 

@@ -64,6 +64,11 @@ struct DenormalsAsZero {
 #endif
 };
 
+// Translations closer than this (metres) are the same: a BVH's constant
+// offsets, parsed from text, scaled and turned, differ in their last bits
+// (the Bandai data: 19 of 27 joints "moved" by an ulp).
+constexpr float kSameTranslation = 1e-5f;
+
 // The joints whose translation is not the same in every frame of every
 // example, in runs of consecutive joints, and the translation of the others.
 void fixed_translations(const Module& m, int joints, BlendTracks& out) {
@@ -71,7 +76,9 @@ void fixed_translations(const Module& m, int joints, BlendTracks& out) {
   std::vector<bool> moving(joints, false);
   for (const Example& e : m.examples)
     for (size_t k = 0; k < e.motion.translations.size(); ++k)
-      if (e.motion.translations[k] != first[k % joints]) moving[k % joints] = true;
+      if (!((e.motion.translations[k] - first[k % joints]).cwiseAbs().maxCoeff() <=
+            kSameTranslation))
+        moving[k % joints] = true;
   out.fixed_translation.assign(joints, Eigen::Vector3f::Zero());
   for (int j = 0; j < joints; ++j) {
     if (!moving[j]) {

@@ -248,7 +248,9 @@ TEST(MotionEngineRootMotion, YawOfMatchesAtan2WithinTwentyMicroradians) {
 // blend about the same references (atan2, sin, cos, from slerped frames) it
 // must stay within DESIGN's 0.5°, and it must stay near the weighted
 // spherical mean (the blend about its own result), which a badly placed
-// reference would leave.
+// reference would leave. Translations that differ only in their last bits
+// (the Bandai skeleton's constant offsets) are kept once, not summed: the
+// blend stays within 0.1 mm of the exact weighted sum all the same.
 TEST(MotionEngineRotationBlend, TangentTrackBlendStaysWithinHalfADegreeOfTheExactOne) {
   PENMIME_SHARED_OR_SKIP(data, "mocap/bandai-1");
   const MotionSet set = test::bandai_set(data + "/..", test::twelve_locomotion_files());
@@ -265,7 +267,7 @@ TEST(MotionEngineRotationBlend, TangentTrackBlendStaysWithinHalfADegreeOfTheExac
   blended.resize(joints, false);
   BlendBuffer buffer;
   buffer.resize(joints);
-  float worst_tracks = 0, worst_mean = 0;
+  float worst_tracks = 0, worst_mean = 0, worst_translation = 0;
   auto check = [&](std::span<const Eigen::Quaternionf> q, const Eigen::Quaternionf& reference,
                    const Eigen::Quaternionf& blended) {
     const Eigen::Quaternionf exact = blend_rotations_exact(q, w.data(), reference);
@@ -296,14 +298,22 @@ TEST(MotionEngineRotationBlend, TangentTrackBlendStaysWithinHalfADegreeOfTheExac
     for (int j = set.pelvis + 1; j < joints; ++j) {
       for (int i = 0; i < n; ++i) q[i] = poses[i].rotations[j];
       check(q, reference[j], blended.rotations[j]);
+      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+      for (int i = 0; i < n; ++i) sum += w[i] * poses[i].translations[j];
+      worst_translation = std::max(worst_translation, (blended.translations[j] - sum).norm());
     }
   }
   std::cout << "tangent-track blend vs exact exp-map blend: " << worst_tracks
-            << " deg, vs spherical mean: " << worst_mean << " deg\n";
+            << " deg, vs spherical mean: " << worst_mean
+            << " deg; translations vs exact: " << worst_translation << " m\n";
   ::testing::Test::RecordProperty("blend_error_deg", std::to_string(worst_tracks));
   ::testing::Test::RecordProperty("blend_vs_spherical_mean_deg", std::to_string(worst_mean));
   EXPECT_LT(worst_tracks, 0.5f);
   EXPECT_LT(worst_mean, 2.0f);
+  EXPECT_LT(worst_translation, 1e-4f);
+  int moving = 0;
+  for (const JointRun& r : m.blend_tracks.moving_translations) moving += r.count;
+  EXPECT_LE(moving, set.pelvis + 1) << "joints below the pelvis keep one translation";
 }
 
 // ---------------------------------------------------------------- Bandai

@@ -101,6 +101,9 @@ struct MotionEngine::State {
   // turned differently), the pelvis's local transform absorbs them.
   std::vector<Eigen::Quaternionf> above_pelvis_rotation;
   std::vector<Eigen::Vector3f> above_pelvis_translation;
+  // So the pelvis's parent is fixed: its world transform's inverse (rigid).
+  Eigen::Affine3f pelvis_parent_inverse = Eigen::Affine3f::Identity();
+  Eigen::Quaternionf pelvis_parent_inverse_rotation = Eigen::Quaternionf::Identity();
   std::vector<int> spine;  // the joints the posture layer leans
   std::array<std::vector<int>, 2> below_hip;
   std::array<bool, 2> leg_solvable{};
@@ -202,10 +205,15 @@ void MotionEngine::State::set_up_figure() {
   const Clip& first = set->modules.front().examples.front().motion;
   root_parent = first.root_parent;
   frame_pose(first, 0, pose);
+  Eigen::Affine3f parent = root_parent;
   for (size_t k = 0; k + 1 < root_chain.size(); ++k) {
     above_pelvis_rotation.push_back(pose.rotations[root_chain[k]]);
     above_pelvis_translation.push_back(pose.translations[root_chain[k]]);
+    parent = parent * Eigen::Translation3f(above_pelvis_translation.back()) *
+             above_pelvis_rotation.back();
   }
+  pelvis_parent_inverse = parent.inverse(Eigen::Isometry);
+  pelvis_parent_inverse_rotation = Eigen::Quaternionf(pelvis_parent_inverse.linear()).normalized();
   forward_kinematics(sk, pose, root_parent, world);
   spine = lean_joints(sk, set->pelvis, world);
   pelvis_height = std::max(world[set->pelvis].translation().y(), 0.1f);
@@ -437,22 +445,25 @@ void MotionEngine::State::compose_output(float dt) {
 
 // The pelvis at the blended offset in the engine's character frame, on the
 // ground under it, lowered by `duck`; its local transform follows from the
-// joints above it.
+// joints above it, which are fixed.
 void MotionEngine::State::place_pelvis(float duck) {
+  for (size_t k = 0; k + 1 < root_chain.size(); ++k) {
+    pose.rotations[root_chain[k]] = above_pelvis_rotation[k];
+    pose.translations[root_chain[k]] = above_pelvis_translation[k];
+  }
   Eigen::Vector3f offset = current.pelvis_offset;
   offset.y() += ground(frame.ground_position.x(), frame.ground_position.y()) - duck;
-  const Eigen::Affine3f desired =
-      frame.to_world() * Eigen::Translation3f(offset) * current.pelvis_rotation;
-  Eigen::Affine3f parent = root_parent;
-  for (size_t k = 0; k + 1 < root_chain.size(); ++k) {
-    const int j = root_chain[k];
-    pose.rotations[j] = above_pelvis_rotation[k];
-    pose.translations[j] = above_pelvis_translation[k];
-    parent = parent * Eigen::Translation3f(pose.translations[j]) * pose.rotations[j];
-  }
-  const Eigen::Affine3f local = parent.inverse(Eigen::Isometry) * desired;
-  pose.rotations[set->pelvis] = Eigen::Quaternionf(local.linear()).normalized();
-  pose.translations[set->pelvis] = local.translation();
+  // The frame's yaw about +Y: its quaternion from the half-angle, and by the
+  // double-angle formulas the rotation of the offset into the world.
+  const float sin_half = std::sin(frame.yaw / 2), cos_half = std::cos(frame.yaw / 2);
+  const float c = cos_half * cos_half - sin_half * sin_half, s = 2 * sin_half * cos_half;
+  const Eigen::Vector3f world_position(frame.ground_position.x() + c * offset.x() + s * offset.z(),
+                                       offset.y(),
+                                       frame.ground_position.y() - s * offset.x() + c * offset.z());
+  const Eigen::Quaternionf yaw(cos_half, 0, sin_half, 0);
+  pose.rotations[set->pelvis] =
+      (pelvis_parent_inverse_rotation * yaw * current.pelvis_rotation).normalized();
+  pose.translations[set->pelvis] = pelvis_parent_inverse * world_position;
 }
 
 // Whether the leg reaches its ankle moved by `shift`, or nearly: a foot

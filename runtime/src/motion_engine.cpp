@@ -101,7 +101,7 @@ struct MotionEngine::State {
   // turned differently), the pelvis's local transform absorbs them.
   std::vector<Eigen::Quaternionf> above_pelvis_rotation;
   std::vector<Eigen::Vector3f> above_pelvis_translation;
-  // So the pelvis's parent is fixed: its world transform's inverse (rigid).
+  // They make the pelvis's parent fixed: its world transform's inverse (rigid).
   Eigen::Affine3f pelvis_parent_inverse = Eigen::Affine3f::Identity();
   Eigen::Quaternionf pelvis_parent_inverse_rotation = Eigen::Quaternionf::Identity();
   std::vector<int> spine;  // the joints the posture layer leans

@@ -26,25 +26,35 @@ void add_weighted(Eigen::Vector3f* out, const Eigen::Vector3f* a, const Eigen::V
   for (size_t i = 0; i < 3 * n; ++i) o[i] += wa * pa[i] + wb * pb[i];
 }
 
-// Per joint, the normalised sum of its rotations over the module's
-// examples (every fourth frame: adjacent frames are close), each put on the
-// first one's hemisphere; the first rotation itself if they cancel out.
+// A reference orientation: the normalised sum of the rotations added, each
+// put on the first one's hemisphere; the first itself if they cancel out
+// (identity if none was added).
+struct RotationMean {
+  Eigen::Vector4f sum = Eigen::Vector4f::Zero();
+  Eigen::Quaternionf first = Eigen::Quaternionf::Identity();
+  bool empty = true;
+
+  void add(const Eigen::Quaternionf& q) {
+    if (empty) first = q, empty = false;
+    sum += q.coeffs().dot(first.coeffs()) < 0 ? Eigen::Vector4f(-q.coeffs()) : q.coeffs();
+  }
+  Eigen::Quaternionf result() const {
+    const float norm = sum.norm();
+    return norm > 1e-6f ? Eigen::Quaternionf(Eigen::Vector4f(sum / norm)) : first;
+  }
+};
+
+// Per joint, the mean of its rotations over the module's examples (every
+// fourth frame: adjacent frames are close).
 std::vector<Eigen::Quaternionf> mean_rotations(const Module& m, int joints) {
-  const Clip& front = m.examples.front().motion;
-  std::vector<Eigen::Vector4f> sum(joints, Eigen::Vector4f::Zero());
+  std::vector<RotationMean> mean(joints);
   for (const Example& e : m.examples)
     for (int f = 0; f < e.motion.frame_count; f += 4) {
       const Eigen::Quaternionf* q = &e.motion.rotations[static_cast<size_t>(f) * joints];
-      for (int j = 0; j < joints; ++j) {
-        const float side = q[j].coeffs().dot(front.rotations[j].coeffs()) < 0 ? -1.0f : 1.0f;
-        sum[j] += side * q[j].coeffs();
-      }
+      for (int j = 0; j < joints; ++j) mean[j].add(q[j]);
     }
   std::vector<Eigen::Quaternionf> out(joints);
-  for (int j = 0; j < joints; ++j) {
-    const float norm = sum[j].norm();
-    out[j] = norm > 1e-6f ? Eigen::Quaternionf(Eigen::Vector4f(sum[j] / norm)) : front.rotations[j];
-  }
+  for (int j = 0; j < joints; ++j) out[j] = mean[j].result();
   return out;
 }
 
@@ -313,20 +323,12 @@ Eigen::Quaternionf exp_map(const Eigen::Vector3f& v) {
 }
 
 void derive_root_frames(BlendTracks& tracks) {
-  // The pelvis reference: the normalised mean of the pelvis rotations (every
-  // fourth frame, on the first one's hemisphere), as for the joints.
-  Eigen::Vector4f sum = Eigen::Vector4f::Zero();
-  const RootSample* front = nullptr;
+  // The pelvis reference: the mean of the pelvis rotations (every fourth
+  // frame), as for the joints.
+  RotationMean pelvis;
   for (const std::vector<RootSample>& track : tracks.roots)
-    for (size_t f = 0; f < track.size(); f += 4) {
-      if (!front) front = &track[f];
-      const Eigen::Vector4f& q = track[f].pelvis_rotation.coeffs();
-      sum += q.dot(front->pelvis_rotation.coeffs()) < 0 ? -q : q;
-    }
-  tracks.pelvis_reference = sum.norm() > 1e-6f
-                                ? Eigen::Quaternionf(Eigen::Vector4f(sum.normalized()))
-                            : front ? front->pelvis_rotation
-                                    : Eigen::Quaternionf::Identity();
+    for (size_t f = 0; f < track.size(); f += 4) pelvis.add(track[f].pelvis_rotation);
+  tracks.pelvis_reference = pelvis.result();
   tracks.root_frames.resize(tracks.roots.size());
   for (size_t i = 0; i < tracks.roots.size(); ++i) {
     const std::vector<RootSample>& track = tracks.roots[i];

@@ -28,9 +28,9 @@ struct RootSample {
 // An example's root motion over one frame, as an update sums it: derived
 // from the root samples of frame f and f + 1 (derive_root_frames).
 struct RootFrame {
-  Eigen::Vector2f step =
-      Eigen::Vector2f::Zero();  // (x, z) to frame f + 1, in f's frame; 0 at the last
-  float turn = 0;               // yaw change to frame f + 1 (rad); 0 at the last
+  // To frame f + 1: (x, z) in f's frame and the yaw change (rad); 0 at the last frame.
+  Eigen::Vector2f step = Eigen::Vector2f::Zero();
+  float turn = 0;
   Eigen::Vector3f pelvis_tangent = Eigen::Vector3f::Zero();  // about the module's pelvis reference
   Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();   // as RootSample's
 };

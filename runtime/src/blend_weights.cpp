@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+
 #include "cpu_clones.h"
 
 namespace penmime {
@@ -27,23 +28,50 @@ float clamp_to_box(int dims, float* q) {
 
 // The B-spline has support 2 (in radii): only the examples near q have a
 // radial term, so only their columns of the radial coefficients are read.
+// The dimension is a constant here so that the loops over it unroll: with
+// the count read at run time they were three quarters of the cost.
+template <int dims>
 void cardinal_weights(const BlendBasis& basis, const float* q, float* weights_out) {
-  const int n = basis.examples, d = basis.dims;
+  const int n = basis.examples;
   for (int i = 0; i < n; ++i) {
-    const float* linear = &basis.linear[static_cast<size_t>(i) * (d + 1)];
-    float w = linear[d];
-    for (int k = 0; k < d; ++k) w += linear[k] * q[k];
+    const float* linear = &basis.linear[static_cast<size_t>(i) * (dims + 1)];
+    float w = linear[dims];
+    for (int k = 0; k < dims; ++k) w += linear[k] * q[k];
     weights_out[i] = w;
   }
   for (int j = 0; j < n; ++j) {
-    const float* point = &basis.points[static_cast<size_t>(j) * d];
+    const float* point = &basis.points[static_cast<size_t>(j) * dims];
     float distance2 = 0;
-    for (int k = 0; k < d; ++k) distance2 += (q[k] - point[k]) * (q[k] - point[k]);
+    for (int k = 0; k < dims; ++k) distance2 += (q[k] - point[k]) * (q[k] - point[k]);
     const float radius = basis.radius[j];
     if (!(distance2 < 4 * radius * radius)) continue;
     const float radial = cubic_bspline(std::sqrt(distance2) / radius);
     for (int i = 0; i < n; ++i)
       weights_out[i] += basis.radial[static_cast<size_t>(i) * n + j] * radial;
+  }
+}
+
+void cardinal_weights(const BlendBasis& basis, const float* q, float* weights_out) {
+  static_assert(kMaxBlendDims == 8);
+  switch (basis.dims) {
+    case 0:
+      return cardinal_weights<0>(basis, q, weights_out);
+    case 1:
+      return cardinal_weights<1>(basis, q, weights_out);
+    case 2:
+      return cardinal_weights<2>(basis, q, weights_out);
+    case 3:
+      return cardinal_weights<3>(basis, q, weights_out);
+    case 4:
+      return cardinal_weights<4>(basis, q, weights_out);
+    case 5:
+      return cardinal_weights<5>(basis, q, weights_out);
+    case 6:
+      return cardinal_weights<6>(basis, q, weights_out);
+    case 7:
+      return cardinal_weights<7>(basis, q, weights_out);
+    case 8:
+      return cardinal_weights<8>(basis, q, weights_out);
   }
 }
 

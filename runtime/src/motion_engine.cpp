@@ -39,19 +39,10 @@ float sanitised(float value, float previous) {
   return std::isfinite(value) ? value : previous;
 }
 
-// Per foot, whether it is down at time t of the example.
-std::array<bool, 2> feet_down(const Example& e, float t) {
-  const float half_frame = 0.5f * static_cast<float>(e.motion.frame_time);
-  std::array<bool, 2> down{};
-  for (const ContactInterval& c : e.contacts)
-    down[static_cast<int>(c.foot)] |= t >= c.start - half_frame && t <= c.end + half_frame;
-  return down;
-}
-
 bool has_blend_tracks(const Module& m, int joints) {
   const BlendTracks& t = m.blend_tracks;
   if (t.reference.size() != static_cast<size_t>(joints) || t.tangents.size() != m.examples.size() ||
-      t.roots.size() != m.examples.size() || t.root_frames.size() != m.examples.size() ||
+      t.roots.size() != m.examples.size() || t.frames.size() != m.examples.size() ||
       t.fixed_translation.size() != static_cast<size_t>(joints))
     return false;
   for (const JointRun& r : t.moving_translations)
@@ -59,8 +50,7 @@ bool has_blend_tracks(const Module& m, int joints) {
   for (size_t i = 0; i < m.examples.size(); ++i)
     if (t.tangents[i].size() != m.examples[i].motion.rotations.size() ||
         t.roots[i].size() != static_cast<size_t>(m.examples[i].motion.frame_count) ||
-        t.root_frames[i].size() != t.roots[i].size() ||
-        m.examples[i].motion.joint_count() != joints)
+        t.frames[i].size() != t.roots[i].size() || m.examples[i].motion.joint_count() != joints)
       return false;
   return true;
 }
@@ -317,12 +307,14 @@ void MotionEngine::State::step_time(float dt) {
 void MotionEngine::State::integrate_root(double g0, double g1, float seconds, float held_share) {
   Eigen::Vector2f velocity = Eigen::Vector2f::Zero();
   float yaw_rate = 0;
+  const KnotTable::Position from = knots.position(g0), to = knots.position(g1);
   for (size_t k = 0; k < active.size(); ++k) {
     const int i = active[k];
-    const float t0 = knots.example_time(i, g0), t1 = knots.example_time(i, g1);
+    const float t0 = knots.example_time(i, from), t1 = knots.example_time(i, to);
     if (!(t1 - t0 > 1e-7f)) continue;
-    const RootStep step =
-        root_step_between(module->examples[i].motion, module->blend_tracks.root_frames[i], t0, t1);
+    const Clip& clip = module->examples[i].motion;
+    const RootStep step = root_step_between(clip, module->blend_tracks.frames[i],
+                                            locate_frame(clip, t0), locate_frame(clip, t1));
     velocity += active_weight[k] / (t1 - t0) * step.offset;
     yaw_rate += active_weight[k] / (t1 - t0) * step.yaw;
   }
@@ -402,13 +394,16 @@ void MotionEngine::State::blend_pose() {
   auto weight = [&](size_t k) { return (1 - held_share) * active_weight[k]; };
   const BlendTracks& tracks = module->blend_tracks;
   std::array<float, 2> contact{};
+  const KnotTable::Position now = knots.position(g);
   for (size_t k = 0; k < active.size(); ++k) {
-    const Example& e = module->examples[active[k]];
-    const float t = knots.example_time(active[k], g), w = weight(k);
-    add_to_blend(*module, active[k], t, w, buffer);
-    const std::array<bool, 2> down = feet_down(e, t);
+    const int i = active[k];
+    const FrameSample at = locate_frame(module->examples[i].motion, knots.example_time(i, now));
+    const float w = weight(k);
+    add_to_blend(*module, i, at, w, buffer);
+    // The contacts of the nearer frame.
+    const ExampleFrame& nearer = tracks.frames[i][at.u < 0.5f ? at.frame : at.frame + 1];
     for (int f = 0; f < 2; ++f)
-      if (down[f]) contact[f] += w;
+      if (nearer.down[f]) contact[f] += w;
   }
   const std::array<float, 3> coverage = layer_coverage(*module);
   for (int d = 0; d < 3; ++d)

@@ -404,7 +404,7 @@ void read_blend_tracks(Reader& in, MotionSet& set) {
       read_vectors(in, t.tangents[i], clip.rotations.size(), "tangents", kMaxTangent);
       read_root_samples(in, t.roots[i], clip.frame_count);
     }
-    derive_root_frames(t);
+    derive_example_frames(m, t);
   }
 }
 

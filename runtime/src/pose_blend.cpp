@@ -1,6 +1,7 @@
 #include "penmime/pose_blend.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -18,11 +19,12 @@ namespace {
 constexpr float kSeriesLimit2 = 2.4674011f;  // (pi/2)^2
 
 // out_j += wa * a_j + wb * b_j for n joints: one contiguous run of floats.
+// The output never overlaps the inputs (restrict: no run-time check for it).
 void add_weighted(Eigen::Vector3f* out, const Eigen::Vector3f* a, const Eigen::Vector3f* b,
                   float wa, float wb, size_t n) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
-  float* o = out->data();
-  const float *pa = a->data(), *pb = b->data();
+  float* __restrict o = out->data();
+  const float* __restrict pa = a->data(), * __restrict pb = b->data();
   for (size_t i = 0; i < 3 * n; ++i) o[i] += wa * pa[i] + wb * pb[i];
 }
 
@@ -322,54 +324,58 @@ Eigen::Quaternionf exp_map(const Eigen::Vector3f& v) {
   return {std::cos(angle), axis.x(), axis.y(), axis.z()};
 }
 
-void derive_root_frames(BlendTracks& tracks) {
+void derive_example_frames(const Module& m, BlendTracks& tracks) {
   // The pelvis reference: the mean of the pelvis rotations (every fourth
   // frame), as for the joints.
   RotationMean pelvis;
   for (const std::vector<RootSample>& track : tracks.roots)
     for (size_t f = 0; f < track.size(); f += 4) pelvis.add(track[f].pelvis_rotation);
   tracks.pelvis_reference = pelvis.result();
-  tracks.root_frames.resize(tracks.roots.size());
+  tracks.frames.resize(tracks.roots.size());
   for (size_t i = 0; i < tracks.roots.size(); ++i) {
     const std::vector<RootSample>& track = tracks.roots[i];
-    std::vector<RootFrame>& out = tracks.root_frames[i];
+    const Example& e = m.examples[i];
+    const float frame_time = static_cast<float>(e.motion.frame_time);
+    std::vector<ExampleFrame>& out = tracks.frames[i];
     out.resize(track.size());
     for (size_t f = 0; f < track.size(); ++f) {
-      if (f + 1 < track.size()) {
-        const RootStep step = root_step(track[f], track[f + 1]);
-        out[f].step = step.offset;
-        out[f].turn = step.yaw;
-      }
+      out[f].ground_position = track[f].frame.ground_position;
+      out[f].facing = track[f].facing;
+      out[f].yaw =
+          f == 0 ? track[0].frame.yaw : out[f - 1].yaw + root_step(track[f - 1], track[f]).yaw;
       out[f].pelvis_tangent = tangent_at(tracks.pelvis_reference, track[f].pelvis_rotation);
       out[f].pelvis_offset = track[f].pelvis_offset;
+      const float t = static_cast<float>(f) * frame_time;
+      for (const ContactInterval& c : e.contacts)
+        out[f].down[static_cast<int>(c.foot)] |=
+            t >= c.start - 0.5f * frame_time && t <= c.end + 0.5f * frame_time;
     }
   }
 }
 
 PENMIME_CPU_CLONES RootStep root_step_between(const Clip& clip,
-                                              const std::vector<RootFrame>& motion, float t0,
-                                              float t1) {
-  const FrameSample a = locate_frame(clip, t0), b = locate_frame(clip, t1);
-  RootStep out;
-  // The yaw at t0 relative to frame f's: a frame's step (x, z) turns into
-  // t0's frame by it. A few degrees between neighbouring frames.
-  float yaw = a.u * motion[a.frame].turn;
-  for (int f = a.frame; f <= b.frame; ++f) {
-    const RootFrame& m = motion[f];
-    const float share = (f == b.frame ? b.u : 1.0f) - (f == a.frame ? a.u : 0.0f);
-    float c, s;
-    if (yaw * yaw < kSeriesLimit2) {
-      float sinc;
-      cos_sinc(yaw * yaw, c, sinc);
-      s = sinc * yaw;
-    } else {
-      c = std::cos(yaw), s = std::sin(yaw);
-    }
-    out.offset +=
-        share * Eigen::Vector2f(c * m.step.x() - s * m.step.y(), s * m.step.x() + c * m.step.y());
-    out.yaw += share * m.turn;
-    yaw -= m.turn;
+                                              const std::vector<ExampleFrame>& frames,
+                                              FrameSample t0, FrameSample t1) {
+  const ExampleFrame &a = frames[t0.frame], &a_next = frames[next_frame(clip, t0)];
+  const ExampleFrame &b = frames[t1.frame], &b_next = frames[next_frame(clip, t1)];
+  const Eigen::Vector2f d = b.ground_position +
+                            t1.u * (b_next.ground_position - b.ground_position) -
+                            a.ground_position - t0.u * (a_next.ground_position - a.ground_position);
+  // t0's facing (sin, cos): frame a's turned on by `turn`, a few degrees.
+  // Below 0.1 rad the series to turn^5 is float-exact (next terms < 2e-9).
+  const float turn = t0.u * (a_next.yaw - a.yaw), turn2 = turn * turn;
+  float c, s;
+  if (turn2 < 0.01f) {
+    c = 1 - turn2 * (0.5f - turn2 * (1.0f / 24));
+    s = turn * (1 - turn2 * (1.0f / 6 - turn2 * (1.0f / 120)));
+  } else {
+    c = std::cos(turn), s = std::sin(turn);
   }
+  const float sin0 = a.facing.x() * c + a.facing.y() * s;
+  const float cos0 = a.facing.y() * c - a.facing.x() * s;
+  RootStep out;
+  out.offset = {cos0 * d.x() - sin0 * d.y(), sin0 * d.x() + cos0 * d.y()};
+  out.yaw = b.yaw + t1.u * (b_next.yaw - b.yaw) - a.yaw - turn;
   return out;
 }
 
@@ -394,7 +400,7 @@ BlendTracks make_blend_tracks(const MotionSet& set, const Module& m) {
     for (int f = 0; f < clip.frame_count; ++f)
       out.roots[i].push_back(frame_root(clip, parent_rotation, chain, set.facing_in_pelvis, f));
   }
-  derive_root_frames(out);
+  derive_example_frames(m, out);
   return out;
 }
 
@@ -402,25 +408,25 @@ void prepare_blending(MotionSet& set) {
   for (Module& m : set.modules) m.blend_tracks = make_blend_tracks(set, m);
 }
 
-void BlendBuffer::resize(int joints) {
-  tangents.assign(joints, Eigen::Vector3f::Zero());
+void BlendBuffer::resize(int joint_count) {
+  joints = joint_count;
+  tangents.assign((joints + 4) / 4 * 4, Eigen::Vector3f::Zero());
   translations.assign(joints, Eigen::Vector3f::Zero());
 }
 
-PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, float t, float weight,
+PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, FrameSample at, float weight,
                                      BlendBuffer& buffer) {
   const Clip& clip = m.examples[example].motion;
-  const FrameSample s = locate_frame(clip, t);
   const int joints = clip.joint_count();
-  const size_t a = static_cast<size_t>(s.frame) * joints;
-  const size_t b = static_cast<size_t>(std::min(s.frame + 1, clip.frame_count - 1)) * joints;
+  const size_t a = static_cast<size_t>(at.frame) * joints;
+  const size_t b = static_cast<size_t>(next_frame(clip, at)) * joints;
   const std::vector<Eigen::Vector3f>& tangents = m.blend_tracks.tangents[example];
-  const float wa = weight * (1 - s.u), wb = weight * s.u;
+  const float wa = weight * (1 - at.u), wb = weight * at.u;
   add_weighted(buffer.tangents.data(), &tangents[a], &tangents[b], wa, wb, joints);
-  const std::vector<RootFrame>& root = m.blend_tracks.root_frames[example];
-  const RootFrame &ra = root[s.frame], &rb = root[std::min(s.frame + 1, clip.frame_count - 1)];
-  buffer.pelvis_tangent += wa * ra.pelvis_tangent + wb * rb.pelvis_tangent;
-  buffer.pelvis_offset += wa * ra.pelvis_offset + wb * rb.pelvis_offset;
+  const std::vector<ExampleFrame>& frames = m.blend_tracks.frames[example];
+  const ExampleFrame &fa = frames[at.frame], &fb = frames[next_frame(clip, at)];
+  buffer.pelvis_tangent() += wa * fa.pelvis_tangent + wb * fb.pelvis_tangent;
+  buffer.pelvis_offset += wa * fa.pelvis_offset + wb * fb.pelvis_offset;
   for (const JointRun& r : m.blend_tracks.moving_translations)
     add_weighted(&buffer.translations[r.first], &clip.translations[a + r.first],
                  &clip.translations[b + r.first], wa, wb, r.count);
@@ -430,9 +436,9 @@ PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, float t, floa
 void add_to_blend(const Pose& pose, const Eigen::Quaternionf& pelvis_rotation,
                   const Eigen::Vector3f& pelvis_offset, const BlendTracks& tracks, float weight,
                   BlendBuffer& buffer) {
-  for (size_t j = 0; j < buffer.tangents.size(); ++j)
+  for (int j = 0; j < buffer.joints; ++j)
     buffer.tangents[j] += weight * tangent_at(tracks.reference[j], pose.rotations[j]);
-  buffer.pelvis_tangent += weight * tangent_at(tracks.pelvis_reference, pelvis_rotation);
+  buffer.pelvis_tangent() += weight * tangent_at(tracks.pelvis_reference, pelvis_rotation);
   buffer.pelvis_offset += weight * pelvis_offset;
   add_weighted(buffer.translations.data(), pose.translations.data(), pose.translations.data(),
                weight, 0, buffer.translations.size());
@@ -440,24 +446,32 @@ void add_to_blend(const Pose& pose, const Eigen::Quaternionf& pelvis_rotation,
 
 PENMIME_CPU_CLONES PelvisBlend finish_blend(BlendBuffer& buffer, const BlendTracks& tracks,
                                             Pose& out) {
-  const std::vector<Eigen::Quaternionf>& reference = tracks.reference;
-  const size_t joints = buffer.tangents.size();
-  size_t j = 0;
-  if constexpr (simd::unpacket_traits<Packet>::size == 4)
-    for (; j + 4 <= joints; j += 4)
-      if (!finish4<Packet>(&buffer.tangents[j], &reference[j], &out.rotations[j]))
-        for (size_t k = j; k < j + 4; ++k)
-          out.rotations[k] = (reference[k] * exp_map(buffer.tangents[k])).normalized();
-  for (; j < joints; ++j)
-    out.rotations[j] = (reference[j] * exp_map(buffer.tangents[j])).normalized();
-  for (size_t k = 0; k < joints; ++k)
+  // reference * exp(tangent) for the tangents j .. j + 3: four lanes at once,
+  // or one by one where a half-angle is beyond the series.
+  const auto finish_block = [&](int j, const Eigen::Quaternionf* reference,
+                                Eigen::Quaternionf* result) {
+    if constexpr (simd::unpacket_traits<Packet>::size == 4)
+      if (finish4<Packet>(&buffer.tangents[j], reference, result)) return;
+    for (int k = 0; k < 4; ++k)
+      result[k] = (reference[k] * exp_map(buffer.tangents[j + k])).normalized();
+  };
+  const int joints = buffer.joints;
+  int j = 0;
+  for (; j + 4 <= joints; j += 4) finish_block(j, &tracks.reference[j], &out.rotations[j]);
+  // The last block: the joints left and the pelvis, padded with identities.
+  std::array<Eigen::Quaternionf, 4> reference, result;
+  for (int k = 0; k < 4; ++k)
+    reference[k] = j + k < joints    ? tracks.reference[j + k]
+                   : j + k == joints ? tracks.pelvis_reference
+                                     : Eigen::Quaternionf::Identity();
+  finish_block(j, reference.data(), result.data());
+  std::copy(result.begin(), result.begin() + (joints - j), &out.rotations[j]);
+  const PelvisBlend pelvis{result[joints - j], buffer.pelvis_offset};
+  for (int k = 0; k < joints; ++k)
     out.translations[k] =
         buffer.translations[k] + buffer.track_weight * tracks.fixed_translation[k];
   std::fill(buffer.tangents.begin(), buffer.tangents.end(), Eigen::Vector3f::Zero());
   std::fill(buffer.translations.begin(), buffer.translations.end(), Eigen::Vector3f::Zero());
-  const PelvisBlend pelvis{(tracks.pelvis_reference * exp_map(buffer.pelvis_tangent)).normalized(),
-                           buffer.pelvis_offset};
-  buffer.pelvis_tangent.setZero();
   buffer.pelvis_offset.setZero();
   buffer.track_weight = 0;
   return pelvis;

@@ -138,7 +138,8 @@ void BM_EngineSampleBlend_12(benchmark::State& state) {
   for (auto _ : state) {
     g = std::fmod(g + 0.01, segment_count(m));
     for (size_t i = 0; i < m.examples.size(); ++i)
-      add_to_blend(m, static_cast<int>(i), example_time(m.examples[i], g), w, buffer);
+      add_to_blend(m, static_cast<int>(i),
+                   locate_frame(m.examples[i].motion, example_time(m.examples[i], g)), w, buffer);
     finish_blend(buffer, m.blend_tracks, out);
     benchmark::DoNotOptimize(out.rotations.data());
   }

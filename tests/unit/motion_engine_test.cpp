@@ -286,8 +286,8 @@ TEST(MotionEngineRotationBlend, TangentTrackBlendStaysWithinHalfADegreeOfTheExac
       const float t = example_time(m.examples[i], g);
       poses[i].resize(joints, false);
       sample_clip(m.examples[i].motion, t, poses[i]);
-      add_to_blend(m, i, t, w[i], buffer);
       const FrameSample s = locate_frame(m.examples[i].motion, t);
+      add_to_blend(m, i, s, w[i], buffer);
       const std::vector<RootSample>& roots = m.blend_tracks.roots[i];
       pelvis[i] = roots[s.frame].pelvis_rotation.slerp(s.u, roots[s.frame + 1].pelvis_rotation);
     }

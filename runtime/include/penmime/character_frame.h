@@ -25,16 +25,6 @@ struct RootSample {
   Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();  // y: pelvis height above the ground
 };
 
-// An example's root motion over one frame, as an update sums it: derived
-// from the root samples of frame f and f + 1 (derive_root_frames).
-struct RootFrame {
-  // To frame f + 1: (x, z) in f's frame and the yaw change (rad); 0 at the last frame.
-  Eigen::Vector2f step = Eigen::Vector2f::Zero();
-  float turn = 0;
-  Eigen::Vector3f pelvis_tangent = Eigen::Vector3f::Zero();  // about the module's pelvis reference
-  Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();   // as RootSample's
-};
-
 struct RootDecomposition {
   CharacterFrame frame;
   Eigen::Affine3f pelvis_in_frame;  // pelvis world transform expressed in the character frame

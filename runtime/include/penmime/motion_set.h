@@ -95,15 +95,31 @@ struct JointRun {
   int first = 0, count = 0;  // joints first .. first + count - 1
 };
 
+// One frame of an example as an update reads it, besides the joints'
+// tangents: derived from the root samples and the contacts (derive_example_frames).
+struct ExampleFrame {
+  // The root's path: its ground position (world x, z), its facing (sin, cos
+  // of the yaw) and its yaw, counted on from the first frame's without
+  // wrapping, so that the yaw between two times is a difference.
+  Eigen::Vector2f ground_position = Eigen::Vector2f::Zero();
+  Eigen::Vector2f facing = Eigen::Vector2f::UnitY();
+  float yaw = 0;
+  Eigen::Vector3f pelvis_tangent = Eigen::Vector3f::Zero();  // about the module's pelvis reference
+  Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();   // as RootSample's
+  std::array<bool, 2>
+      down{};  // per foot: in contact at the frame's time, give or take half a frame
+};
+
 struct BlendTracks {
   std::vector<Eigen::Quaternionf> reference;           // per joint
   std::vector<JointRun> moving_translations;           // the joints whose translation changes
   std::vector<Eigen::Vector3f> fixed_translation;      // per joint; zero for the moving ones
   std::vector<std::vector<Eigen::Vector3f>> tangents;  // per example: frame_count * joints
   std::vector<std::vector<RootSample>> roots;          // per example: frame_count
-  // Derived from `roots` by derive_root_frames (a package does not carry them).
+  // Derived from `roots` and the contacts by derive_example_frames (a package
+  // does not carry them).
   Eigen::Quaternionf pelvis_reference = Eigen::Quaternionf::Identity();  // in the character frame
-  std::vector<std::vector<RootFrame>> root_frames;                       // per example: frame_count
+  std::vector<std::vector<ExampleFrame>> frames;                         // per example: frame_count
 };
 
 struct Module {

@@ -15,7 +15,7 @@
 // on the studio set; motion_engine_test bounds it.
 // The pelvis in the character frame is blended the same way, about a
 // reference of its own (BlendTracks::pelvis_reference), and the root's
-// motion as the sum of per-frame steps (RootFrame).
+// motion from the root path of each example (ExampleFrame).
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -42,6 +42,10 @@ inline FrameSample locate_frame(const Clip& clip, float t) {
       std::clamp(t / static_cast<float>(clip.frame_time), 0.0f, float(clip.frame_count - 1));
   const int frame = std::min(static_cast<int>(position), clip.frame_count - 2);
   return {frame, position - frame};
+}
+// The frame after s's (s's own in a clip of one frame).
+inline int next_frame(const Clip& clip, FrameSample s) {
+  return std::min(s.frame + 1, clip.frame_count - 1);
 }
 
 // The joints from the skeleton's root down to the set's pelvis (the pelvis last).
@@ -79,15 +83,16 @@ inline Eigen::Vector3f tangent_at(const Eigen::Quaternionf& reference,
   return log_map(d.w(), d.vec());
 }
 
-// Fills tracks.pelvis_reference and tracks.root_frames from tracks.roots
-// (after make_blend_tracks computes them or a package reader reads them).
-void derive_root_frames(BlendTracks& tracks);
+// Fills tracks.pelvis_reference and tracks.frames from tracks.roots (after
+// make_blend_tracks computes them or a package reader reads them) and from
+// the contacts of m's examples (m is the module of the tracks).
+void derive_example_frames(const Module& m, BlendTracks& tracks);
 
 // An example's root displacement from time t0 to t1 (t0 <= t1) in its
 // character frame at t0: as root_step of the root samples at t0 and t1, from
-// the frames' steps, each turned by the yaw between its frame and t0.
-RootStep root_step_between(const Clip& clip, const std::vector<RootFrame>& motion, float t0,
-                           float t1);
+// the frames' root path interpolated linearly.
+RootStep root_step_between(const Clip& clip, const std::vector<ExampleFrame>& frames,
+                           FrameSample t0, FrameSample t1);
 
 // Module m's blend tracks, computed from its examples (m belongs to `set`;
 // empty when an example's skeleton is not the set's).
@@ -100,17 +105,21 @@ void prepare_blending(MotionSet& set);
 // references, and of the pelvis in the character frame; the weights of
 // everything added between two finish_blend() calls must sum to 1.
 struct BlendBuffer {
-  std::vector<Eigen::Vector3f> tangents, translations;
-  Eigen::Vector3f pelvis_tangent = Eigen::Vector3f::Zero();  // about tracks.pelvis_reference
+  // Per joint, then the pelvis's (about tracks.pelvis_reference), then zeros
+  // to a multiple of four: finish_blend takes four at a time.
+  std::vector<Eigen::Vector3f> tangents;
+  std::vector<Eigen::Vector3f> translations;  // per joint
   Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();
   float track_weight = 0;  // of the examples added: their fixed translations count at the end
+  int joints = 0;
 
-  void resize(int joints);
+  void resize(int joint_count);
+  Eigen::Vector3f& pelvis_tangent() { return tangents[joints]; }
 };
 
-// Adds example `example` of `m` at time t (frames interpolated linearly:
+// Adds example `example` of `m` at `at` (frames interpolated linearly:
 // adjacent frames are close).
-void add_to_blend(const Module& m, int example, float t, float weight, BlendBuffer& buffer);
+void add_to_blend(const Module& m, int example, FrameSample at, float weight, BlendBuffer& buffer);
 // Adds a posture (a transition's held one): its log maps about the references
 // of `tracks`, and its pelvis in the character frame.
 void add_to_blend(const Pose& pose, const Eigen::Quaternionf& pelvis_rotation,

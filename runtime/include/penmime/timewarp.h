@@ -40,13 +40,21 @@ class KnotTable {
   void reserve(int examples, int segments);
   // Fills the table for `module`; allocates nothing within the reserved size.
   void fill(const Module& module);
-  // Inline: three calls per example and update. The cast truncates toward
-  // zero, which the clamp at 0 makes floor (std::floor is a libm call here).
-  float example_time(int example, double g) const {
+  // Where generic time g falls: its segment and how far into it. The cast
+  // truncates toward zero, which the clamp at 0 makes floor (std::floor is a
+  // libm call here).
+  struct Position {
+    int segment = 0;
+    float u = 0;
+  };
+  Position position(double g) const {
     const int segment = std::clamp(static_cast<int>(g), 0, stride_ - 2);
-    const float u = static_cast<float>(g - segment);
-    const float* knots = &times_[static_cast<size_t>(example) * stride_ + segment];
-    return knots[0] + u * (knots[1] - knots[0]);
+    return {segment, static_cast<float>(g - segment)};
+  }
+  // Inline: three calls per example and update, one position for all.
+  float example_time(int example, Position at) const {
+    const float* knots = &times_[static_cast<size_t>(example) * stride_ + at.segment];
+    return knots[0] + at.u * (knots[1] - knots[0]);
   }
   float weighted_segment_duration(int segment, const float* weights) const;
 

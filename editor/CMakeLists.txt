@@ -15,6 +15,7 @@ add_executable(penmime-editor
   camera.cpp
   renderer.cpp
   screenshot.cpp
+  panel_layout.cpp
   panel_clips.cpp
   panel_timeline.cpp
   panel_examples.cpp

@@ -186,6 +186,7 @@ void place(ImVec2 position, ImVec2 size) {
 }
 
 void panels(EditorState& state, Renderer& renderer) {
+  start_panel_layout(state.panel_layout);
   const ImVec2 display = ImGui::GetIO().DisplaySize;
   const float top = ImGui::GetFrameHeight(), left = 380, right = 320, bottom = 180;
   const float middle = std::max(display.x - left - right, 200.0f), height = display.y - top;
@@ -306,7 +307,8 @@ int run_editor(const AppOptions& options) {
       int width = 0, height = 0;
       glfwGetFramebufferSize(window, &width, &height);
       glViewport(0, 0, width, height);
-      glClearColor(0.1f, 0.1f, 0.11f, 1);
+      const ImVec4 clear = panel_clear_color();
+      glClearColor(clear.x, clear.y, clear.z, clear.w);
       glClear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       const bool last_frame = fixed_step && frame + 1 >= options.frames;

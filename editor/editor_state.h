@@ -14,6 +14,7 @@
 #include "document.h"
 #include "file_browser.h"
 #include "import_job.h"
+#include "panel_layout.h"
 #include "preview_state.h"
 
 namespace penmime::editor {
@@ -59,6 +60,7 @@ struct EditorState {
   NewExampleForm new_example;
   std::string status;    // the last refusal or result, for the status line
   PreviewState preview;  // the pen preview (viewport mode, pen source, recording)
+  PanelLayout panel_layout;
 };
 
 // The record of the example called `name`, or nullptr.

@@ -127,7 +127,7 @@ void import_progress(EditorState& state) {
 }
 
 void clips_panel(EditorState& state) {
-  ImGui::Begin("Clips");
+  begin_panel(state.panel_layout, "Clips");
   if (!state.document) {
     ImGui::TextDisabled("No set open (File > Open).");
     ImGui::End();

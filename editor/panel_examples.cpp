@@ -157,7 +157,7 @@ void validation_messages(EditorState& state, const Validation& validation) {
 }
 
 void examples_panel(EditorState& state) {
-  ImGui::Begin("Modules & examples");
+  begin_panel(state.panel_layout, "Modules & examples");
   if (!state.document) {
     ImGui::TextDisabled("No set open.");
     ImGui::End();

@@ -200,7 +200,7 @@ void weight_history_plot(std::span<const History> history, ModuleKind module, fl
 }  // namespace
 
 void parameter_space_panel(EditorState& state) {
-  ImGui::Begin("Parameter space");
+  begin_panel(state.panel_layout, "Parameter space");
   if (!state.document || state.document->contents().examples.empty()) {
     ImGui::TextDisabled("No examples.");
     ImGui::End();

@@ -180,7 +180,7 @@ void parameter_plots(const PenPreview& preview) {
 }  // namespace
 
 void pen_panel(EditorState& state) {
-  ImGui::Begin("Pen preview");
+  begin_panel(state.panel_layout, "Pen preview");
   PreviewState& p = state.preview;
   if (!p.preview.figure()) {
     ImGui::TextDisabled("%s",

@@ -162,7 +162,7 @@ void keyframe_tools(EditorState& state, const ExampleRecord* e) {
 }  // namespace
 
 void timeline_panel(EditorState& state) {
-  ImGui::Begin("Timeline");
+  begin_panel(state.panel_layout, "Timeline");
   const ClipRecord* clip = current_clip(state);
   if (!clip) {
     ImGui::TextDisabled("Select a clip or an example.");

@@ -172,7 +172,7 @@ void viewport_panel(EditorState& state, Renderer& renderer) {
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
   // The 3D image covers the whole content region: a background under it would
   // be filled for nothing (a software rasteriser pays for every pixel).
-  ImGui::Begin("Viewport", nullptr, ImGuiWindowFlags_NoBackground);
+  begin_panel(state.panel_layout, "Viewport", ImGuiWindowFlags_NoBackground);
   ImGui::PopStyleVar();
   const ImVec2 size = ImGui::GetContentRegionAvail();
   const int width = std::max(int(size.x), 16), height = std::max(int(size.y), 16);

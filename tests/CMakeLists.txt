@@ -76,4 +76,7 @@ if(PENMIME_EDITOR)
   target_compile_definitions(editor_render_test PRIVATE PENMIME_EDITOR_BIN="$<TARGET_FILE:penmime-editor>"
     PENMIME_MOTIONSETS="${PROJECT_SOURCE_DIR}/motionsets")
   add_dependencies(editor_render_test penmime-editor)
+  penmime_test(panel_layout_test unit/panel_layout_test.cpp ${PROJECT_SOURCE_DIR}/editor/panel_layout.cpp)
+  target_include_directories(panel_layout_test PRIVATE ${PROJECT_SOURCE_DIR}/editor)
+  target_link_libraries(panel_layout_test PRIVATE PkgConfig::imgui)
 endif()

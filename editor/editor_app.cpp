@@ -312,23 +312,33 @@ int run_editor(const AppOptions& options) {
       glClear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       const bool last_frame = fixed_step && frame + 1 >= options.frames;
-      if (last_frame && options.screenshot &&
-          !write_screenshot(*options.screenshot, width, height)) {
-        std::fprintf(stderr, "penmime-editor: cannot write %s\n", options.screenshot->c_str());
-        exit_code = 1;
+      // Reading back and encoding the screenshot is no part of drawing a
+      // frame: its time is left out of the last frame's.
+      std::chrono::steady_clock::duration screenshot_time{};
+      if (last_frame && options.screenshot) {
+        const auto shot = std::chrono::steady_clock::now();
+        if (!write_screenshot(*options.screenshot, width, height)) {
+          std::fprintf(stderr, "penmime-editor: cannot write %s\n", options.screenshot->c_str());
+          exit_code = 1;
+        }
+        screenshot_time = std::chrono::steady_clock::now() - shot;
       }
       glfwSwapBuffers(window);
-      frame_ms.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-              .count());
+      frame_ms.push_back(std::chrono::duration<double, std::milli>(
+                             std::chrono::steady_clock::now() - start - screenshot_time)
+                             .count());
       if (last_frame || quit) break;
     }
-    if (fixed_step && exit_code == 0)
+    // The first frame compiles the shaders (a software renderer's are JIT
+    // code): the largest after it is the steadier figure.
+    if (fixed_step && exit_code == 0 && !frame_ms.empty())
       std::printf(
-          "{\"frames\":%zu,\"frame_ms_median\":%.2f,\"frame_ms_max\":%.2f,\"viewport_triangles\":"
-          "%ld,\"viewport_draw_calls\":%d}\n",
-          frame_ms.size(), median(frame_ms),
-          frame_ms.empty() ? 0.0 : *std::max_element(frame_ms.begin(), frame_ms.end()),
+          "{\"frames\":%zu,\"frame_ms_median\":%.2f,\"frame_ms_max\":%.2f,\"first_frame_ms\":%.2f,"
+          "\"frame_ms_max_after_first\":%.2f,\"viewport_triangles\":%ld,\"viewport_draw_calls\":%d}"
+          "\n",
+          frame_ms.size(), median(frame_ms), *std::max_element(frame_ms.begin(), frame_ms.end()),
+          frame_ms.front(),
+          frame_ms.size() > 1 ? *std::max_element(frame_ms.begin() + 1, frame_ms.end()) : 0.0,
           renderer.stats().triangles, renderer.stats().draw_calls);
   }
   ImGui_ImplOpenGL3_Shutdown();

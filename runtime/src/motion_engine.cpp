@@ -115,7 +115,9 @@ struct MotionEngine::State {
   bool weights_settled = false;  // false: jump straight to the target (a module's start)
   std::vector<int> active;       // examples blended this frame
   std::vector<float> active_weight;
-  KnotTable knots;  // the current module's
+  std::vector<FrameSample> active_at;  // where in their clips, for blend_pose
+  std::vector<float> blend_weight;     // their weights with the held posture's share taken out
+  KnotTable knots;                     // the current module's
 
   BlendBuffer buffer;  // about the module's references (pose_blend.h)
   Blend current, held;
@@ -174,6 +176,8 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
   target.assign(most, 0);
   active.reserve(most);
   active_weight.reserve(most);
+  active_at.reserve(most);
+  blend_weight.reserve(most);
   knots.reserve(static_cast<int>(most), most_segments);
   buffer.resize(joints);
   const bool scaled = s.modules.front().examples.front().motion.has_scales();
@@ -391,20 +395,22 @@ void MotionEngine::State::emit(const MotionEvent& e) {
 void MotionEngine::State::blend_pose() {
   const float held_share = transition_share(time);
   if (held_share == 0) transition = false;
-  auto weight = [&](size_t k) { return (1 - held_share) * active_weight[k]; };
   const BlendTracks& tracks = module->blend_tracks;
-  std::array<float, 2> contact{};
   const KnotTable::Position now = knots.position(g);
+  active_at.resize(active.size());
+  blend_weight.resize(active.size());
+  std::array<float, 2> contact{};
   for (size_t k = 0; k < active.size(); ++k) {
     const int i = active[k];
     const FrameSample at = locate_frame(module->examples[i].motion, knots.example_time(i, now));
-    const float w = weight(k);
-    add_to_blend(*module, i, at, w, buffer);
+    active_at[k] = at;
+    blend_weight[k] = (1 - held_share) * active_weight[k];
     // The contacts of the nearer frame.
     const ExampleFrame& nearer = tracks.frames[i][at.u < 0.5f ? at.frame : at.frame + 1];
     for (int f = 0; f < 2; ++f)
-      if (nearer.down[f]) contact[f] += w;
+      if (nearer.down[f]) contact[f] += blend_weight[k];
   }
+  add_to_blend(*module, active, active_at, blend_weight, buffer);
   const std::array<float, 3> coverage = layer_coverage(*module);
   for (int d = 0; d < 3; ++d)
     current.layer[d] = (1 - held_share) * coverage[d] + held_share * held.layer[d];

@@ -414,7 +414,10 @@ void BlendBuffer::resize(int joint_count) {
   translations.assign(joints, Eigen::Vector3f::Zero());
 }
 
-PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, FrameSample at, float weight,
+namespace {
+
+// add_to_blend of one example; inlined into the loop over many.
+EIGEN_ALWAYS_INLINE void add_example(const Module& m, int example, FrameSample at, float weight,
                                      BlendBuffer& buffer) {
   const Clip& clip = m.examples[example].motion;
   const int joints = clip.joint_count();
@@ -431,6 +434,20 @@ PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, FrameSample a
     add_weighted(&buffer.translations[r.first], &clip.translations[a + r.first],
                  &clip.translations[b + r.first], wa, wb, r.count);
   buffer.track_weight += weight;
+}
+
+}  // namespace
+
+PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, FrameSample at, float weight,
+                                     BlendBuffer& buffer) {
+  add_example(m, example, at, weight, buffer);
+}
+
+PENMIME_CPU_CLONES void add_to_blend(const Module& m, std::span<const int> examples,
+                                     std::span<const FrameSample> at,
+                                     std::span<const float> weights, BlendBuffer& buffer) {
+  for (size_t k = 0; k < examples.size(); ++k)
+    add_example(m, examples[k], at[k], weights[k], buffer);
 }
 
 void add_to_blend(const Pose& pose, const Eigen::Quaternionf& pelvis_rotation,

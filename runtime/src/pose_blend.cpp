@@ -19,12 +19,11 @@ namespace {
 constexpr float kSeriesLimit2 = 2.4674011f;  // (pi/2)^2
 
 // out_j += wa * a_j + wb * b_j for n joints: one contiguous run of floats.
-// The output never overlaps the inputs (restrict: no run-time check for it).
 void add_weighted(Eigen::Vector3f* out, const Eigen::Vector3f* a, const Eigen::Vector3f* b,
                   float wa, float wb, size_t n) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
-  float* __restrict o = out->data();
-  const float* __restrict pa = a->data(), * __restrict pb = b->data();
+  float* o = out->data();
+  const float *pa = a->data(), *pb = b->data();
   for (size_t i = 0; i < 3 * n; ++i) o[i] += wa * pa[i] + wb * pb[i];
 }
 
@@ -482,7 +481,7 @@ PENMIME_CPU_CLONES PelvisBlend finish_blend(BlendBuffer& buffer, const BlendTrac
                    : j + k == joints ? tracks.pelvis_reference
                                      : Eigen::Quaternionf::Identity();
   finish_block(j, reference.data(), result.data());
-  std::copy(result.begin(), result.begin() + (joints - j), &out.rotations[j]);
+  std::copy(result.begin(), result.begin() + (joints - j), out.rotations.begin() + j);
   const PelvisBlend pelvis{result[joints - j], buffer.pelvis_offset};
   for (int k = 0; k < joints; ++k)
     out.translations[k] =

@@ -106,8 +106,8 @@ struct ExampleFrame {
   float yaw = 0;
   Eigen::Vector3f pelvis_tangent = Eigen::Vector3f::Zero();  // about the module's pelvis reference
   Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();   // as RootSample's
-  std::array<bool, 2>
-      down{};  // per foot: in contact at the frame's time, give or take half a frame
+  // Per foot: in contact at the frame's time, give or take half a frame.
+  std::array<bool, 2> down{};
 };
 
 struct BlendTracks {

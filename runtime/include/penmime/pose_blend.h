@@ -121,7 +121,7 @@ struct BlendBuffer {
 // adjacent frames are close).
 void add_to_blend(const Module& m, int example, FrameSample at, float weight, BlendBuffer& buffer);
 // The same for examples[k] at at[k] weighted weights[k], every k, in one call
-// (one an update makes: the module's tracks are looked up once).
+// (an update's: the module's tracks are looked up once).
 void add_to_blend(const Module& m, std::span<const int> examples, std::span<const FrameSample> at,
                   std::span<const float> weights, BlendBuffer& buffer);
 // Adds a posture (a transition's held one): its log maps about the references

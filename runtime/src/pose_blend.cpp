@@ -337,6 +337,7 @@ void derive_example_frames(const Module& m, BlendTracks& tracks) {
     const float frame_time = static_cast<float>(e.motion.frame_time);
     std::vector<ExampleFrame>& out = tracks.frames[i];
     out.resize(track.size());
+    if (track.empty()) continue;
     for (size_t f = 0; f < track.size(); ++f) {
       out[f].ground_position = track[f].frame.ground_position;
       out[f].facing = track[f].facing;
@@ -344,10 +345,21 @@ void derive_example_frames(const Module& m, BlendTracks& tracks) {
           f == 0 ? track[0].frame.yaw : out[f - 1].yaw + root_step(track[f - 1], track[f]).yaw;
       out[f].pelvis_tangent = tangent_at(tracks.pelvis_reference, track[f].pelvis_rotation);
       out[f].pelvis_offset = track[f].pelvis_offset;
-      const float t = static_cast<float>(f) * frame_time;
-      for (const ContactInterval& c : e.contacts)
+    }
+    // Each contact's frames: those near it (a frame's margin either way, in
+    // double, so that no rounding leaves one out), each then tested exactly.
+    const double last_frame = static_cast<double>(track.size()) - 1;
+    for (const ContactInterval& c : e.contacts) {
+      const double half = 0.5 * e.motion.frame_time;
+      const int first =
+          static_cast<int>(std::clamp((c.start - half) / e.motion.frame_time - 1, 0.0, last_frame));
+      const int last =
+          static_cast<int>(std::clamp((c.end + half) / e.motion.frame_time + 1, 0.0, last_frame));
+      for (int f = first; f <= last; ++f) {
+        const float t = static_cast<float>(f) * frame_time;
         out[f].down[static_cast<int>(c.foot)] |=
             t >= c.start - 0.5f * frame_time && t <= c.end + 0.5f * frame_time;
+      }
     }
   }
 }

@@ -21,10 +21,12 @@ EIGEN_ALWAYS_INLINE void joint_world(const Eigen::Affine3f& parent, const Pose& 
   if (!pose.scales.empty()) local *= pose.scales[j].asDiagonal();
   const Eigen::Vector3f& t = pose.translations[j];
   const Eigen::Matrix4f& p = parent.matrix();
+  const Eigen::Vector4f p0 = p.col(0), p1 = p.col(1), p2 = p.col(2);
   Eigen::Matrix4f& m = out.matrix();
-  for (int c = 0; c < 3; ++c)
-    m.col(c) = p.col(0) * local(0, c) + p.col(1) * local(1, c) + p.col(2) * local(2, c);
-  m.col(3) = p.col(0) * t.x() + p.col(1) * t.y() + p.col(2) * t.z() + p.col(3);
+  m.col(0) = p0 * local(0, 0) + p1 * local(1, 0) + p2 * local(2, 0);
+  m.col(1) = p0 * local(0, 1) + p1 * local(1, 1) + p2 * local(2, 1);
+  m.col(2) = p0 * local(0, 2) + p1 * local(1, 2) + p2 * local(2, 2);
+  m.col(3) = p0 * t.x() + p1 * t.y() + p2 * t.z() + p.col(3);
 }
 
 // world[j] = world[parent(j)] * T(translation_j) * R(rotation_j) * S(scale_j),

@@ -17,7 +17,7 @@ function(penmime_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-penmime_test(runtime_core_test unit/forward_kinematics_test.cpp)
+penmime_test(runtime_core_test unit/forward_kinematics_test.cpp unit/leg_ik_test.cpp)
 penmime_test(bvh_test unit/bvh_reader_test.cpp unit/bvh_writer_test.cpp)
 penmime_test(import_test unit/shared_data_import_test.cpp unit/world_frame_test.cpp)
 penmime_test(gltf_test unit/gltf_reader_test.cpp)

@@ -8,10 +8,12 @@
 namespace penmime {
 namespace {
 
-// Turns joint j by the world rotation r: local' = local * (world^-1 r world).
-void rotate_in_world(const Eigen::Quaternionf& r, const Eigen::Quaternionf& world_rotation,
-                     Eigen::Quaternionf& local) {
-  local = (local * (world_rotation.conjugate() * r * world_rotation)).normalized();
+// The world rotation r as seen in the frame of a joint whose world rotation
+// is W: W^-1 r W, the same angle about r's axis turned into that frame (W^T
+// times it: legs are unscaled).
+Eigen::Quaternionf in_joint_frame(const Eigen::Quaternionf& r, const Eigen::Matrix3f& world) {
+  const Eigen::Vector3f axis = world.transpose() * r.vec();
+  return {r.w(), axis.x(), axis.y(), axis.z()};
 }
 
 }  // namespace
@@ -25,7 +27,6 @@ PENMIME_CPU_CLONES void solve_leg_ik(const Skeleton& skeleton, const Leg& leg,
   const float thigh = (b - a).norm(), shin = (c - b).norm();
   const int hip_parent = skeleton.parents[leg.hip];
   if (thigh < 1e-6f || shin < 1e-6f || hip_parent < 0) return;
-  const Eigen::Matrix3f foot = world[leg.ankle].linear();
 
   // Knee: interior angle from the law of cosines for the reachable distance.
   const float margin = 1e-4f * (thigh + shin);
@@ -46,23 +47,25 @@ PENMIME_CPU_CLONES void solve_leg_ik(const Skeleton& skeleton, const Leg& leg,
   const Eigen::Vector3f axis = sin_turn * normal;
   const Eigen::Quaternionf knee_turn =
       Eigen::Quaternionf(1 + cos_turn, axis.x(), axis.y(), axis.z()).normalized();
-  rotate_in_world(knee_turn, Eigen::Quaternionf(world[leg.knee].linear()),
-                  pose.rotations[leg.knee]);
 
   // Hip: the smallest rotation taking the new ankle direction onto the target.
   const Eigen::Vector3f ankle = b + knee_turn * (c - b);
   const Eigen::Quaternionf hip_turn = Eigen::Quaternionf::FromTwoVectors(ankle - a, target - a);
-  rotate_in_world(hip_turn, Eigen::Quaternionf(world[leg.hip].linear()), pose.rotations[leg.hip]);
+
+  // A joint whose world rotation W turns by R, beyond what its parent turns,
+  // has its local rotation L become L * (W^-1 R W). The hip turns by
+  // hip_turn, the knee by knee_turn more, and the ankle back by both, so
+  // that the foot keeps its world rotation.
+  const auto turn = [&](int joint, const Eigen::Quaternionf& r) {
+    pose.rotations[joint] =
+        (pose.rotations[joint] * in_joint_frame(r, world[joint].linear())).normalized();
+  };
+  turn(leg.hip, hip_turn);
+  turn(leg.knee, knee_turn);
+  turn(leg.ankle, (hip_turn * knee_turn).conjugate());
 
   joint_world(world[hip_parent], pose, leg.hip, world[leg.hip]);
-  for (int j : below_hip) {
-    if (j == leg.ankle) {
-      // Keep the foot's world orientation: only the leg above it moved.
-      const Eigen::Matrix3f parent = world[skeleton.parents[j]].linear();
-      pose.rotations[j] = Eigen::Quaternionf(parent.transpose() * foot).normalized();
-    }
-    joint_world(world[skeleton.parents[j]], pose, j, world[j]);
-  }
+  for (int j : below_hip) joint_world(world[skeleton.parents[j]], pose, j, world[j]);
 }
 
 std::vector<int> descendants(const Skeleton& skeleton, int joint) {

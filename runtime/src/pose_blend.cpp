@@ -373,12 +373,12 @@ PENMIME_CPU_CLONES RootStep root_step_between(const Clip& clip,
                             t1.u * (b_next.ground_position - b.ground_position) -
                             a.ground_position - t0.u * (a_next.ground_position - a.ground_position);
   // t0's facing (sin, cos): frame a's turned on by `turn`, a few degrees.
-  // Below 0.1 rad the series to turn^5 is float-exact (next terms < 2e-9).
-  const float turn = t0.u * (a_next.yaw - a.yaw), turn2 = turn * turn;
+  const float turn = t0.u * (a_next.yaw - a.yaw);
   float c, s;
-  if (turn2 < 0.01f) {
-    c = 1 - turn2 * (0.5f - turn2 * (1.0f / 24));
-    s = turn * (1 - turn2 * (1.0f / 6 - turn2 * (1.0f / 120)));
+  if (turn * turn < kSeriesLimit2) {
+    float sinc;
+    cos_sinc(turn * turn, c, sinc);
+    s = sinc * turn;
   } else {
     c = std::cos(turn), s = std::sin(turn);
   }

@@ -165,8 +165,10 @@ void write_blend_tracks(Writer& out, const MotionSet& set) {
       out.i32(r.count);
     }
     for (const Eigen::Vector3f& v : t.fixed_translation) out.floats(v.data(), 3);
+    const size_t tangent_floats = 3 * static_cast<size_t>(set.skeleton.joint_count());
     for (size_t i = 0; i < m.examples.size(); ++i) {
-      out.floats(t.tangents[i].data()->data(), 3 * t.tangents[i].size());
+      for (size_t row = 0; row < t.rows[i].size(); row += t.layout.floats)
+        out.floats(&t.rows[i][row], tangent_floats);
       for (const RootSample& r : t.roots[i]) write_root_sample(out, r);
     }
   }

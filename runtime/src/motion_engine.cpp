@@ -41,14 +41,16 @@ float sanitised(float value, float previous) {
 
 bool has_blend_tracks(const Module& m, int joints) {
   const BlendTracks& t = m.blend_tracks;
-  if (t.reference.size() != static_cast<size_t>(joints) || t.tangents.size() != m.examples.size() ||
+  if (t.reference.size() != static_cast<size_t>(joints) || t.rows.size() != m.examples.size() ||
       t.roots.size() != m.examples.size() || t.frames.size() != m.examples.size() ||
       t.fixed_translation.size() != static_cast<size_t>(joints))
     return false;
   for (const JointRun& r : t.moving_translations)
     if (r.first < 0 || r.count < 0 || r.count > joints - r.first) return false;
+  if (t.layout != blend_row_layout(joints, t.moving_translations)) return false;
   for (size_t i = 0; i < m.examples.size(); ++i)
-    if (t.tangents[i].size() != m.examples[i].motion.rotations.size() ||
+    if (t.rows[i].size() !=
+            static_cast<size_t>(m.examples[i].motion.frame_count) * t.layout.floats ||
         t.roots[i].size() != static_cast<size_t>(m.examples[i].motion.frame_count) ||
         t.frames[i].size() != t.roots[i].size() || m.examples[i].motion.joint_count() != joints)
       return false;
@@ -179,7 +181,7 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
   active_at.reserve(most);
   blend_weight.reserve(most);
   knots.reserve(static_cast<int>(most), most_segments);
-  buffer.resize(joints);
+  buffer.resize(s);
   const bool scaled = s.modules.front().examples.front().motion.has_scales();
   for (Pose* p : {&current.pose, &held.pose, &pose}) p->resize(joints, scaled);
   world.resize(joints);

@@ -63,4 +63,15 @@ const Module* MotionSet::find(ModuleKind kind) const {
   return nullptr;
 }
 
+BlendRowLayout blend_row_layout(int joints, std::span<const JointRun> moving_translations) {
+  BlendRowLayout out;
+  out.pelvis_tangent = 3 * joints;
+  out.pelvis_offset = 3 * ((joints + 4) / 4 * 4);
+  out.translations = out.pelvis_offset + 3;
+  int moving = 0;
+  for (const JointRun& r : moving_translations) moving += r.count;
+  out.floats = (out.translations + 3 * moving + 15) / 16 * 16;
+  return out;
+}
+
 }  // namespace penmime

@@ -378,6 +378,20 @@ void read_root_samples(Reader& in, std::vector<RootSample>& out, size_t n) {
   }
 }
 
+// The joint tangents of `frames` frames into their blend rows.
+void read_row_tangents(Reader& in, int joints, int frames, const BlendRowLayout& layout,
+                       std::vector<float>& rows) {
+  const size_t n = 3 * static_cast<size_t>(joints);
+  in.need(frames, 4 * n, "tangents");
+  rows.assign(static_cast<size_t>(frames) * layout.floats, 0);
+  for (int f = 0; f < frames; ++f) {
+    float* row = &rows[static_cast<size_t>(f) * layout.floats];
+    in.floats(row, n);
+    if (!all_within(row, n, kMaxTangent))
+      in.fail_here("tangents are not finite or beyond ±" + std::to_string(int(kMaxTangent)));
+  }
+}
+
 void read_blend_tracks(Reader& in, MotionSet& set) {
   const uint32_t n = in.u32();
   if (n != set.modules.size())
@@ -397,11 +411,12 @@ void read_blend_tracks(Reader& in, MotionSet& set) {
       next = r.first + r.count + 1;
     }
     read_vectors(in, t.fixed_translation, joints, "fixed translations", kMaxDistance);
-    t.tangents.resize(m.examples.size());
+    t.layout = blend_row_layout(joints, t.moving_translations);
+    t.rows.resize(m.examples.size());
     t.roots.resize(m.examples.size());
     for (size_t i = 0; i < m.examples.size(); ++i) {
       const Clip& clip = m.examples[i].motion;
-      read_vectors(in, t.tangents[i], clip.rotations.size(), "tangents", kMaxTangent);
+      read_row_tangents(in, joints, clip.frame_count, t.layout, t.rows[i]);
       read_root_samples(in, t.roots[i], clip.frame_count);
     }
     derive_example_frames(m, t);

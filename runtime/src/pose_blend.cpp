@@ -18,13 +18,12 @@ namespace {
 // (error < 1e-8) for half-angles up to pi/2, which covers nearly every blend.
 constexpr float kSeriesLimit2 = 2.4674011f;  // (pi/2)^2
 
-// out_j += wa * a_j + wb * b_j for n joints: one contiguous run of floats.
-void add_weighted(Eigen::Vector3f* out, const Eigen::Vector3f* a, const Eigen::Vector3f* b,
-                  float wa, float wb, size_t n) {
-  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
-  float* o = out->data();
-  const float *pa = a->data(), *pb = b->data();
-  for (size_t i = 0; i < 3 * n; ++i) o[i] += wa * pa[i] + wb * pb[i];
+// out_i += wa * a_i + wb * b_i for n floats, n a multiple of 16 (a blend
+// row's length), out apart from a and b: no tail, no overlap test.
+EIGEN_ALWAYS_INLINE void add_weighted(float* __restrict out, const float* __restrict a,
+                                      const float* __restrict b, float wa, float wb, size_t n) {
+  n = n / 16 * 16;
+  for (size_t i = 0; i < n; ++i) out[i] += wa * a[i] + wb * b[i];
 }
 
 // A reference orientation: the normalised sum of the rotations added, each
@@ -152,10 +151,9 @@ EIGEN_ALWAYS_INLINE void cos_sinc(P a2, P& c, P& sinc) {
 // finish_blend's reference * exp(tangent), normalised, for joints 0..3 of
 // the spans; false, and nothing written, when a half-angle is beyond the series.
 template <typename P>
-EIGEN_ALWAYS_INLINE bool finish4(const Eigen::Vector3f* tangent,
-                                 const Eigen::Quaternionf* reference, Eigen::Quaternionf* out) {
+EIGEN_ALWAYS_INLINE bool finish4(const float* t, const Eigen::Quaternionf* reference,
+                                 Eigen::Quaternionf* out) {
   using simd::padd, simd::pmul, simd::psub, simd::pset1;
-  const float* t = tangent->data();
   const P tx = simd::pgather<float, P>(t, 3), ty = simd::pgather<float, P>(t + 1, 3),
           tz = simd::pgather<float, P>(t + 2, 3);
   const P a2 = padd(pmul(tx, tx), padd(pmul(ty, ty), pmul(tz, tz)));
@@ -323,6 +321,24 @@ Eigen::Quaternionf exp_map(const Eigen::Vector3f& v) {
   return {std::cos(angle), axis.x(), axis.y(), axis.z()};
 }
 
+namespace {
+
+// Frame f's row after its joint tangents: the pelvis's tangent and offset
+// and the moving joints' translations.
+void fill_row_root(const BlendTracks& tracks, const Clip& clip, int f, const RootSample& root,
+                   float* row) {
+  const BlendRowLayout& layout = tracks.layout;
+  Eigen::Map<Eigen::Vector3f>(row + layout.pelvis_tangent) =
+      tangent_at(tracks.pelvis_reference, root.pelvis_rotation);
+  Eigen::Map<Eigen::Vector3f>(row + layout.pelvis_offset) = root.pelvis_offset;
+  float* translation = row + layout.translations;
+  for (const JointRun& r : tracks.moving_translations)
+    for (int j = r.first; j < r.first + r.count; ++j, translation += 3)
+      Eigen::Map<Eigen::Vector3f>{translation} = clip.translation(f, j);
+}
+
+}  // namespace
+
 void derive_example_frames(const Module& m, BlendTracks& tracks) {
   // The pelvis reference: the mean of the pelvis rotations (every fourth
   // frame), as for the joints.
@@ -343,8 +359,8 @@ void derive_example_frames(const Module& m, BlendTracks& tracks) {
       out[f].facing = track[f].facing;
       out[f].yaw =
           f == 0 ? track[0].frame.yaw : out[f - 1].yaw + root_step(track[f - 1], track[f]).yaw;
-      out[f].pelvis_tangent = tangent_at(tracks.pelvis_reference, track[f].pelvis_rotation);
-      out[f].pelvis_offset = track[f].pelvis_offset;
+      fill_row_root(tracks, e.motion, static_cast<int>(f), track[f],
+                    &tracks.rows[i][f * tracks.layout.floats]);
     }
     // Each contact's frames: those near it (a frame's margin either way, in
     // double, so that no rounding leaves one out), each then tested exactly.
@@ -401,11 +417,17 @@ BlendTracks make_blend_tracks(const MotionSet& set, const Module& m) {
   const std::vector<int> chain = root_chain(set);
   out.reference = mean_rotations(m, joints);
   fixed_translations(m, joints, out);
-  out.tangents.resize(m.examples.size());
+  out.layout = blend_row_layout(joints, out.moving_translations);
+  out.rows.resize(m.examples.size());
   out.roots.resize(m.examples.size());
+  std::vector<Eigen::Vector3f> tangents;
   for (size_t i = 0; i < m.examples.size(); ++i) {
     const Clip& clip = m.examples[i].motion;
-    clip_tangents(clip, out.reference, out.tangents[i]);
+    clip_tangents(clip, out.reference, tangents);
+    out.rows[i].assign(static_cast<size_t>(clip.frame_count) * out.layout.floats, 0);
+    for (int f = 0; f < clip.frame_count; ++f)
+      std::copy_n(tangents[static_cast<size_t>(f) * joints].data(), 3 * joints,
+                  &out.rows[i][static_cast<size_t>(f) * out.layout.floats]);
     const Eigen::Quaternionf parent_rotation(clip.root_parent.linear());
     out.roots[i].reserve(clip.frame_count);
     for (int f = 0; f < clip.frame_count; ++f)
@@ -419,10 +441,11 @@ void prepare_blending(MotionSet& set) {
   for (Module& m : set.modules) m.blend_tracks = make_blend_tracks(set, m);
 }
 
-void BlendBuffer::resize(int joint_count) {
-  joints = joint_count;
-  tangents.assign((joints + 4) / 4 * 4, Eigen::Vector3f::Zero());
-  translations.assign(joints, Eigen::Vector3f::Zero());
+void BlendBuffer::resize(const MotionSet& set) {
+  int floats = 0;
+  for (const Module& m : set.modules) floats = std::max(floats, m.blend_tracks.layout.floats);
+  sums.assign(floats, 0);
+  translations.assign(set.skeleton.joint_count(), Eigen::Vector3f::Zero());
 }
 
 namespace {
@@ -430,20 +453,11 @@ namespace {
 // add_to_blend of one example; inlined into the loop over many.
 EIGEN_ALWAYS_INLINE void add_example(const Module& m, int example, FrameSample at, float weight,
                                      BlendBuffer& buffer) {
-  const Clip& clip = m.examples[example].motion;
-  const int joints = clip.joint_count();
-  const size_t a = static_cast<size_t>(at.frame) * joints;
-  const size_t b = static_cast<size_t>(next_frame(clip, at)) * joints;
-  const std::vector<Eigen::Vector3f>& tangents = m.blend_tracks.tangents[example];
-  const float wa = weight * (1 - at.u), wb = weight * at.u;
-  add_weighted(buffer.tangents.data(), &tangents[a], &tangents[b], wa, wb, joints);
-  const std::vector<ExampleFrame>& frames = m.blend_tracks.frames[example];
-  const ExampleFrame &fa = frames[at.frame], &fb = frames[next_frame(clip, at)];
-  buffer.pelvis_tangent() += wa * fa.pelvis_tangent + wb * fb.pelvis_tangent;
-  buffer.pelvis_offset += wa * fa.pelvis_offset + wb * fb.pelvis_offset;
-  for (const JointRun& r : m.blend_tracks.moving_translations)
-    add_weighted(&buffer.translations[r.first], &clip.translations[a + r.first],
-                 &clip.translations[b + r.first], wa, wb, r.count);
+  const size_t floats = m.blend_tracks.layout.floats;
+  const float* rows = m.blend_tracks.rows[example].data();
+  const int next = next_frame(m.examples[example].motion, at);
+  add_weighted(buffer.sums.data(), rows + at.frame * floats, rows + next * floats,
+               weight * (1 - at.u), weight * at.u, floats);
   buffer.track_weight += weight;
 }
 
@@ -464,26 +478,33 @@ PENMIME_CPU_CLONES void add_to_blend(const Module& m, std::span<const int> examp
 void add_to_blend(const Pose& pose, const Eigen::Quaternionf& pelvis_rotation,
                   const Eigen::Vector3f& pelvis_offset, const BlendTracks& tracks, float weight,
                   BlendBuffer& buffer) {
-  for (int j = 0; j < buffer.joints; ++j)
-    buffer.tangents[j] += weight * tangent_at(tracks.reference[j], pose.rotations[j]);
-  buffer.pelvis_tangent() += weight * tangent_at(tracks.pelvis_reference, pelvis_rotation);
-  buffer.pelvis_offset += weight * pelvis_offset;
-  add_weighted(buffer.translations.data(), pose.translations.data(), pose.translations.data(),
-               weight, 0, buffer.translations.size());
+  float* sums = buffer.sums.data();
+  for (size_t j = 0; j < tracks.reference.size(); ++j)
+    Eigen::Map<Eigen::Vector3f>(sums + 3 * j) +=
+        weight * tangent_at(tracks.reference[j], pose.rotations[j]);
+  Eigen::Map<Eigen::Vector3f>(sums + tracks.layout.pelvis_tangent) +=
+      weight * tangent_at(tracks.pelvis_reference, pelvis_rotation);
+  Eigen::Map<Eigen::Vector3f>(sums + tracks.layout.pelvis_offset) += weight * pelvis_offset;
+  for (size_t j = 0; j < buffer.translations.size(); ++j)
+    buffer.translations[j] += weight * pose.translations[j];
+  buffer.posture_weight += weight;
 }
 
 PENMIME_CPU_CLONES PelvisBlend finish_blend(BlendBuffer& buffer, const BlendTracks& tracks,
                                             Pose& out) {
+  const BlendRowLayout& layout = tracks.layout;
+  float* sums = buffer.sums.data();
   // reference * exp(tangent) for the tangents j .. j + 3: four lanes at once,
   // or one by one where a half-angle is beyond the series.
   const auto finish_block = [&](int j, const Eigen::Quaternionf* reference,
                                 Eigen::Quaternionf* result) {
     if constexpr (simd::unpacket_traits<Packet>::size == 4)
-      if (finish4<Packet>(&buffer.tangents[j], reference, result)) return;
+      if (finish4<Packet>(sums + 3 * j, reference, result)) return;
     for (int k = 0; k < 4; ++k)
-      result[k] = (reference[k] * exp_map(buffer.tangents[j + k])).normalized();
+      result[k] = (reference[k] * exp_map(Eigen::Map<const Eigen::Vector3f>(sums + 3 * (j + k))))
+                      .normalized();
   };
-  const int joints = buffer.joints;
+  const int joints = static_cast<int>(tracks.reference.size());
   int j = 0;
   for (; j + 4 <= joints; j += 4) finish_block(j, &tracks.reference[j], &out.rotations[j]);
   // The last block: the joints left and the pelvis, padded with identities.
@@ -494,13 +515,21 @@ PENMIME_CPU_CLONES PelvisBlend finish_blend(BlendBuffer& buffer, const BlendTrac
                                      : Eigen::Quaternionf::Identity();
   finish_block(j, reference.data(), result.data());
   std::copy(result.begin(), result.begin() + (joints - j), out.rotations.begin() + j);
-  const PelvisBlend pelvis{result[joints - j], buffer.pelvis_offset};
+  const PelvisBlend pelvis{result[joints - j],
+                           Eigen::Map<const Eigen::Vector3f>(sums + layout.pelvis_offset)};
+
   for (int k = 0; k < joints; ++k)
-    out.translations[k] =
-        buffer.translations[k] + buffer.track_weight * tracks.fixed_translation[k];
-  std::fill(buffer.tangents.begin(), buffer.tangents.end(), Eigen::Vector3f::Zero());
-  std::fill(buffer.translations.begin(), buffer.translations.end(), Eigen::Vector3f::Zero());
-  buffer.pelvis_offset.setZero();
+    out.translations[k] = buffer.track_weight * tracks.fixed_translation[k];
+  if (buffer.posture_weight > 0) {
+    for (int k = 0; k < joints; ++k) out.translations[k] += buffer.translations[k];
+    std::fill(buffer.translations.begin(), buffer.translations.end(), Eigen::Vector3f::Zero());
+  }
+  const float* moving = sums + layout.translations;
+  for (const JointRun& r : tracks.moving_translations)
+    for (int k = r.first; k < r.first + r.count; ++k, moving += 3)
+      out.translations[k] += Eigen::Map<const Eigen::Vector3f>(moving);
+  std::fill_n(sums, layout.floats, 0.0f);
+  buffer.posture_weight = 0;
   buffer.track_weight = 0;
   return pelvis;
 }

@@ -131,7 +131,7 @@ void BM_EngineSampleBlend_12(benchmark::State& state) {
   const Module& m = set->modules.front();
   const float w = 1.0f / m.examples.size();
   BlendBuffer buffer;
-  buffer.resize(set->skeleton.joint_count());
+  buffer.resize(*set);
   Pose out;
   out.resize(set->skeleton.joint_count(), false);
   double g = 0;

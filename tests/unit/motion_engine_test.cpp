@@ -266,7 +266,7 @@ TEST(MotionEngineRotationBlend, TangentTrackBlendStaysWithinHalfADegreeOfTheExac
   Pose blended;
   blended.resize(joints, false);
   BlendBuffer buffer;
-  buffer.resize(joints);
+  buffer.resize(set);
   float worst_tracks = 0, worst_mean = 0, worst_translation = 0;
   auto check = [&](std::span<const Eigen::Quaternionf> q, const Eigen::Quaternionf& reference,
                    const Eigen::Quaternionf& blended) {

@@ -386,7 +386,8 @@ void expect_same_tracks(const BlendTracks& a, const BlendTracks& b) {
   ASSERT_EQ(a.reference.size(), b.reference.size());
   for (size_t j = 0; j < a.reference.size(); ++j)
     EXPECT_EQ(a.reference[j].coeffs(), b.reference[j].coeffs());
-  EXPECT_EQ(a.tangents, b.tangents);
+  EXPECT_EQ(a.layout, b.layout);
+  EXPECT_EQ(a.rows, b.rows);
   ASSERT_EQ(a.roots.size(), b.roots.size());
   for (size_t i = 0; i < a.roots.size(); ++i) {
     ASSERT_EQ(a.roots[i].size(), b.roots[i].size());

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -95,8 +96,8 @@ struct JointRun {
   int first = 0, count = 0;  // joints first .. first + count - 1
 };
 
-// One frame of an example as an update reads it, besides the joints'
-// tangents: derived from the root samples and the contacts (derive_example_frames).
+// One frame of an example as an update reads it, besides its blend row:
+// derived from the root samples and the contacts (derive_example_frames).
 struct ExampleFrame {
   // The root's path: its ground position (world x, z), its facing (sin, cos
   // of the yaw) and its yaw, counted on from the first frame's without
@@ -104,20 +105,33 @@ struct ExampleFrame {
   Eigen::Vector2f ground_position = Eigen::Vector2f::Zero();
   Eigen::Vector2f facing = Eigen::Vector2f::UnitY();
   float yaw = 0;
-  Eigen::Vector3f pelvis_tangent = Eigen::Vector3f::Zero();  // about the module's pelvis reference
-  Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();   // as RootSample's
   // Per foot: in contact at the frame's time, give or take half a frame.
   std::array<bool, 2> down{};
 };
 
+// Where an example frame's blend inputs sit in its row of floats
+// (BlendTracks::rows), so that an update adds a frame to the blend in one
+// loop: the joints' tangents (three floats each, joint-major), the pelvis's,
+// zeros to a multiple of four tangents (finish_blend takes four at a time),
+// the pelvis offset, the moving joints' translations in the order of their
+// runs, zeros to a multiple of 16 floats.
+struct BlendRowLayout {
+  int pelvis_tangent = 0, pelvis_offset = 0, translations = 0, floats = 0;
+  bool operator==(const BlendRowLayout&) const = default;
+};
+BlendRowLayout blend_row_layout(int joints, std::span<const JointRun> moving_translations);
+
 struct BlendTracks {
-  std::vector<Eigen::Quaternionf> reference;           // per joint
-  std::vector<JointRun> moving_translations;           // the joints whose translation changes
-  std::vector<Eigen::Vector3f> fixed_translation;      // per joint; zero for the moving ones
-  std::vector<std::vector<Eigen::Vector3f>> tangents;  // per example: frame_count * joints
-  std::vector<std::vector<RootSample>> roots;          // per example: frame_count
-  // Derived from `roots` and the contacts by derive_example_frames (a package
-  // does not carry them).
+  std::vector<Eigen::Quaternionf> reference;       // per joint
+  std::vector<JointRun> moving_translations;       // the joints whose translation changes
+  std::vector<Eigen::Vector3f> fixed_translation;  // per joint; zero for the moving ones
+  std::vector<std::vector<RootSample>> roots;      // per example: frame_count
+  BlendRowLayout layout;
+  // Per example: frame_count rows. Their joint tangents (log maps about
+  // `reference`) come with the tracks; the rest, like everything below, is
+  // derived from `roots`, the contacts and the clips by derive_example_frames
+  // (a package does not carry them).
+  std::vector<std::vector<float>> rows;
   Eigen::Quaternionf pelvis_reference = Eigen::Quaternionf::Identity();  // in the character frame
   std::vector<std::vector<ExampleFrame>> frames;                         // per example: frame_count
 };

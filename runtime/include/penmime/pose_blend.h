@@ -83,9 +83,10 @@ inline Eigen::Vector3f tangent_at(const Eigen::Quaternionf& reference,
   return log_map(d.w(), d.vec());
 }
 
-// Fills tracks.pelvis_reference and tracks.frames from tracks.roots (after
-// make_blend_tracks computes them or a package reader reads them) and from
-// the contacts of m's examples (m is the module of the tracks).
+// Fills tracks.pelvis_reference, tracks.frames and the rows after their
+// joint tangents from tracks.roots (after make_blend_tracks computes them or
+// a package reader reads them, the rows sized), and from the contacts and
+// clips of m's examples (m is the module of the tracks).
 void derive_example_frames(const Module& m, BlendTracks& tracks);
 
 // An example's root displacement from time t0 to t1 (t0 <= t1) in its
@@ -101,20 +102,19 @@ BlendTracks make_blend_tracks(const MotionSet& set, const Module& m);
 // assembling a set, and after changing its examples); MotionEngine needs them.
 void prepare_blending(MotionSet& set);
 
-// Running weighted sums of one pose per joint, tangents about the module's
-// references, and of the pelvis in the character frame; the weights of
-// everything added between two finish_blend() calls must sum to 1.
+// Running weighted sums of the blend rows of a module's examples (the
+// module's BlendRowLayout), and of whole postures; the weights of everything
+// added between two finish_blend() calls must sum to 1.
 struct BlendBuffer {
-  // Per joint, then the pelvis's (about tracks.pelvis_reference), then zeros
-  // to a multiple of four: finish_blend takes four at a time.
-  std::vector<Eigen::Vector3f> tangents;
-  std::vector<Eigen::Vector3f> translations;  // per joint
-  Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();
+  std::vector<float> sums;  // one row, as long as the longest of the set's modules
+  // Per joint: the translations of the postures added (their fixed joints
+  // may sit elsewhere than the module's), when posture_weight > 0.
+  std::vector<Eigen::Vector3f> translations;
+  float posture_weight = 0;
   float track_weight = 0;  // of the examples added: their fixed translations count at the end
-  int joints = 0;
 
-  void resize(int joint_count);
-  Eigen::Vector3f& pelvis_tangent() { return tangents[joints]; }
+  // Sized for the blends of any of `set`'s modules.
+  void resize(const MotionSet& set);
 };
 
 // Adds example `example` of `m` at `at` (frames interpolated linearly:

@@ -70,8 +70,10 @@ std::array<float, 3> layer_coverage(const Module& m) {
 
 // The blended motion in the character frame, before the posture layer and the
 // IK: what the engine draws, and what a transition holds as its extra example.
+// Its local transforms are in State::pose until the posture layer applies
+// (State::held_pose for the held one); the pelvis's entry there is replaced
+// by the two below.
 struct Blend {
-  Pose pose;  // local transforms; the pelvis's entry is replaced by the two below
   Eigen::Quaternionf pelvis_rotation = Eigen::Quaternionf::Identity();
   Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();
   Eigen::Vector2f velocity = Eigen::Vector2f::Zero();  // (x, z) m/s in the character frame
@@ -117,12 +119,19 @@ struct MotionEngine::State {
   bool weights_settled = false;  // false: jump straight to the target (a module's start)
   std::vector<int> active;       // examples blended this frame
   std::vector<float> active_weight;
-  std::vector<FrameSample> active_at;  // where in their clips, for blend_pose
-  std::vector<float> blend_weight;     // their weights with the held posture's share taken out
-  KnotTable knots;                     // the current module's
+  // The last blend_pose's examples, where in their clips and their weights
+  // with the held posture's share taken out; and that share.
+  const Module* blended_module = nullptr;
+  std::vector<int> blended;
+  std::vector<FrameSample> blended_at;
+  std::vector<float> blend_weight;
+  float blended_held_share = 0;
+  bool posture_held = false;  // held_pose is the last blend's (a transition started since)
+  KnotTable knots;            // the current module's
 
   BlendBuffer buffer;  // about the module's references (pose_blend.h)
   Blend current, held;
+  Pose held_pose;
   bool transition = false;
   float transition_start = 0;
 
@@ -149,6 +158,7 @@ struct MotionEngine::State {
   void start(ModuleKind next, int exit_keyframe, float at);
   void emit(const MotionEvent& e);
   void blend_pose();
+  void hold_last_posture();
   void compose_output(float dt);
   void place_pelvis(float duck);
   bool within_reach(const Leg& leg, const Eigen::Vector3f& shift) const;
@@ -178,12 +188,13 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
   target.assign(most, 0);
   active.reserve(most);
   active_weight.reserve(most);
-  active_at.reserve(most);
+  blended.reserve(most);
+  blended_at.reserve(most);
   blend_weight.reserve(most);
   knots.reserve(static_cast<int>(most), most_segments);
   buffer.resize(s);
   const bool scaled = s.modules.front().examples.front().motion.has_scales();
-  for (Pose* p : {&current.pose, &held.pose, &pose}) p->resize(joints, scaled);
+  for (Pose* p : {&held_pose, &pose}) p->resize(joints, scaled);
   world.resize(joints);
   set_up_figure();
 
@@ -200,17 +211,18 @@ void MotionEngine::State::set_up_figure() {
   root_chain = penmime::root_chain(*set);
   const Clip& first = set->modules.front().examples.front().motion;
   root_parent = first.root_parent;
-  frame_pose(first, 0, pose);
+  Pose first_pose = pose;  // sized
+  frame_pose(first, 0, first_pose);
   Eigen::Affine3f parent = root_parent;
   for (size_t k = 0; k + 1 < root_chain.size(); ++k) {
-    above_pelvis_rotation.push_back(pose.rotations[root_chain[k]]);
-    above_pelvis_translation.push_back(pose.translations[root_chain[k]]);
+    above_pelvis_rotation.push_back(first_pose.rotations[root_chain[k]]);
+    above_pelvis_translation.push_back(first_pose.translations[root_chain[k]]);
     parent = parent * Eigen::Translation3f(above_pelvis_translation.back()) *
              above_pelvis_rotation.back();
   }
   pelvis_parent_inverse = parent.inverse(Eigen::Isometry);
   pelvis_parent_inverse_rotation = Eigen::Quaternionf(pelvis_parent_inverse.linear()).normalized();
-  forward_kinematics(sk, pose, root_parent, world);
+  forward_kinematics(sk, first_pose, root_parent, world);
   spine = lean_joints(sk, set->pelvis, world);
   pelvis_height = std::max(world[set->pelvis].translation().y(), 0.1f);
   for (int f = 0; f < 2; ++f) {
@@ -369,6 +381,7 @@ void MotionEngine::State::start(ModuleKind next, int exit_keyframe, float at) {
   pending_set = false;
   if (!to || to == module) return;
   emit({MotionEvent::Kind::transition, at, module->kind, next});
+  hold_last_posture();
   held = current;
   if (is_jump(next)) {
     frozen = params;
@@ -399,39 +412,52 @@ void MotionEngine::State::blend_pose() {
   if (held_share == 0) transition = false;
   const BlendTracks& tracks = module->blend_tracks;
   const KnotTable::Position now = knots.position(g);
-  active_at.resize(active.size());
+  blended_module = module;
+  blended.assign(active.begin(), active.end());
+  blended_at.resize(active.size());
   blend_weight.resize(active.size());
+  blended_held_share = held_share;
+  posture_held = false;
   std::array<float, 2> contact{};
   for (size_t k = 0; k < active.size(); ++k) {
     const int i = active[k];
     const FrameSample at = locate_frame(module->examples[i].motion, knots.example_time(i, now));
-    active_at[k] = at;
+    blended_at[k] = at;
     blend_weight[k] = (1 - held_share) * active_weight[k];
     // The contacts of the nearer frame.
     const ExampleFrame& nearer = tracks.frames[i][at.u < 0.5f ? at.frame : at.frame + 1];
     for (int f = 0; f < 2; ++f)
       if (nearer.down[f]) contact[f] += blend_weight[k];
   }
-  add_to_blend(*module, active, active_at, blend_weight, buffer);
+  add_to_blend(*module, blended, blended_at, blend_weight, buffer);
   const std::array<float, 3> coverage = layer_coverage(*module);
   for (int d = 0; d < 3; ++d)
     current.layer[d] = (1 - held_share) * coverage[d] + held_share * held.layer[d];
   if (held_share > 0) {
-    add_to_blend(held.pose, held.pelvis_rotation, held.pelvis_offset, tracks, held_share, buffer);
+    add_to_blend(held_pose, held.pelvis_rotation, held.pelvis_offset, tracks, held_share, buffer);
     for (int f = 0; f < 2; ++f) contact[f] += held_share * held.contact[f];
   }
-  const PelvisBlend pelvis = finish_blend(buffer, tracks, current.pose);
+  const PelvisBlend pelvis = finish_blend(buffer, tracks, pose);
   current.pelvis_rotation = pelvis.rotation;
   current.pelvis_offset = pelvis.offset;
   current.contact = contact;
 }
 
+// The last blend_pose's pose into held_pose, blended again (the posture
+// layer and the IK have changed `pose` since): at a transition's start, so
+// rarely that keeping a copy of every blend would cost more.
+void MotionEngine::State::hold_last_posture() {
+  if (posture_held) return;  // a second start in one update holds the same posture
+  const Module& m = *blended_module;
+  add_to_blend(m, blended, blended_at, blend_weight, buffer);
+  if (blended_held_share > 0)
+    add_to_blend(held_pose, held.pelvis_rotation, held.pelvis_offset, m.blend_tracks,
+                 blended_held_share, buffer);
+  finish_blend(buffer, m.blend_tracks, held_pose);
+  posture_held = true;
+}
+
 void MotionEngine::State::compose_output(float dt) {
-  std::copy(current.pose.rotations.begin(), current.pose.rotations.end(), pose.rotations.begin());
-  std::copy(current.pose.translations.begin(), current.pose.translations.end(),
-            pose.translations.begin());
-  if (!pose.scales.empty())
-    std::copy(current.pose.scales.begin(), current.pose.scales.end(), pose.scales.begin());
   float duck = 0;
   if (options.posture_layer) {
     const auto value = [&](int d) { return smoothed[static_cast<int>(kPosture[d])]; };
@@ -542,6 +568,7 @@ void MotionEngine::place(const CharacterFrame& frame) {
   s.frame.ground_position = frame.ground_position;
   s.frame.yaw = std::remainder(frame.yaw, 2 * std::numbers::pi_v<float>);
   s.locks = {};
+  s.blend_pose();  // compose_output changes the blended pose
   s.compose_output(0);
 }
 

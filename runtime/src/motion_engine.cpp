@@ -119,6 +119,10 @@ struct MotionEngine::State {
   bool weights_settled = false;  // false: jump straight to the target (a module's start)
   std::vector<int> active;       // examples blended this frame
   std::vector<float> active_weight;
+  // Where the active examples' clips are at generic time sampled_g (the end
+  // of the last root step), for blend_pose; stale once `active` changes.
+  std::vector<FrameSample> active_at;
+  double sampled_g = -1;
   // The last blend_pose's examples, where in their clips and their weights
   // with the held posture's share taken out; and that share.
   const Module* blended_module = nullptr;
@@ -188,6 +192,7 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
   target.assign(most, 0);
   active.reserve(most);
   active_weight.reserve(most);
+  active_at.reserve(most);
   blended.reserve(most);
   blended_at.reserve(most);
   blend_weight.reserve(most);
@@ -276,6 +281,7 @@ void MotionEngine::State::update_weights(float dt) {
 float MotionEngine::State::select_active(float drop, float full) {
   active.clear();
   active_weight.clear();
+  sampled_g = -1;
   float total = 0;
   for (size_t i = 0; i < module->examples.size(); ++i) {
     const float magnitude = std::abs(weights[i]);
@@ -326,13 +332,16 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
   Eigen::Vector2f velocity = Eigen::Vector2f::Zero();
   float yaw_rate = 0;
   const KnotTable::Position from = knots.position(g0), to = knots.position(g1);
+  active_at.resize(active.size());
+  sampled_g = g1;
   for (size_t k = 0; k < active.size(); ++k) {
     const int i = active[k];
-    const float t0 = knots.example_time(i, from), t1 = knots.example_time(i, to);
-    if (!(t1 - t0 > 1e-7f)) continue;
     const Clip& clip = module->examples[i].motion;
+    const float t0 = knots.example_time(i, from), t1 = knots.example_time(i, to);
+    active_at[k] = locate_frame(clip, t1);
+    if (!(t1 - t0 > 1e-7f)) continue;
     const RootStep step = root_step_between(clip, module->blend_tracks.frames[i],
-                                            locate_frame(clip, t0), locate_frame(clip, t1));
+                                            locate_frame(clip, t0), active_at[k]);
     velocity += active_weight[k] / (t1 - t0) * step.offset;
     yaw_rate += active_weight[k] / (t1 - t0) * step.yaw;
   }
@@ -418,10 +427,13 @@ void MotionEngine::State::blend_pose() {
   blend_weight.resize(active.size());
   blended_held_share = held_share;
   posture_held = false;
+  const bool sampled = sampled_g == g;  // by the last root step
   std::array<float, 2> contact{};
   for (size_t k = 0; k < active.size(); ++k) {
     const int i = active[k];
-    const FrameSample at = locate_frame(module->examples[i].motion, knots.example_time(i, now));
+    const FrameSample at =
+        sampled ? active_at[k]
+                : locate_frame(module->examples[i].motion, knots.example_time(i, now));
     blended_at[k] = at;
     blend_weight[k] = (1 - held_share) * active_weight[k];
     // The contacts of the nearer frame.

@@ -51,7 +51,7 @@ Eigen::MatrixXd normalised_points(const std::vector<std::vector<float>>& vectors
   for (int j = 0; j < basis.examples; ++j)
     for (int k = 0; k < basis.dims; ++k) {
       const float q = (vectors[j][k] - basis.offset[k]) * basis.scale[k];
-      basis.points[static_cast<size_t>(j) * basis.dims + k] = q;
+      basis.points[static_cast<size_t>(k) * basis.examples + j] = q;
       points(j, k) = q;  // the float value, as evaluation will see it
     }
   return points;
@@ -125,8 +125,8 @@ BlendBasis fit_blend_basis(const std::vector<std::vector<float>>& parameter_vect
   const Eigen::MatrixXd residual = Eigen::MatrixXd::Identity(n, n) - design * linear.transpose();
   const Eigen::MatrixXd radial =
       radial_design(points, basis).colPivHouseholderQr().solve(residual).transpose();
-  store(linear, basis.linear);
-  store(radial, basis.radial);
+  store(linear.transpose(), basis.linear);
+  store(radial.transpose(), basis.radial);
   return basis;
 }
 

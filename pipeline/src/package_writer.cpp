@@ -133,14 +133,19 @@ void write_bases(Writer& out, const MotionSet& set) {
   out.count(set.modules.size());
   for (const Module& m : set.modules) {
     const BlendBasis& b = m.basis;
+    const size_t n = b.examples, d = b.dims;
+    if (b.points.size() != d * n || b.linear.size() != (d + 1) * n || b.radial.size() != n * n)
+      throw std::invalid_argument("write_package: the blend basis of '" +
+                                  std::string(module_name(m.kind)) +
+                                  "' does not match its dimensions");
     out.i32(b.dims);
     out.i32(b.examples);
     out.floats(b.offset);
     out.floats(b.scale);
-    out.floats(b.points);
+    out.floats(transposed(b.points, d, n));
     out.floats(b.radius);
-    out.floats(b.linear);
-    out.floats(b.radial);
+    out.floats(transposed(b.linear, d + 1, n));
+    out.floats(transposed(b.radial, n, n));
   }
 }
 

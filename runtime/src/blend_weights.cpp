@@ -30,28 +30,35 @@ float clamp_to_box(int dims, float* q) {
 // radial term, so only their columns of the radial coefficients are read.
 // The dimension is a constant here so that the loops over it unroll: with
 // the count read at run time they were three quarters of the cost.
+// The coefficients are example-minor: each term is added to all the weights
+// in one loop.
 template <int dims>
-void cardinal_weights(const BlendBasis& basis, const float* q, float* weights_out) {
-  const int n = basis.examples;
-  for (int i = 0; i < n; ++i) {
-    const float* linear = &basis.linear[static_cast<size_t>(i) * (dims + 1)];
-    float w = linear[dims];
-    for (int k = 0; k < dims; ++k) w += linear[k] * q[k];
-    weights_out[i] = w;
+[[gnu::always_inline]] inline void cardinal_weights(const BlendBasis& basis, const float* q,
+                                                    float* __restrict weights_out) {
+  const size_t n = basis.examples;
+  const float* constant = &basis.linear[dims * n];
+  for (size_t i = 0; i < n; ++i) weights_out[i] = constant[i];
+  for (int k = 0; k < dims; ++k) {
+    const float* linear = &basis.linear[k * n];
+    for (size_t i = 0; i < n; ++i) weights_out[i] += linear[i] * q[k];
   }
-  for (int j = 0; j < n; ++j) {
-    const float* point = &basis.points[static_cast<size_t>(j) * dims];
-    float distance2 = 0;
-    for (int k = 0; k < dims; ++k) distance2 += (q[k] - point[k]) * (q[k] - point[k]);
+  float distance2[kMaxBlendExamples];
+  std::fill_n(distance2, n, 0.0f);
+  for (int k = 0; k < dims; ++k) {
+    const float* coordinate = &basis.points[k * n];
+    for (size_t j = 0; j < n; ++j) distance2[j] += (q[k] - coordinate[j]) * (q[k] - coordinate[j]);
+  }
+  for (size_t j = 0; j < n; ++j) {
     const float radius = basis.radius[j];
-    if (!(distance2 < 4 * radius * radius)) continue;
-    const float radial = cubic_bspline(std::sqrt(distance2) / radius);
-    for (int i = 0; i < n; ++i)
-      weights_out[i] += basis.radial[static_cast<size_t>(i) * n + j] * radial;
+    if (!(distance2[j] < 4 * radius * radius)) continue;
+    const float radial = cubic_bspline(std::sqrt(distance2[j]) / radius);
+    const float* coefficients = &basis.radial[j * n];
+    for (size_t i = 0; i < n; ++i) weights_out[i] += coefficients[i] * radial;
   }
 }
 
-void cardinal_weights(const BlendBasis& basis, const float* q, float* weights_out) {
+PENMIME_CPU_CLONES void cardinal_weights(const BlendBasis& basis, const float* q,
+                                         float* weights_out) {
   static_assert(kMaxBlendDims == 8);
   switch (basis.dims) {
     case 0:

@@ -63,6 +63,13 @@ const Module* MotionSet::find(ModuleKind kind) const {
   return nullptr;
 }
 
+std::vector<float> transposed(std::span<const float> m, size_t rows, size_t cols) {
+  std::vector<float> out(m.size());
+  for (size_t r = 0; r < rows; ++r)
+    for (size_t c = 0; c < cols; ++c) out[c * rows + r] = m[r * cols + c];
+  return out;
+}
+
 BlendRowLayout blend_row_layout(int joints, std::span<const JointRun> moving_translations) {
   BlendRowLayout out;
   out.pelvis_tangent = 3 * joints;

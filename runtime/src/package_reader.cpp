@@ -345,6 +345,9 @@ void read_basis(Reader& in, const Module& m, BlendBasis& b) {
     if (!(r > 0)) in.fail_here("a radius is not positive");
   read_float_array(in, b.linear, n * (d + 1), "linear coefficients");
   read_float_array(in, b.radial, n * n, "radial coefficients");
+  b.points = transposed(b.points, n, d);
+  b.linear = transposed(b.linear, n, d + 1);
+  b.radial = transposed(b.radial, n, n);
 }
 
 void read_bases(Reader& in, MotionSet& set) {

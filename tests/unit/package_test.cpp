@@ -488,12 +488,12 @@ std::vector<double> weights_in_double(const BlendBasis& b, const std::vector<flo
   std::vector<double> q(b.dims), w(b.examples);
   for (int k = 0; k < b.dims; ++k) q[k] = (double(p[k]) - b.offset[k]) * b.scale[k];
   for (int i = 0; i < b.examples; ++i) {
-    double v = b.linear[i * (b.dims + 1) + b.dims];
-    for (int k = 0; k < b.dims; ++k) v += b.linear[i * (b.dims + 1) + k] * q[k];
+    double v = b.linear[b.dims * b.examples + i];
+    for (int k = 0; k < b.dims; ++k) v += b.linear[k * b.examples + i] * q[k];
     for (int j = 0; j < b.examples; ++j) {
       double d2 = 0;
-      for (int k = 0; k < b.dims; ++k) d2 += std::pow(q[k] - b.points[j * b.dims + k], 2);
-      v += b.radial[i * b.examples + j] * cubic_bspline(std::sqrt(d2) / b.radius[j]);
+      for (int k = 0; k < b.dims; ++k) d2 += std::pow(q[k] - b.points[k * b.examples + j], 2);
+      v += b.radial[j * b.examples + i] * cubic_bspline(std::sqrt(d2) / b.radius[j]);
     }
     w[i] = v;
   }

@@ -81,11 +81,15 @@ struct BlendBasis {
   int dims = 0;
   int examples = 0;
   std::vector<float> offset, scale;  // q_k = (p_k - offset_k) * scale_k
-  std::vector<float> points;         // examples * dims, normalised
   std::vector<float> radius;         // examples
-  std::vector<float> linear;         // examples * (dims + 1), row-major
-  std::vector<float> radial;         // examples * examples, row-major
+  // Example-minor, so that a term is computed for all examples at once (a
+  // package stores these three the other way round, example-major):
+  std::vector<float> points;  // points[k * examples + j]: example j's normalised q_k
+  std::vector<float> linear;  // linear[k * examples + i]: w_i's term in q_k; k = dims the constant
+  std::vector<float> radial;  // radial[j * examples + i]: w_i's term in example j's radial function
 };
+// The rows x cols row-major matrix m, transposed (cols x rows).
+std::vector<float> transposed(std::span<const float> m, size_t rows, size_t cols);
 
 // A module's examples as the blend reads them (pose_blend.h), derived from
 // them by make_blend_tracks() (a package carries them): per joint a reference orientation and each

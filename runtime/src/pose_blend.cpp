@@ -22,7 +22,7 @@ constexpr float kSeriesLimit2 = 2.4674011f;  // (pi/2)^2
 // row's length), out apart from a and b: no tail, no overlap test.
 EIGEN_ALWAYS_INLINE void add_weighted(float* __restrict out, const float* __restrict a,
                                       const float* __restrict b, float wa, float wb, size_t n) {
-  n = n / 16 * 16;
+  n = n / 16 * 16;  // tells the compiler so: it drops the scalar tail
   for (size_t i = 0; i < n; ++i) out[i] += wa * a[i] + wb * b[i];
 }
 

@@ -162,6 +162,7 @@ struct MotionEngine::State {
   void start(ModuleKind next, int exit_keyframe, float at);
   void emit(const MotionEvent& e);
   void blend_pose();
+  PelvisBlend blend_last_examples(Pose& out);
   void hold_last_posture();
   void compose_output(float dt);
   void place_pelvis(float duck);
@@ -441,18 +442,26 @@ void MotionEngine::State::blend_pose() {
     for (int f = 0; f < 2; ++f)
       if (nearer.down[f]) contact[f] += blend_weight[k];
   }
-  add_to_blend(*module, blended, blended_at, blend_weight, buffer);
   const std::array<float, 3> coverage = layer_coverage(*module);
   for (int d = 0; d < 3; ++d)
     current.layer[d] = (1 - held_share) * coverage[d] + held_share * held.layer[d];
-  if (held_share > 0) {
-    add_to_blend(held_pose, held.pelvis_rotation, held.pelvis_offset, tracks, held_share, buffer);
+  if (held_share > 0)
     for (int f = 0; f < 2; ++f) contact[f] += held_share * held.contact[f];
-  }
-  const PelvisBlend pelvis = finish_blend(buffer, tracks, pose);
+  const PelvisBlend pelvis = blend_last_examples(pose);
   current.pelvis_rotation = pelvis.rotation;
   current.pelvis_offset = pelvis.offset;
   current.contact = contact;
+}
+
+// The blend of the last blend_pose's examples, and of the held posture at
+// its share then, into `out`.
+PelvisBlend MotionEngine::State::blend_last_examples(Pose& out) {
+  const BlendTracks& tracks = blended_module->blend_tracks;
+  add_to_blend(*blended_module, blended, blended_at, blend_weight, buffer);
+  if (blended_held_share > 0)
+    add_to_blend(held_pose, held.pelvis_rotation, held.pelvis_offset, tracks, blended_held_share,
+                 buffer);
+  return finish_blend(buffer, tracks, out);
 }
 
 // The last blend_pose's pose into held_pose, blended again (the posture
@@ -460,12 +469,7 @@ void MotionEngine::State::blend_pose() {
 // rarely that keeping a copy of every blend would cost more.
 void MotionEngine::State::hold_last_posture() {
   if (posture_held) return;  // a second start in one update holds the same posture
-  const Module& m = *blended_module;
-  add_to_blend(m, blended, blended_at, blend_weight, buffer);
-  if (blended_held_share > 0)
-    add_to_blend(held_pose, held.pelvis_rotation, held.pelvis_offset, m.blend_tracks,
-                 blended_held_share, buffer);
-  finish_blend(buffer, m.blend_tracks, held_pose);
+  blend_last_examples(held_pose);
   posture_held = true;
 }
 

@@ -139,7 +139,8 @@ nlohmann::ordered_json info_json(MotionSetDb& set, const Validation& v) {
   j["modules"] = modules;
   nlohmann::ordered_json config = nlohmann::ordered_json::object();
   const InterfaceConfig c = set.config();
-  for (const auto& [key, field] : kInterfaceConfigFields) config[std::string(key)] = c.*field;
+  for (const InterfaceConfigField& f : kInterfaceConfigFields)
+    config[std::string(f.name)] = c.*f.member;
   j["config"] = config;
   nlohmann::ordered_json warnings = nlohmann::ordered_json::array();
   for (const SetProblem& p : v.problems) warnings.push_back(problem_text(p));

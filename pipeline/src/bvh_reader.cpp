@@ -275,6 +275,8 @@ MotionHeader parse_motion_header(Tokenizer& tok) {
   if (const NumberError e = parse_number(ft, h.frame_time); e != NumberError::none)
     tok.fail(number_problem(e, "frame time", ft));
   if (!(h.frame_time > 0)) tok.fail("frame time must be positive, found " + quoted(ft));
+  if (!frame_time_in_range(h.frame_time))
+    tok.fail("frame time " + quoted(ft) + " is outside " + kFrameTimeRange);
   h.frame_time_line = tok.line();
   // Values there would otherwise be skipped silently, shifting every frame.
   tok.expect_line_end("the frame time");

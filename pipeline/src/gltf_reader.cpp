@@ -773,6 +773,9 @@ Timing clip_timing(const std::vector<Track>& tracks, const std::string& name, in
   // Baked keys come at a whole number per second; float key times make the
   // measured rate 24.0000005 and alike.
   timing.rate = std::max(1.0, std::round(key_rate(tracks).value_or(kFallbackRate)));
+  if (!frame_time_in_range(1 / timing.rate))
+    fail(name + " has keys at " + std::to_string(timing.rate) +
+         " per second: frame times must be " + kFrameTimeRange);
   const double frames = std::round(timing.span.duration * timing.rate) + 1;
   if (frames * joints > kMaxClipSamples) {
     std::ostringstream reason;

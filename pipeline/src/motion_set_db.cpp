@@ -234,6 +234,9 @@ Clip MotionSetDb::load_clip(int64_t clip_id) {
   clip.name = s.text(0);
   clip.skeleton = skeleton();
   clip.frame_time = s.real(1);
+  if (!frame_time_in_range(clip.frame_time))
+    throw DatabaseError(path() + ": clip " + std::to_string(clip_id) +
+                        " has a frame time outside " + kFrameTimeRange);
   const int frames = static_cast<int>(s.integer(2));
   clip.allocate(frames, !s.is_null(4));
   const std::vector<float> packed = floats_of<float>(s.blob(3));
@@ -425,8 +428,13 @@ InterfaceConfig MotionSetDb::config() {
   InterfaceConfig config;
   Statement s = db_->prepare("SELECT key, value FROM config");
   while (s.step())
-    for (const auto& [key, member] : kInterfaceConfigFields)
-      if (key == s.text(0)) config.*member = static_cast<float>(s.real(1));
+    for (const InterfaceConfigField& f : kInterfaceConfigFields) {
+      if (f.name != s.text(0)) continue;
+      const double value = s.real(1);
+      if (!f.allows(value))
+        throw DatabaseError(path() + ": config " + config_range_problem(f, value));
+      config.*f.member = static_cast<float>(value);
+    }
   return config;
 }
 

@@ -182,9 +182,9 @@ void write_blend_tracks(Writer& out, const MotionSet& set) {
 // Fixed order, but named: readers skip names they do not know.
 void write_config(Writer& out, const InterfaceConfig& c) {
   out.count(std::size(kInterfaceConfigFields));
-  for (const auto& [name, member] : kInterfaceConfigFields) {
-    out.string(name);
-    out.f32(c.*member);
+  for (const InterfaceConfigField& f : kInterfaceConfigFields) {
+    out.string(f.name);
+    out.f32(c.*f.member);
   }
 }
 

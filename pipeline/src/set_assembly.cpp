@@ -85,8 +85,8 @@ uint64_t set_content_hash(MotionSetDb& set) {
       text << " param " << parameter_name(p.name) << ' ' << p.value << ' ' << p.manual << '\n';
   }
   const InterfaceConfig config = set.config();
-  for (const auto& [name, field] : kInterfaceConfigFields)
-    text << "config " << name << ' ' << config.*field << '\n';
+  for (const InterfaceConfigField& f : kInterfaceConfigFields)
+    text << "config " << f.name << ' ' << config.*f.member << '\n';
   const std::string s = text.str();
   return content_hash(s.data(), s.size());
 }

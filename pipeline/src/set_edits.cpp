@@ -357,11 +357,14 @@ void clear_manual_parameter(MotionSetDb& set, const std::string& example, const 
 
 void set_config_value(MotionSetDb& set, const std::string& key, double value) {
   if (!std::isfinite(value)) throw SetEditError("config " + key + ": value must be finite");
+  for (const InterfaceConfigField& f : kInterfaceConfigFields)
+    if (f.name == key && !f.allows(value))
+      throw SetEditError("config " + config_range_problem(f, value));
   Transaction transaction(set.db());
   if (!set.set_config(key, value)) {
     std::string names;
-    for (const auto& [name, field] : kInterfaceConfigFields)
-      names += (names.empty() ? "" : ", ") + std::string(name);
+    for (const InterfaceConfigField& f : kInterfaceConfigFields)
+      names += (names.empty() ? "" : ", ") + std::string(f.name);
     throw SetEditError("'" + key + "' is no config key (keys: " + names + ")");
   }
   transaction.commit();

@@ -1,6 +1,7 @@
 #include "penmime/motion_set.h"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace penmime {
 namespace {
@@ -79,6 +80,16 @@ BlendRowLayout blend_row_layout(int joints, std::span<const JointRun> moving_tra
   for (const JointRun& r : moving_translations) moving += r.count;
   out.floats = (out.translations + 3 * moving + 15) / 16 * 16;
   return out;
+}
+
+std::string config_range_problem(const InterfaceConfigField& field, double value) {
+  const auto number = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return std::string(text);
+  };
+  return std::string(field.name) + ": " + number(value) + " is outside " + number(field.min) +
+         " to " + number(field.max);
 }
 
 }  // namespace penmime

@@ -18,6 +18,9 @@ namespace {
 // engine's products of positions and scales stay finite.
 constexpr float kMaxDistance = 1e4f;  // metres, for positions and offsets
 constexpr float kMaxScale = 100;      // joint scale factors
+// Parameters, basis coefficients and radii: fitted ones stay far below, and
+// sums of a hundred products of them stay finite.
+constexpr float kMaxCoefficient = 1e6f;
 
 // Thrown inside the reader only; load_package turns it into the result's error.
 struct PackageError {
@@ -246,8 +249,8 @@ void read_frames(Reader& in, const Skeleton& skeleton, Example& e) {
   Clip& clip = e.motion;
   clip.skeleton = skeleton;
   clip.frame_time = in.f64();
-  if (!(std::isfinite(clip.frame_time) && clip.frame_time > 0))
-    in.fail_here("frame time of '" + e.name + "' is not a positive number");
+  if (!frame_time_in_range(clip.frame_time))
+    in.fail_here("frame time of '" + e.name + "' is outside " + kFrameTimeRange);
   const uint32_t frames = in.u32();
   if (frames == 0) in.fail_here("example '" + e.name + "' has no frames");
   const uint8_t flags = in.u8();
@@ -280,7 +283,7 @@ void read_example(Reader& in, const Skeleton& skeleton, const Module& m, Example
   if (e.parameters.size() != m.parameters.size())
     in.fail_here("example '" + e.name + "' has " + std::to_string(e.parameters.size()) +
                  " parameters, its module " + std::to_string(m.parameters.size()));
-  for (float& p : e.parameters) p = in.finite_f32("a parameter");
+  for (float& p : e.parameters) p = in.bounded_f32("a parameter", kMaxCoefficient);
   read_frames(in, skeleton, e);
 }
 
@@ -324,7 +327,7 @@ void read_modules(Reader& in, MotionSet& set) {
 void read_float_array(Reader& in, std::vector<float>& out, size_t n, std::string_view what) {
   in.need(n, 4, what);
   out.resize(n);
-  for (float& v : out) v = in.finite_f32(what);
+  for (float& v : out) v = in.bounded_f32(what, kMaxCoefficient);
 }
 
 void read_basis(Reader& in, const Module& m, BlendBasis& b) {
@@ -342,7 +345,7 @@ void read_basis(Reader& in, const Module& m, BlendBasis& b) {
   read_float_array(in, b.points, n * d, "points");
   read_float_array(in, b.radius, n, "radii");
   for (float r : b.radius)
-    if (!(r > 0)) in.fail_here("a radius is not positive");
+    if (!(r >= 1 / kMaxCoefficient)) in.fail_here("a radius is not positive");
   read_float_array(in, b.linear, n * (d + 1), "linear coefficients");
   read_float_array(in, b.radial, n * n, "radial coefficients");
   b.points = transposed(b.points, n, d);
@@ -432,9 +435,12 @@ void read_config(Reader& in, InterfaceConfig& config) {
   const uint32_t n = in.count(4 + 4, "config fields");
   for (uint32_t i = 0; i < n; ++i) {
     const std::string name = in.string("config name bytes");
-    const float value = in.finite_f32("config '" + name + "'");
-    for (const InterfaceConfigField& f : kInterfaceConfigFields)
-      if (f.name == name) config.*f.member = value;
+    const float value = in.f32();
+    for (const InterfaceConfigField& f : kInterfaceConfigFields) {
+      if (f.name != name) continue;
+      if (!f.allows(value)) in.fail_here(config_range_problem(f, value));
+      config.*f.member = value;
+    }
   }
 }
 

@@ -6,8 +6,10 @@
 
 #include <unistd.h>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <numeric>
 #include <random>
@@ -380,6 +382,45 @@ TEST(Package, RefusesBadSemantics) {
   r = load(b);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error.find("format version 2"), std::string::npos) << r.error;
+}
+
+// The first place `value`'s bytes stand in section `id`.
+size_t find_bytes(const std::vector<uint8_t>& b, PackageSection id, const void* value, size_t n) {
+  const SectionSpan s = find_section(b, id);
+  const auto* v = static_cast<const uint8_t*>(value);
+  const auto at = std::search(b.begin() + s.offset, b.begin() + s.offset + s.size, v, v + n);
+  EXPECT_NE(at, b.begin() + s.offset + s.size);
+  return at - b.begin();
+}
+
+// Frame times and config values the engine would divide by or filter with
+// are bounded: a package outside them, checksum valid, is refused at load,
+// and export refuses to write one.
+TEST(Package, RefusesFrameTimesAndConfigOutsideTheirRanges) {
+  MotionSet set = small_set();
+  set.modules[0].examples[0].motion.frame_time = 1e-300;
+  EXPECT_THROW(write_package(set), std::invalid_argument);
+
+  const std::vector<uint8_t> bytes = write_package(small_set());
+  const double frame_time = small_set().modules[0].examples[0].motion.frame_time;
+  for (const double bad : {1e-300, 0.0, 20.0, std::nan("")}) {
+    std::vector<uint8_t> b = bytes;
+    std::memcpy(&b[find_bytes(b, PackageSection::modules, &frame_time, 8)], &bad, 8);
+    reseal(b);
+    const PackageLoadResult r = load(b);
+    ASSERT_FALSE(r) << bad;
+    EXPECT_NE(r.error.find("frame time of '"), std::string::npos) << r.error;
+  }
+  const float speed_gain = small_set().config.speed_gain;
+  for (const float bad : {1e30f, -1.0f, std::nanf("")}) {
+    std::vector<uint8_t> b = bytes;
+    std::memcpy(&b[find_bytes(b, PackageSection::config, &speed_gain, 4)], &bad, 4);
+    reseal(b);
+    const PackageLoadResult r = load(b);
+    ASSERT_FALSE(r) << bad;
+    EXPECT_NE(r.error.find("speed_gain: "), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find(" is outside 0 to 1"), std::string::npos) << r.error;
+  }
 }
 
 void expect_same_tracks(const BlendTracks& a, const BlendTracks& b) {

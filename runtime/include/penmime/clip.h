@@ -12,6 +12,15 @@
 
 namespace penmime {
 
+// Frame times a clip may have: 10,000 down to 0.1 frames per second. Within
+// them, every time derived from frames (keyframes, contacts, durations) is
+// finite and distinct in float, and so is every frame index derived from a time.
+inline constexpr double kMinFrameTime = 1e-4, kMaxFrameTime = 10;
+inline constexpr const char* kFrameTimeRange = "0.0001 to 10 s (10,000 to 0.1 frames per second)";
+inline bool frame_time_in_range(double t) {
+  return t >= kMinFrameTime && t <= kMaxFrameTime;
+}
+
 struct Clip {
   std::string name;
   Skeleton skeleton;

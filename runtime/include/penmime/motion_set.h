@@ -167,21 +167,27 @@ struct InterfaceConfig {
 struct InterfaceConfigField {
   std::string_view name;
   float InterfaceConfig::*member;
+  // The values it may take: beyond them the filters diverge or the figure's
+  // parameters leave any range the examples could cover.
+  float min, max;
+  bool allows(double v) const { return v >= min && v <= max; }
 };
 // Every InterfaceConfig field by name: the database's config table, recipes
-// and the package's config section all use these names.
+// and the package's config section all use these names and ranges.
 inline constexpr InterfaceConfigField kInterfaceConfigFields[] = {
-    {"filter_alpha", &InterfaceConfig::filter_alpha},
-    {"responsive_alpha", &InterfaceConfig::responsive_alpha},
-    {"speed_gain", &InterfaceConfig::speed_gain},
-    {"move_threshold", &InterfaceConfig::move_threshold},
-    {"jump_threshold", &InterfaceConfig::jump_threshold},
-    {"jump_gain", &InterfaceConfig::jump_gain},
-    {"duck_gain", &InterfaceConfig::duck_gain},
-    {"tilt_gain", &InterfaceConfig::tilt_gain},
-    {"turn_angle_threshold", &InterfaceConfig::turn_angle_threshold},
-    {"turn_gain", &InterfaceConfig::turn_gain},
+    {"filter_alpha", &InterfaceConfig::filter_alpha, 0.001f, 1},
+    {"responsive_alpha", &InterfaceConfig::responsive_alpha, 0.001f, 1},
+    {"speed_gain", &InterfaceConfig::speed_gain, 0, 1},
+    {"move_threshold", &InterfaceConfig::move_threshold, 0, 1000},
+    {"jump_threshold", &InterfaceConfig::jump_threshold, 0, 1},
+    {"jump_gain", &InterfaceConfig::jump_gain, 0, 100},
+    {"duck_gain", &InterfaceConfig::duck_gain, 0, 10},
+    {"tilt_gain", &InterfaceConfig::tilt_gain, 0, 10},
+    {"turn_angle_threshold", &InterfaceConfig::turn_angle_threshold, 0, 180},
+    {"turn_gain", &InterfaceConfig::turn_gain, 0, 100},
 };
+// "name: v is outside min to max", for a value a field does not allow.
+std::string config_range_problem(const InterfaceConfigField& field, double value);
 
 struct Provenance {
   uint64_t source_hash = 0;  // content hash of the motion-set database's data

@@ -6,6 +6,7 @@ add_library(penmime_pipeline
   src/bvh_reader.cpp
   src/bvh_writer.cpp
   src/gltf_reader.cpp
+  src/gltf_external_files.cpp
   src/joint_naming.cpp
   src/world_frame.cpp
   src/import.cpp

@@ -40,6 +40,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "gltf_external_files.h"
 #include "penmime/pipeline/gltf.h"
 #include "penmime/pipeline/import_error.h"
 
@@ -136,16 +137,26 @@ tinygltf::Model parse_model(std::span<const unsigned char> bytes, const std::str
   if (bytes.empty()) fail("the file is empty");
   // tinygltf takes the size as unsigned int.
   if (bytes.size() > std::numeric_limits<uint32_t>::max()) fail("the file is larger than 4 GiB");
+  const bool glb = has_glb_extension(path);
+  if (glb) check_glb_container(bytes);
+  std::optional<gltf::ExternalFiles> files;
+  try {
+    const std::string_view json = gltf::json_text(bytes, glb);
+    gltf::check_json_depth(json);
+    files.emplace(json, path);
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&skip_image, nullptr);
+  loader.SetFsCallbacks(files->callbacks());
   tinygltf::Model model;
   std::string err, warn;
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
   const auto size = static_cast<unsigned int>(bytes.size());
   bool ok = false;
   try {
-    if (has_glb_extension(path)) {
-      check_glb_container(bytes);
+    if (glb) {
       ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size, base_dir);
     } else {
       ok = loader.LoadASCIIFromString(&model, &err, &warn,

@@ -21,7 +21,12 @@ penmime_test(runtime_core_test unit/forward_kinematics_test.cpp unit/leg_ik_test
 penmime_test(bvh_test unit/bvh_reader_test.cpp unit/bvh_writer_test.cpp)
 penmime_test(import_test unit/shared_data_import_test.cpp unit/world_frame_test.cpp)
 penmime_test(gltf_test unit/gltf_reader_test.cpp unit/gltf_file_access_test.cpp)
-penmime_test(cli_test unit/cli_test.cpp unit/bad_input_test.cpp)
+penmime_test(cli_test unit/cli_test.cpp unit/bad_input_test.cpp unit/output_paths_test.cpp)
+target_compile_definitions(cli_test PRIVATE
+  PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
+  PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
+  PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
+add_dependencies(cli_test studio_motion_set)
 penmime_test(package_test unit/package_test.cpp)
 penmime_test(analysis_test unit/analysis_test.cpp)
 penmime_test(motion_set_db_test unit/motion_set_db_test.cpp unit/durability_test.cpp)

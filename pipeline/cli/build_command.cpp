@@ -1,8 +1,10 @@
 // `penmime build RECIPE --data DIR -o SET.pmset.sqlite`: a whole motion set from a recipe.
 
 #include <cstdio>
+#include <filesystem>
 
 #include "command.h"
+#include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/recipe.h"
 #include "progress_bar.h"
 
@@ -22,6 +24,10 @@ void add_build_command(CLI::App& app, CommandBody& body) {
   cmd->callback([a, &body] {
     body = [a] {
       const Recipe recipe = read_recipe(a->recipe);
+      std::vector<std::string> inputs = {a->recipe};
+      for (const RecipeExample& e : recipe.examples)
+        inputs.push_back((std::filesystem::path(a->data) / e.file).string());
+      check_output_path(a->output, inputs);
       build_set(recipe, a->data, a->output, a->force, terminal_progress("building"));
       std::printf("built %s ('%s') from %zu recipe entries\n", a->output.c_str(),
                   recipe.name.c_str(), recipe.examples.size());

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "command.h"
+#include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/package_writer.h"
 #include "penmime/pipeline/set_assembly.h"
 
@@ -38,6 +39,7 @@ void add_export_command(CLI::App& app, CommandBody& body) {
   cmd->add_option("-o,--output", a->output, "the .pmpkg file to write")->required();
   cmd->callback([a, &body] {
     body = [a] {
+      check_output_path(a->output, {a->set});
       MotionSetDb set = MotionSetDb::open(a->set, false);
       const MotionSet motion_set = assemble_motion_set(set, build_time());
       save_package(motion_set, a->output);

@@ -145,6 +145,7 @@ int run(const MetricsArgs& a) {
   const std::string ext = std::filesystem::path(a.report).extension().string();
   if (!a.report.empty() && ext != ".svg" && ext != ".html")
     throw UsageError("--report: expected a .svg or .html file, got '" + a.report + "'");
+  check_output_path(a.report, {a.package, a.pen});
   PackageLoadResult package = load_package_file(a.package);
   if (!package) throw ImportError(a.package + ": " + package.error);
   std::vector<PenSample> samples;

@@ -71,6 +71,8 @@ int run(const RunArgs& a) {
   const std::string ext = std::filesystem::path(a.output).extension().string();
   if (!a.output.empty() && ext != ".bvh" && ext != ".glb")
     throw UsageError("-o: expected a .bvh or .glb file, got '" + a.output + "'");
+  check_output_path(a.log, {a.package, a.pen});
+  check_output_path(a.output, {a.package, a.pen, a.log});
   const PenTraceResult trace = read_pen_trace(a.pen);
   if (!trace) throw ImportError(trace.error);
   PackageLoadResult package = load_package_file(a.package);

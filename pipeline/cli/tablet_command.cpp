@@ -214,6 +214,7 @@ int run_record(const RecordArgs& a) {
   if (a.device >= usable.size())
     throw UsageError("--device " + std::to_string(a.device) + ": there are " +
                      std::to_string(usable.size()) + " usable tablet(s)");
+  check_output_path(a.output, {});
   TabletStream stream(*hid, {usable[a.device]});
   std::fprintf(stderr, "recording %s; press Ctrl-C to stop\n",
                usable[a.device].device.display_name().c_str());

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -80,6 +81,23 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
     ::close(dir);
   }
   remove_stale_temporaries(path);
+}
+
+void check_output_path(const std::string& output, const std::vector<std::string>& inputs) {
+  struct stat out {};
+  if (::stat(output.c_str(), &out) != 0)
+    return;  // a new file (or one that cannot be made: said when written)
+  if (!S_ISREG(out.st_mode))
+    throw FileWriteError(output + ": not a regular file; an output is written only as a file");
+  for (const std::string& input : inputs) {
+    struct stat in {};
+    if (::stat(input.c_str(), &in) != 0 || in.st_dev != out.st_dev || in.st_ino != out.st_ino)
+      continue;
+    throw FileWriteError(output +
+                         (input == output ? ": is also an input of this command"
+                                          : ": is the same file as the input " + input) +
+                         "; choose another output");
+  }
 }
 
 }  // namespace penmime

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace penmime {
 
@@ -20,5 +21,10 @@ class FileWriteError : public std::runtime_error {
 // previous file at `path`, if any, is then left untouched. Temporary files
 // that killed writers left beside `path` are removed once it is written.
 void write_file_atomically(const std::string& path, std::string_view contents);
+
+// An output must be a new file or a regular one, and none of the command's
+// inputs (the same file by device and inode, however spelled or linked):
+// throws FileWriteError("output: reason") before anything is written.
+void check_output_path(const std::string& output, const std::vector<std::string>& inputs);
 
 }  // namespace penmime

@@ -1,0 +1,119 @@
+// An output never replaces one of the command's inputs, nor anything but a
+// regular file: refused with exit code 2 before anything is written.
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "test_support.h"
+
+namespace penmime {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_penmime;
+
+std::string bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string q(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
+
+// Copies of a real set, package, trace and recipe in a folder of the test's own.
+struct Inputs {
+  fs::path dir = test::fresh_test_dir("outputs");
+  fs::path set = dir / "studio.pmset.sqlite";
+  fs::path package = dir / "studio.pmpkg";
+  fs::path trace = dir / "slow.pen.csv";
+  fs::path recipe = dir / "recipe.json";
+  Inputs() {
+    fs::copy_file(PENMIME_STUDIO_SET, set);
+    fs::copy_file(PENMIME_STUDIO_PACKAGE, package);
+    fs::copy_file(std::string(PENMIME_TRACES) + "/slow_stroke.pen.csv", trace);
+    fs::copy_file(std::string(PENMIME_RECIPES) + "/bandai_feminine.json", recipe);
+  }
+};
+
+// Runs `args`; expects exit 2 with `message` on stderr and `kept` unchanged.
+void expect_refused(const std::string& args, const fs::path& kept, const std::string& message) {
+  const std::string before = bytes_of(kept);
+  const auto r = run_penmime(args);
+  EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+  EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(bytes_of(kept), before) << args;
+}
+
+const std::string kSame = "is also an input of this command; choose another output";
+
+TEST(OutputPaths, ExportOverItsSetIsRefused) {
+  Inputs in;
+  expect_refused("export " + q(in.set) + " -o " + q(in.set), in.set, kSame);
+}
+
+TEST(OutputPaths, RunLogOrMotionOverAnInputIsRefused) {
+  Inputs in;
+  const std::string run = "run " + q(in.package) + " --pen " + q(in.trace);
+  expect_refused(run + " --log " + q(in.package), in.package, kSame);
+  expect_refused(run + " --log " + q(in.trace), in.trace, kSame);
+  // A .bvh name for the package, by a hard link: the same file however spelled.
+  const fs::path link = in.dir / "motion.bvh";
+  fs::create_hard_link(in.package, link);
+  expect_refused(run + " -o " + q(link), in.package,
+                 "is the same file as the input " + in.package.string());
+}
+
+TEST(OutputPaths, BuildOverItsRecipeIsRefusedEvenWithForce) {
+  Inputs in;
+  expect_refused(
+      "build " + q(in.recipe) + " --data " + q(in.dir) + " -o " + q(in.recipe) + " --force",
+      in.recipe, kSame);
+}
+
+TEST(OutputPaths, MetricsReportOverItsPackageIsRefused) {
+  Inputs in;
+  const fs::path html = in.dir / "p.html";
+  fs::copy_file(in.package, html);
+  expect_refused("metrics " + q(html) + " --report " + q(html), html, kSame);
+}
+
+TEST(OutputPaths, ALinkToAnInputIsRefused) {
+  Inputs in;
+  const fs::path link = in.dir / "out.pmpkg";
+  fs::create_symlink(in.set, link);
+  expect_refused("export " + q(in.set) + " -o " + q(link), in.set,
+                 "is the same file as the input " + in.set.string());
+}
+
+// Renaming over a device or a folder would replace it with a file.
+TEST(OutputPaths, NonRegularOutputsAreRefused) {
+  Inputs in;
+  const std::string not_regular = "not a regular file; an output is written only as a file";
+  expect_refused("export " + q(in.set) + " -o /dev/null", in.set, not_regular);
+  struct stat st {};
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+  expect_refused("run " + q(in.package) + " --pen " + q(in.trace) + " --log " + q(in.dir),
+                 in.package, not_regular);
+  EXPECT_TRUE(fs::is_directory(in.dir));
+}
+
+// The rule refuses only what it must: a new output next to its inputs is written.
+TEST(OutputPaths, AFreshOutputIsWritten) {
+  Inputs in;
+  const fs::path log = in.dir / "run.jsonl";
+  const auto r = run_penmime("run " + q(in.package) + " --pen " + q(in.trace) + " --log " + q(log));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(fs::file_size(log), 0u);
+}
+
+}  // namespace
+}  // namespace penmime

@@ -24,6 +24,9 @@ target_include_directories(penmime_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(penmime_runtime PUBLIC Eigen3::Eigen)
+# A static C++ library linked by a C program's linker needs the C++ runtime
+# named (operator new, exceptions), and libm for every linker (atan2f).
+target_link_libraries(penmime_runtime INTERFACE $<$<NOT:$<LINK_LANGUAGE:CXX>>:stdc++> m)
 set_target_properties(penmime_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set_target_properties(penmime_runtime PROPERTIES EXPORT_NAME runtime OUTPUT_NAME penmime)
 
@@ -44,5 +47,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/penmimeConfigVersio
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/penmimeConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/penmimeConfigVersion.cmake
         DESTINATION ${penmime_cmake_dir})
+# The .pc names its prefix relative to itself, so the tree it is installed
+# in works wherever `cmake --install --prefix` put it.
+file(RELATIVE_PATH penmime_pc_to_prefix "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
 configure_file(penmime.pc.in ${CMAKE_CURRENT_BINARY_DIR}/penmime.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/penmime.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -14,6 +14,7 @@ constexpr float kSlightForward = 0.3f;   // x move_threshold: slow enough to be 
 constexpr double kTurnWindow = 0.6;      // s after a slight forward motion a sideways one turns
 constexpr float kMaxTurnRate = 180;      // deg/s
 constexpr double kJumpWait = 1.5;        // s a jump request is held for the engine to take off
+constexpr int kMaxCatchUpTicks = int(kPenTickRate);  // 1 s: more than kInputTimeout
 
 float wrapped_degrees(float radians) {
   float d = radians * 180.0f / float(M_PI);
@@ -96,16 +97,25 @@ const PenIntent& PenInterface::update(double now, const CharacterFrame& figure,
     return intent_;
   }
   if (std::isnan(clock_)) clock_ = ring_[head_].t - kTick;
-  while (clock_ + kTick <= now) {
-    clock_ += kTick;
-    tick(pen_at(clock_), figure, current);
-  }
+  advance_clock(now, figure, current);
   // Keep only the samples the next ticks can still need.
   while (count_ > 2 && ring_[(head_ + 1) % kRing].t <= clock_) {
     head_ = (head_ + 1) % kRing;
     --count_;
   }
   return intent_;
+}
+
+// Ticks up to `now`, at most kMaxCatchUpTicks per update whatever the time
+// stamps: a gap is a gap. Before a longer one the clock jumps, the ticks left
+// see the pen gone (past kInputTimeout) and the figure rests. The count also
+// ends the loop where clock_ + kTick rounds to clock_ (stamps near 1e14 s).
+void PenInterface::advance_clock(double now, const CharacterFrame& figure, ModuleKind current) {
+  if (now - clock_ > kMaxCatchUpTicks * kTick) clock_ = now - kMaxCatchUpTicks * kTick;
+  for (int k = 0; k < kMaxCatchUpTicks && clock_ + kTick <= now; ++k) {
+    clock_ += kTick;
+    tick(pen_at(clock_), figure, current);
+  }
 }
 
 void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, ModuleKind current) {

@@ -55,6 +55,7 @@ class PenInterface {
   const PenInputCounts& counts() const { return counts_; }
 
  private:
+  void advance_clock(double now, const CharacterFrame& figure, ModuleKind current);
   void tick(const PenSample& pen, const CharacterFrame& figure, ModuleKind current);
   PenSample pen_at(double t) const;
   ModuleKind choose_module(float angle, bool jump, ModuleKind current);

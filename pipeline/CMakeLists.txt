@@ -6,6 +6,7 @@ add_library(penmime_pipeline
   src/bvh_reader.cpp
   src/bvh_writer.cpp
   src/gltf_reader.cpp
+  src/gltf_json_checks.cpp
   src/joint_naming.cpp
   src/world_frame.cpp
   src/import.cpp
@@ -54,6 +55,7 @@ add_executable(penmime
   cli/synth_command.cpp
   cli/progress_bar.cpp
   cli/run_command.cpp
+  cli/runtime_inputs.cpp
   cli/tablet_command.cpp
   cli/metrics_command.cpp
   cli/metrics_report.cpp

@@ -14,6 +14,7 @@ add_library(penmime_runtime
   src/foot_constraints.cpp
   src/posture_layer.cpp
   src/motion_engine.cpp
+  src/input_file.cpp
   src/pen_trace.cpp
   src/pen_interface.cpp
   src/figure.cpp

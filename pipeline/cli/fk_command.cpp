@@ -66,19 +66,23 @@ int run_fk(const FkArgs& args) {
   Pose pose;
   pose.resize(clip.joint_count(), clip.has_scales());
   std::vector<Eigen::Affine3f> world(clip.joint_count());
+  // The line is assembled by hand: an ordered_json object looks each key up
+  // as it is added, quadratic in joints (20 s a frame for 10^5 joints).
+  std::vector<std::string> keys;
+  for (const std::string& name : clip.skeleton.names)
+    keys.push_back(nlohmann::json(name).dump() + ":");
   for (int f = first; f <= last; ++f) {
     frame_pose(clip, f, pose);
     forward_kinematics(clip.skeleton, pose, clip.root_parent, world);
-    nlohmann::ordered_json line;
-    line["frame"] = f;
-    line["t"] = std::round(f * clip.frame_time * 1e6) / 1e6;
-    nlohmann::ordered_json& joints = line["joints"];
-    joints = nlohmann::ordered_json::object();
+    std::string text = "{\"frame\":" + std::to_string(f) + ",\"t\":" +
+                       nlohmann::json(std::round(f * clip.frame_time * 1e6) / 1e6).dump() +
+                       ",\"joints\":{";
     for (int j = 0; j < clip.joint_count(); ++j) {
       const Eigen::Vector3f p = world[j].translation();
-      joints[clip.skeleton.names[j]] = {rounded(p.x()), rounded(p.y()), rounded(p.z())};
+      text += (j ? "," : "") + keys[j] +
+              nlohmann::json::array({rounded(p.x()), rounded(p.y()), rounded(p.z())}).dump();
     }
-    const std::string text = line.dump();
+    text += "}}";
     std::fwrite(text.data(), 1, text.size(), stdout);
     std::fputc('\n', stdout);
   }

@@ -1,11 +1,20 @@
+#include <cmath>
+
 #include "command.h"
+#include "penmime/input_limits.h"
 #include "penmime/pipeline/import.h"
 
 namespace penmime::cli {
 
 void ImportOptions::add_to(CLI::App& command) {
   command.add_option("--units", units, "metres per file unit (overrides detection), e.g. 0.01")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            double value = NAN;
+            return CLI::detail::lexical_cast(text, value) ? metres_per_unit_problem(value)
+                                                          : "expected a number, found " + text;
+          },
+          "METRES"));
   command.add_option("--up", up, "the file's up axis (overrides detection): +x -x +y -y +z -z");
   command.add_option("--forward", forward,
                      "the direction the figure faces in the file (overrides detection)");

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "command.h"
 
@@ -76,10 +77,18 @@ nlohmann::ordered_json inspect_json(const NormalisedAsset& n) {
   return j;
 }
 
-void print_hierarchy(const Skeleton& s, int joint, int depth) {
-  std::cout << "  " << std::string(2 * depth, ' ') << s.names[joint] << "\n";
-  for (int c = joint + 1; c < s.joint_count(); ++c)
-    if (s.parents[c] == joint) print_hierarchy(s, c, depth + 1);
+// Depth first, children in joint order: linear in joints, and without
+// recursion, so neither a flat nor a deep hierarchy costs more than its size.
+void print_hierarchy(const Skeleton& s) {
+  std::vector<std::vector<int>> children(s.joint_count());
+  for (int j = s.joint_count() - 1; j > 0; --j) children[s.parents[j]].push_back(j);
+  std::vector<std::pair<int, int>> stack{{0, 0}};  // joint, depth; children reversed above
+  while (!stack.empty()) {
+    const auto [joint, depth] = stack.back();
+    stack.pop_back();
+    std::cout << "  " << std::string(2 * depth, ' ') << s.names[joint] << "\n";
+    for (const int c : children[joint]) stack.emplace_back(c, depth + 1);
+  }
 }
 
 void print_text(const NormalisedAsset& n) {
@@ -93,7 +102,7 @@ void print_text(const NormalisedAsset& n) {
   std::printf("  standing height: %.3f m\n", n.frame.standing_height_m);
   std::printf("joints: %d\n", s.joint_count());
   std::fflush(stdout);
-  print_hierarchy(s, 0, 0);
+  print_hierarchy(s);
   std::printf("clips: %zu\n", a.clips.size());
   for (const Clip& c : a.clips)
     std::printf("  %-24s %6d frames  %8.3f fps  %8.3f s\n", c.name.c_str(), c.frame_count, c.fps(),

@@ -3,12 +3,41 @@
 
 #include <cstdio>
 #include <iostream>
+#include <new>
+#include <stdexcept>
+#include <string>
 
 #include "command.h"
 #include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/set_edits.h"
 #include "penmime/pipeline/sqlite.h"
+
+namespace {
+
+// The one line a failure prints: messages quote names and values from the
+// input, so control characters are escaped (\x1b...) and the line is cut to
+// kMaxErrorLength, whatever the input held.
+void print_error(const std::string& message) {
+  constexpr size_t kMaxErrorLength = 400;
+  std::string line;
+  for (const unsigned char c : message) {
+    if (line.size() >= kMaxErrorLength) {
+      line += "...";
+      break;
+    }
+    if (c < 0x20 || c == 0x7f) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", c);
+      line += escaped;
+    } else {
+      line += char(c);
+    }
+  }
+  std::cerr << line << "\n";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace penmime::cli;
@@ -34,25 +63,31 @@ int main(int argc, char** argv) {
     std::cout << app.help("", CLI::AppFormatMode::All);
     return 0;
   } catch (const CLI::ParseError& e) {
-    std::cerr << "penmime: " << e.what() << " (see penmime --help)\n";
+    print_error(std::string("penmime: ") + e.what() + " (see penmime --help)");
     return 2;
   } catch (const UsageError& e) {
-    std::cerr << "penmime: " << e.what() << "\n";
+    print_error(std::string("penmime: ") + e.what());
     return 2;
   } catch (const penmime::SetEditError& e) {
-    std::cerr << "penmime: " << e.what() << "\n";
+    print_error(std::string("penmime: ") + e.what());
     return 2;
   } catch (const penmime::ImportError& e) {
-    std::cerr << e.what() << "\n";
+    print_error(e.what());
     return 2;
   } catch (const penmime::FileWriteError& e) {  // an output that cannot be written
-    std::cerr << "penmime: " << e.what() << "\n";
+    print_error(std::string("penmime: ") + e.what());
     return 2;
   } catch (const penmime::DatabaseError& e) {  // a set that cannot be read, or written (disk full)
-    std::cerr << "penmime: " << e.what() << "\n";
+    print_error(std::string("penmime: ") + e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {  // bounds keep inputs small; this is the last guard
+    print_error("penmime: not enough memory for this input");
+    return 2;
+  } catch (const std::length_error&) {
+    print_error("penmime: the input asks for more memory than there is");
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "penmime: " << e.what() << "\n";
+    print_error(std::string("penmime: ") + e.what());
     return 1;
   }
 }

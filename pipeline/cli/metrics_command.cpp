@@ -11,11 +11,11 @@
 
 #include "command.h"
 #include "metrics_report.h"
-#include "penmime/package.h"
-#include "penmime/pen_trace.h"
+#include "penmime/input_limits.h"
 #include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/motion_metrics.h"
+#include "runtime_inputs.h"
 
 namespace penmime::cli {
 namespace {
@@ -145,17 +145,12 @@ int run(const MetricsArgs& a) {
   const std::string ext = std::filesystem::path(a.report).extension().string();
   if (!a.report.empty() && ext != ".svg" && ext != ".html")
     throw UsageError("--report: expected a .svg or .html file, got '" + a.report + "'");
-  PackageLoadResult package = load_package_file(a.package);
-  if (!package) throw ImportError(a.package + ": " + package.error);
-  std::vector<PenSample> samples;
-  if (!a.pen.empty()) {
-    PenTraceResult trace = read_pen_trace(a.pen);
-    if (!trace) throw ImportError(trace.error);
-    samples = std::move(trace.samples);
-  }
+  const MotionSet set = load_package_input(a.package);
+  const std::vector<PenSample> samples =
+      a.pen.empty() ? std::vector<PenSample>() : read_pen_input(a.pen, kMaxRunSeconds);
   MotionMetrics m;
   try {
-    m = measure_motion(*package.set, samples);
+    m = measure_motion(set, samples);
   } catch (const std::invalid_argument& e) {
     throw ImportError(a.package + ": " + e.what());  // a set the engine or the fit refuses
   }

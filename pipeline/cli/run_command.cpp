@@ -9,13 +9,13 @@
 
 #include "command.h"
 #include "penmime/figure.h"
-#include "penmime/package.h"
-#include "penmime/pen_trace.h"
+#include "penmime/input_limits.h"
 #include "penmime/pipeline/bvh.h"
 #include "penmime/pipeline/figure_recording.h"
 #include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/gltf_writer.h"
 #include "penmime/pipeline/import_error.h"
+#include "runtime_inputs.h"
 
 namespace penmime::cli {
 namespace {
@@ -65,22 +65,21 @@ nlohmann::ordered_json event_line(const MotionEvent& e) {
 struct RunArgs {
   std::string package, pen, log, output;
   double fps = 60;
+  double max_duration = kMaxRunSeconds;
 };
 
 int run(const RunArgs& a) {
   const std::string ext = std::filesystem::path(a.output).extension().string();
   if (!a.output.empty() && ext != ".bvh" && ext != ".glb")
     throw UsageError("-o: expected a .bvh or .glb file, got '" + a.output + "'");
-  const PenTraceResult trace = read_pen_trace(a.pen);
-  if (!trace) throw ImportError(trace.error);
-  PackageLoadResult package = load_package_file(a.package);
-  if (!package) throw ImportError(a.package + ": " + package.error);
-  const MotionSet& set = *package.set;
+  if (!std::isfinite(a.fps)) throw UsageError("--fps: expected a number from 1 to 1000");
+  const std::vector<PenSample> samples = read_pen_input(a.pen, a.max_duration);
+  const MotionSet set = load_package_input(a.package);
 
   Figure figure(set);
   const double dt = 1.0 / a.fps;
-  const double start = trace.samples.empty() ? 0 : trace.samples.front().t;
-  const double end = trace.samples.empty() ? 0 : trace.samples.back().t - start;
+  const double start = samples.empty() ? 0 : samples.front().t;
+  const double end = samples.empty() ? 0 : samples.back().t - start;
   const int frames = int(std::ceil((end + kSettleTime) * a.fps));
   Clip motion;
   motion.name = "penmime run";
@@ -92,8 +91,8 @@ int run(const RunArgs& a) {
   for (int k = 0; k < frames; ++k) {
     const double now = start + (k + 1) * dt;
     const size_t first = next;
-    while (next < trace.samples.size() && trace.samples[next].t <= now) ++next;
-    figure.update(dt, std::span(trace.samples).subspan(first, next - first));
+    while (next < samples.size() && samples[next].t <= now) ++next;
+    figure.update(dt, std::span(samples).subspan(first, next - first));
     for (const MotionEvent& e : figure.events()) log += event_line(e).dump() + "\n";
     log += frame_line(figure).dump() + "\n";
     record_frame(figure, motion, k);
@@ -102,7 +101,7 @@ int run(const RunArgs& a) {
   if (ext == ".bvh") write_bvh(motion, a.output);
   if (ext == ".glb") write_glb(motion, a.output);
   const PenInputCounts& c = figure.input_counts();
-  std::printf("replayed %zu samples over %d frames at %g fps", trace.samples.size(), frames, a.fps);
+  std::printf("replayed %zu samples over %d frames at %g fps", samples.size(), frames, a.fps);
   const uint64_t dropped = c.out_of_order + c.duplicate + c.non_finite + c.out_of_bounds;
   if (dropped) std::printf(" (%llu samples dropped)", static_cast<unsigned long long>(dropped));
   std::printf("\n");
@@ -117,6 +116,9 @@ void add_run_command(CLI::App& app, CommandBody& body) {
   cmd->add_option("PKG", a->package, "a .pmpkg runtime package")->required();
   cmd->add_option("--pen", a->pen, "the .pen.csv trace")->required();
   cmd->add_option("--fps", a->fps, "animation frames per second")->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--max-duration", a->max_duration,
+                  "refuse a trace longer than this, in seconds (default 3600)")
+      ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--log", a->log, "write one JSON line per frame (DESIGN §8)");
   cmd->add_option("-o,--output", a->output, "write the motion as .bvh or .glb");
   cmd->callback([a, &body] { body = [a] { return run(*a); }; });

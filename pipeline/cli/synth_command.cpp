@@ -2,15 +2,51 @@
 // (centimetres, +Y up, facing +Z, 60 fps), one file per example, for
 // motionsets/studio/recipe.json to build the default motion set from.
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "command.h"
 #include "penmime/pipeline/bvh.h"
+#include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/studio_motions.h"
 
 namespace penmime::cli {
+namespace {
+
+// Writes the clips into a new folder beside `folder` and then moves them in,
+// so a failure (a full disk) leaves nothing partial: no half-written folder,
+// and in an existing one each file old or new.
+void write_clips_whole(const std::vector<std::pair<std::string, const Clip*>>& files,
+                       const std::string& folder) {
+  namespace fs = std::filesystem;
+  const fs::path target = fs::absolute(folder).lexically_normal();
+  const fs::path temp =
+      target.parent_path() / (target.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  std::error_code ignored;
+  try {
+    fs::create_directories(target.parent_path());
+    fs::remove_all(temp, ignored);
+    fs::create_directory(temp);
+    for (const auto& [file, clip] : files) write_bvh(*clip, (temp / file).string());
+    if (!fs::exists(target)) {
+      fs::rename(temp, target);
+      return;
+    }
+    for (const auto& [file, clip] : files) fs::rename(temp / file, target / file);
+    fs::remove(temp);
+  } catch (const fs::filesystem_error& e) {
+    fs::remove_all(temp, ignored);
+    throw FileWriteError(folder + ": cannot write the clips: " + e.code().message());
+  } catch (...) {
+    fs::remove_all(temp, ignored);
+    throw;
+  }
+}
+
+}  // namespace
 
 void add_synth_command(CLI::App& app, CommandBody& body) {
   struct Args {
@@ -24,12 +60,14 @@ void add_synth_command(CLI::App& app, CommandBody& body) {
   cmd->callback([a, &body] {
     body = [a] {
       namespace fs = std::filesystem;
-      fs::create_directories(a->output);
+      if (fs::exists(a->output) && !fs::is_directory(a->output))
+        throw UsageError("-o: " + a->output + " is not a folder");
       nlohmann::ordered_json listing = nlohmann::ordered_json::array();
       const std::vector<studio::StudioExample> examples = studio::studio_examples();
+      std::vector<std::pair<std::string, const Clip*>> files;
       for (const studio::StudioExample& e : examples) {
         const std::string file = e.name + ".bvh";
-        write_bvh(e.clip, (fs::path(a->output) / file).string());
+        files.emplace_back(file, &e.clip);
         nlohmann::ordered_json intended = nlohmann::ordered_json::object();
         for (const auto& [parameter, value] : e.intended)
           intended[parameter_name(parameter)] = value;
@@ -38,6 +76,7 @@ void add_synth_command(CLI::App& app, CommandBody& body) {
                            {"frames", e.clip.frame_count},
                            {"intended", intended}});
       }
+      write_clips_whole(files, a->output);
       if (a->json) {
         std::printf("%s\n", listing.dump(2).c_str());
       } else {

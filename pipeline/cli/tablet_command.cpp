@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "penmime/input_file.h"
 #include "penmime/pen_trace.h"
 #include "penmime/pipeline/file_write.h"
 #include "penmime/tablet/tablet_stream.h"
@@ -232,9 +233,10 @@ int run_record(const RecordArgs& a) {
 // ---- decode ----------------------------------------------------------------
 
 std::vector<uint8_t> read_descriptor_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UsageError(path + ": cannot open");
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::string bytes;
+  if (const std::string reason = read_input_file(path, bytes); !reason.empty())
+    throw UsageError(path + ": " + reason);
+  return {bytes.begin(), bytes.end()};
 }
 
 // "10 01 c0 57 00", "1001c05700" or "10:01:c0": hex digits, separators ignored.
@@ -300,6 +302,14 @@ ordered_json state_json(const PenState& s) {
             {"in_range", p.in_range}}}};
 }
 
+// " (pen reports: 2, 16)", the IDs a --report could have.
+std::string pen_report_ids(const PenDecoder& pen) {
+  std::string ids;
+  for (const PenLayout& l : pen.layouts)
+    ids += (ids.empty() ? "" : ", ") + std::to_string(l.report_id);
+  return " (pen reports: " + ids + ")";
+}
+
 struct DecodeArgs {
   std::string descriptor, report;
   bool json = false;
@@ -340,9 +350,10 @@ int run_decode(const DecodeArgs& a) {
   }
   int exit_code = 0;
   std::string problem;
+  // A descriptor without a pen, or a report that is none, is bad input (exit 2).
   if (!pen.has_pen()) {
-    problem = "no pen: no X and Y in a Digitizer Pen or Stylus collection";
-    exit_code = 1;
+    problem = a.descriptor + ": no pen: no X and Y in a Digitizer Pen or Stylus collection";
+    exit_code = 2;
   } else if (!a.report.empty()) {
     PenState state;
     std::string reason;
@@ -352,8 +363,9 @@ int run_decode(const DecodeArgs& a) {
         j["report"] = state_json(state);
         break;
       case ReportStatus::other:
-        problem = "--report: report " + std::to_string(report[0]) + " is not a pen report";
-        exit_code = 1;
+        problem = "--report: report " + std::to_string(report[0]) + " is not a pen report" +
+                  pen_report_ids(pen);
+        exit_code = 2;
         break;
       case ReportStatus::malformed:
         throw UsageError("--report: " + reason);

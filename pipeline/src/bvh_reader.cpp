@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <span>
-#include <sstream>
 #include <unordered_set>
 
+#include "penmime/input_file.h"
+#include "penmime/input_limits.h"
 #include "penmime/pipeline/bvh.h"
 #include "penmime/pipeline/import_error.h"
 
@@ -208,9 +208,16 @@ std::string parse_joint_name(Tokenizer& tok, std::string_view keyword) {
   return std::string(name);
 }
 
-// Parses "{ OFFSET ... CHANNELS ... (JOINT|End Site)* }" for the joint just named.
-void parse_joint_body(Tokenizer& tok, std::vector<BvhJoint>& joints, int index,
+// Parses "{ OFFSET ... CHANNELS ... (JOINT|End Site)* }" for the joint just
+// named, `depth` joints below the root. The limits keep the recursion's stack
+// and the skeleton's size bounded whatever the file holds.
+void parse_joint_body(Tokenizer& tok, std::vector<BvhJoint>& joints, int index, int depth,
                       std::unordered_set<std::string>& names) {
+  if (depth >= kMaxHierarchyDepth)
+    tok.fail("the hierarchy is more than " + std::to_string(kMaxHierarchyDepth) +
+             " joints deep (the limit)");
+  if (joints.size() > size_t(kMaxJoints))
+    tok.fail("more than " + std::to_string(kMaxJoints) + " joints (the limit)");
   tok.expect("{");
   parse_offset(tok, joints[index]);
   if (joints[index].end_site) {
@@ -236,7 +243,7 @@ void parse_joint_body(Tokenizer& tok, std::vector<BvhJoint>& joints, int index,
     }
     if (!names.insert(child.name).second) tok.fail("duplicate joint name " + quoted(child.name));
     joints.push_back(std::move(child));
-    parse_joint_body(tok, joints, static_cast<int>(joints.size()) - 1, names);
+    parse_joint_body(tok, joints, static_cast<int>(joints.size()) - 1, depth + 1, names);
   }
 }
 
@@ -247,7 +254,7 @@ std::vector<BvhJoint> parse_hierarchy(Tokenizer& tok) {
   std::vector<BvhJoint> joints(1);
   joints[0].name = parse_joint_name(tok, "ROOT");
   std::unordered_set<std::string> names{joints[0].name};
-  parse_joint_body(tok, joints, 0, names);
+  parse_joint_body(tok, joints, 0, 0, names);
   if (tok.at_end()) tok.fail_at(tok.token_line(), "no MOTION section after the hierarchy");
   const std::string_view t = tok.next();
   if (t == "ROOT") tok.fail("multiple roots are not supported");
@@ -379,7 +386,8 @@ int frames_to_allocate(int header_frames, std::string_view frame_text) {
 
 }  // namespace
 
-Asset parse_bvh(std::string_view text, const std::string& path) {
+Asset parse_bvh(std::string_view file_text, const std::string& path) {
+  const std::string_view text = without_bom(file_text);
   Tokenizer tok(text, path);
   const std::vector<BvhJoint> joints = parse_hierarchy(tok);
   const MotionHeader header = parse_motion_header(tok);
@@ -396,23 +404,25 @@ Asset parse_bvh(std::string_view text, const std::string& path) {
     clip.skeleton.rest_offsets.push_back(j.offset);
     channel_count += static_cast<int>(j.channels.size());
   }
-  clip.allocate(frames_to_allocate(header.frames, frame_text), false);
+  // A header beyond the limits with fewer lines is reported as truncated below.
+  const int frames = frames_to_allocate(header.frames, frame_text);
+  if (frames > kMaxFrames || double(frames) * double(joints.size()) > kMaxClipSamples)
+    tok.fail_at(header.frame_time_line,
+                std::to_string(header.frames) + " frames of " + std::to_string(joints.size()) +
+                    " joints: beyond the limits (1e7 frames, 5e7 joint poses per clip)");
+  clip.allocate(frames, false);
   parse_frames(frame_text, tok.line(), header, path, joints, channel_count, clip);
 
   Asset asset;
   asset.path = path;
   asset.format = SourceFormat::bvh;
-  asset.content_hash = content_hash(text.data(), text.size());
+  asset.content_hash = content_hash(file_text.data(), file_text.size());
   asset.clips.push_back(std::move(clip));
   return asset;
 }
 
 Asset read_bvh(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_import_error(path, 0, "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_bvh(ss.str(), path);
+  return parse_bvh(read_import_file(path), path);
 }
 
 }  // namespace penmime

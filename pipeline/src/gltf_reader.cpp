@@ -40,6 +40,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "gltf_json_checks.h"
 #include "penmime/pipeline/gltf.h"
 #include "penmime/pipeline/import_error.h"
 
@@ -69,15 +70,6 @@ constexpr double kMaxClipSamples = 5e7;
 constexpr double kFallbackRate = 30.0;
 
 // ---------------------------------------------------------------- file bytes
-
-std::vector<unsigned char> read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(std::string("cannot open file: ") + std::strerror(errno));
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                   std::istreambuf_iterator<char>());
-  if (in.bad()) fail("cannot read file");
-  return bytes;
-}
 
 bool has_glb_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -1095,18 +1087,17 @@ std::string one_line(std::string text) {
 }  // namespace
 
 Asset read_gltf(const std::string& path) {
-  std::vector<unsigned char> bytes;
-  try {
-    bytes = read_bytes(path);
-  } catch (const Invalid& e) {
-    throw_import_error(path, 0, one_line(e.what()));
-  }
-  return parse_gltf(bytes, path);
+  const std::string bytes = read_import_file(path);
+  return parse_gltf({reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()}, path);
 }
 
 Asset parse_gltf(std::span<const unsigned char> bytes, const std::string& path) {
   try {
-    return build_asset(parse_model(bytes, path), path, content_hash(bytes.data(), bytes.size()));
+    const tinygltf::Model model = parse_model(bytes, path);
+    if (const std::string problem = gltf_json_problem(bytes, has_glb_extension(path));
+        !problem.empty())
+      fail(problem);
+    return build_asset(model, path, content_hash(bytes.data(), bytes.size()));
   } catch (const Invalid& e) {
     throw_import_error(path, 0, one_line(e.what()));
   }

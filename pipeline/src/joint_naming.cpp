@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <string_view>
+#include <unordered_map>
 
 namespace penmime {
 namespace {
@@ -41,10 +43,13 @@ std::vector<std::string> right_counterparts(const std::string& name) {
 }  // namespace
 
 std::vector<std::pair<int, int>> left_right_pairs(const Skeleton& skeleton) {
+  std::unordered_map<std::string_view, int> index;  // first joint of each name, as find() gives
+  for (int j = skeleton.joint_count() - 1; j >= 0; --j) index[skeleton.names[j]] = j;
   std::vector<std::pair<int, int>> pairs;
   for (int j = 0; j < skeleton.joint_count(); ++j)
     for (const std::string& r : right_counterparts(skeleton.names[j]))
-      if (const int k = skeleton.find(r); k >= 0 && k != j) {
+      if (const auto it = index.find(r); it != index.end() && it->second != j) {
+        const int k = it->second;
         pairs.emplace_back(j, k);
         break;
       }

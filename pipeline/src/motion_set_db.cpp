@@ -1,9 +1,14 @@
 #include "penmime/pipeline/motion_set_db.h"
 
+#include <unistd.h>
+
 #include <bit>
+#include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
+#include "penmime/input_limits.h"
 #include "penmime/pipeline/import_error.h"
 #include "schema_sql.h"  // generated from pipeline/sql/schema.sql: kSchemaSql
 
@@ -56,14 +61,67 @@ const char* foot_name(Foot f) {
   return f == Foot::left ? "left" : "right";
 }
 
+// A database is untrusted input (DESIGN §3): every row is checked as it is
+// read, and a row the schema's checks should have kept out says so.
+[[noreturn]] void damaged(const std::string& path, const std::string& what) {
+  throw DatabaseError(path + ": the set is damaged: " + what);
+}
+
+// An integer column that must lie in [low, high].
+int bounded_int(const Statement& s, int column, int64_t low, int64_t high, const std::string& path,
+                const std::string& what) {
+  const int64_t v = s.integer(column);
+  if (s.is_null(column) || v < low || v > high)
+    damaged(path, what + " is " + (s.is_null(column) ? "missing" : std::to_string(v)));
+  return static_cast<int>(v);
+}
+
+double finite_real(const Statement& s, int column, const std::string& path,
+                   const std::string& what) {
+  const double v = s.real(column);
+  if (s.is_null(column) || !std::isfinite(v)) damaged(path, what + " is not a finite number");
+  return v;
+}
+
+template <typename T>
+T named(std::optional<T> value, const std::string& text, const std::string& path,
+        const std::string& what) {
+  if (!value) damaged(path, what + " '" + text + "' is not one of the schema's");
+  return *value;
+}
+
 }  // namespace
+
+void check_writable_location(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::string folder = p.parent_path().empty() ? "." : p.parent_path().string();
+  // SQLite writes the set, its -wal and -shm beside it: both must be writable.
+  for (const std::string& target : {folder, path}) {
+    if (target == path && !std::filesystem::exists(path)) continue;
+    if (::access(target.c_str(), W_OK) == 0) continue;
+    if (errno == EROFS)
+      throw DatabaseError(path +
+                          ": the set is on a read-only file system; copy it elsewhere to "
+                          "change it");
+    if (errno == EACCES)
+      throw DatabaseError(path + ": read-only: " + (target == path ? "the set" : "its folder") +
+                          " cannot be written (permissions)");
+  }
+}
 
 MotionSetDb MotionSetDb::create(const std::string& path, const std::string& name) {
   if (std::filesystem::exists(path)) throw ImportError(path + ": already exists");
-  // Built under a temporary name and renamed, so a crash leaves no half-made set.
+  check_writable_location(path);
+  // Built under a temporary name and renamed, so a crash leaves no half-made set
+  // and a failure (a full disk) nothing at all.
   const std::string temp = path + ".tmp-new";
-  std::filesystem::remove(temp);
-  {
+  const auto remove_temporaries = [&] {
+    std::error_code ignored;
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+      std::filesystem::remove(temp + suffix, ignored);
+  };
+  remove_temporaries();
+  try {
     Database db(temp, Database::Mode::create);
     Transaction t(db);
     for (const char* migration : kMigrations) db.exec(migration);
@@ -76,6 +134,9 @@ MotionSetDb MotionSetDb::create(const std::string& path, const std::string& name
         .run();
     t.commit();
     db.exec("PRAGMA wal_checkpoint(TRUNCATE)");
+  } catch (...) {
+    remove_temporaries();
+    throw;
   }
   std::filesystem::rename(temp, path);
   std::filesystem::remove(temp + "-wal");
@@ -84,7 +145,10 @@ MotionSetDb MotionSetDb::create(const std::string& path, const std::string& name
 }
 
 MotionSetDb MotionSetDb::open(const std::string& path, bool writable) {
-  if (!std::filesystem::is_regular_file(path)) throw ImportError(path + ": no such motion set");
+  if (!std::filesystem::is_regular_file(path))
+    throw ImportError(
+        path + (std::filesystem::exists(path) ? ": not a regular file" : ": no such motion set"));
+  if (writable) check_writable_location(path);
   MotionSetDb set(std::make_unique<Database>(
       path, writable ? Database::Mode::read_write : Database::Mode::read_only));
   set.check_schema(writable);
@@ -126,9 +190,15 @@ Skeleton MotionSetDb::skeleton() {
   Statement s =
       db_->prepare("SELECT name, parent, offset_x, offset_y, offset_z FROM joint ORDER BY idx");
   while (s.step()) {
+    const int j = sk.joint_count();
+    const std::string what = "joint " + std::to_string(j);
+    if (j == kMaxJoints) damaged(path(), "more than " + std::to_string(kMaxJoints) + " joints");
     sk.names.push_back(s.text(0));
-    sk.parents.push_back(s.is_null(1) ? -1 : static_cast<int>(s.integer(1)));
-    sk.rest_offsets.emplace_back(s.real(2), s.real(3), s.real(4));
+    sk.parents.push_back(j == 0 ? -1 : bounded_int(s, 1, 0, j - 1, path(), what + "'s parent"));
+    if (j == 0 && !s.is_null(1)) damaged(path(), "joint 0 has a parent");
+    sk.rest_offsets.emplace_back(finite_real(s, 2, path(), what + "'s offset"),
+                                 finite_real(s, 3, path(), what + "'s offset"),
+                                 finite_real(s, 4, path(), what + "'s offset"));
   }
   return sk;
 }
@@ -163,8 +233,13 @@ std::string skeleton_difference(const Skeleton& set, const Skeleton& s,
   return "";
 }
 
-static ClipRecord clip_record(const Statement& s) {
-  return {s.integer(0), s.text(1), s.text(2), s.text(3), s.real(4), static_cast<int>(s.integer(5))};
+static ClipRecord clip_record(const Statement& s, const std::string& path) {
+  const std::string what = "clip " + std::to_string(s.integer(0));
+  const double frame_time = finite_real(s, 4, path, what + "'s frame time");
+  if (!(frame_time > 0)) damaged(path, what + "'s frame time is not positive");
+  return {s.integer(0), s.text(1),
+          s.text(2),    s.text(3),
+          frame_time,   bounded_int(s, 5, 1, kMaxFrames, path, what + "'s frame count")};
 }
 
 static constexpr const char* kClipColumns =
@@ -175,7 +250,7 @@ std::optional<ClipRecord> MotionSetDb::find_clip(const std::string& content_hash
   Statement s = db_->prepare(std::string(kClipColumns) + "WHERE content_hash = ? AND name = ?");
   s.bind(1, content_hash).bind(2, name);
   if (!s.step()) return std::nullopt;
-  return clip_record(s);
+  return clip_record(s, path());
 }
 
 std::optional<ClipRecord> MotionSetDb::find_clip(const std::string& name_or_id) {
@@ -183,7 +258,7 @@ std::optional<ClipRecord> MotionSetDb::find_clip(const std::string& name_or_id) 
                              "WHERE name = ? OR CAST(id AS TEXT) = ? ORDER BY id");
   s.bind(1, name_or_id).bind(2, name_or_id);
   if (!s.step()) return std::nullopt;
-  return clip_record(s);
+  return clip_record(s, path());
 }
 
 int64_t MotionSetDb::insert_clip(const Clip& clip, const std::string& source_path,
@@ -221,7 +296,7 @@ int64_t MotionSetDb::insert_clip(const Clip& clip, const std::string& source_pat
 std::vector<ClipRecord> MotionSetDb::clips() {
   std::vector<ClipRecord> out;
   Statement s = db_->prepare(std::string(kClipColumns) + "ORDER BY id");
-  while (s.step()) out.push_back(clip_record(s));
+  while (s.step()) out.push_back(clip_record(s, path()));
   return out;
 }
 
@@ -230,27 +305,38 @@ Clip MotionSetDb::load_clip(int64_t clip_id) {
       db_->prepare("SELECT name, frame_time, frame_count, frames, scales FROM clip WHERE id = ?");
   s.bind(1, clip_id);
   if (!s.step()) throw DatabaseError(path() + ": no clip " + std::to_string(clip_id));
+  const std::string what = "clip " + std::to_string(clip_id);
   Clip clip;
   clip.name = s.text(0);
   clip.skeleton = skeleton();
-  clip.frame_time = s.real(1);
-  const int frames = static_cast<int>(s.integer(2));
+  clip.frame_time = finite_real(s, 1, path(), what + "'s frame time");
+  if (!(clip.frame_time > 0)) damaged(path(), what + "'s frame time is not positive");
+  const int frames = bounded_int(s, 2, 1, kMaxFrames, path(), what + "'s frame count");
+  // Sizes are checked before anything is allocated for them.
+  const size_t poses = size_t(frames) * size_t(clip.skeleton.joint_count());
+  if (clip.skeleton.joint_count() == 0 || double(poses) > kMaxClipSamples)
+    damaged(path(), what + " has " + std::to_string(frames) + " frames of " +
+                        std::to_string(clip.skeleton.joint_count()) + " joints");
+  const std::vector<uint8_t> blob = s.blob(3);
+  if (blob.size() != poses * kFloatsPerJointFrame * sizeof(float))
+    damaged(path(), what + " has a frames BLOB of a wrong size");
   clip.allocate(frames, !s.is_null(4));
-  const std::vector<float> packed = floats_of<float>(s.blob(3));
-  if (packed.size() != clip.rotations.size() * kFloatsPerJointFrame)
-    throw DatabaseError(path() + ": clip " + std::to_string(clip_id) +
-                        " has a damaged frames BLOB");
+  const std::vector<float> packed = floats_of<float>(blob);
   for (size_t k = 0; k < clip.rotations.size(); ++k) {
     const float* v = &packed[k * kFloatsPerJointFrame];
     clip.rotations[k] = Eigen::Quaternionf(v[0], v[1], v[2], v[3]);
     clip.translations[k] = Eigen::Vector3f(v[4], v[5], v[6]);
+    if (!clip.translations[k].allFinite() || !clip.rotations[k].coeffs().allFinite() ||
+        clip.rotations[k].squaredNorm() < 1e-6f)
+      damaged(path(), what + " has a non-finite value or a zero rotation in its frames");
   }
   if (clip.has_scales()) {
     const std::vector<uint8_t> bytes = s.blob(4);
     if (bytes.size() != clip.scales.size() * sizeof(Eigen::Vector3f))
-      throw DatabaseError(path() + ": clip " + std::to_string(clip_id) +
-                          " has a damaged scales BLOB");
+      damaged(path(), what + " has a scales BLOB of a wrong size");
     std::memcpy(clip.scales.data(), bytes.data(), bytes.size());
+    for (const Eigen::Vector3f& scale : clip.scales)
+      if (!scale.allFinite()) damaged(path(), what + " has a non-finite scale");
   }
   return clip;
 }
@@ -267,7 +353,7 @@ int64_t MotionSetDb::module_id(ModuleKind kind) {
 std::vector<ModuleKind> MotionSetDb::modules() {
   std::vector<ModuleKind> out;
   Statement s = db_->prepare("SELECT kind FROM module ORDER BY id");
-  while (s.step()) out.push_back(*parse_module(s.text(0)));
+  while (s.step()) out.push_back(named(parse_module(s.text(0)), s.text(0), path(), "module kind"));
   return out;
 }
 
@@ -286,23 +372,31 @@ int64_t MotionSetDb::insert_example(const std::string& name, ModuleKind module, 
   return db_->last_insert_id();
 }
 
+// Examples whose module or clip row is missing drop out of the joins; the
+// clip's frame count bounds the example's frames.
 static constexpr const char* kExampleColumns =
-    "SELECT e.id, e.name, m.kind, e.clip_id, e.first_frame, e.last_frame FROM example e "
-    "JOIN module m ON m.id = e.module_id ";
+    "SELECT e.id, e.name, m.kind, e.clip_id, e.first_frame, e.last_frame, c.frame_count FROM "
+    "example e JOIN module m ON m.id = e.module_id JOIN clip c ON c.id = e.clip_id ";
 
-static ExampleRecord example_record(const Statement& s) {
+static ExampleRecord example_record(const Statement& s, const std::string& path) {
+  const std::string what = "example '" + s.text(1) + "'";
+  const int clip_frames = bounded_int(s, 6, 1, kMaxFrames, path, what + "'s clip frame count");
+  const int first = bounded_int(s, 4, 0, clip_frames - 1, path, what + "'s first frame");
+  const int last =
+      bounded_int(s, 5, first + 1, clip_frames - 1, path,
+                  what + "'s last frame (its clip has " + std::to_string(clip_frames) + " frames)");
   return {s.integer(0),
           s.text(1),
-          *parse_module(s.text(2)),
+          named(parse_module(s.text(2)), s.text(2), path, what + "'s module kind"),
           s.integer(3),
-          static_cast<int>(s.integer(4)),
-          static_cast<int>(s.integer(5))};
+          first,
+          last};
 }
 
 std::vector<ExampleRecord> MotionSetDb::examples() {
   std::vector<ExampleRecord> out;
   Statement s = db_->prepare(std::string(kExampleColumns) + "ORDER BY m.id, e.id");
-  while (s.step()) out.push_back(example_record(s));
+  while (s.step()) out.push_back(example_record(s, path()));
   return out;
 }
 
@@ -310,14 +404,17 @@ std::optional<ExampleRecord> MotionSetDb::find_example(const std::string& name) 
   Statement s = db_->prepare(std::string(kExampleColumns) + "WHERE e.name = ?");
   s.bind(1, name);
   if (!s.step()) return std::nullopt;
-  return example_record(s);
+  return example_record(s, path());
 }
 
 std::vector<ClipKeyframe> MotionSetDb::keyframes(int64_t example_id) {
   std::vector<ClipKeyframe> out;
   Statement s = db_->prepare("SELECT frame, kind FROM keyframe WHERE example_id = ? ORDER BY idx");
   s.bind(1, example_id);
-  while (s.step()) out.push_back({s.real(0), *parse_keyframe(s.text(1))});
+  const std::string what = "a keyframe of example " + std::to_string(example_id);
+  while (s.step())
+    out.push_back({finite_real(s, 0, path(), what),
+                   named(parse_keyframe(s.text(1)), s.text(1), path(), what + "'s kind")});
   return out;
 }
 
@@ -339,7 +436,10 @@ std::vector<ParameterRecord> MotionSetDb::parameters(int64_t example_id) {
   Statement s =
       db_->prepare("SELECT name, value, source FROM parameter WHERE example_id = ? ORDER BY name");
   s.bind(1, example_id);
-  while (s.step()) out.push_back({*parse_parameter(s.text(0)), s.real(1), s.text(2) == "manual"});
+  const std::string what = "a parameter of example " + std::to_string(example_id);
+  while (s.step())
+    out.push_back({named(parse_parameter(s.text(0)), s.text(0), path(), what),
+                   finite_real(s, 1, path(), what + "'s value"), s.text(2) == "manual"});
   return out;
 }
 
@@ -359,9 +459,12 @@ std::vector<FootContact> MotionSetDb::contacts(int64_t clip_id) {
       "SELECT foot, first_frame, last_frame FROM contact WHERE clip_id = ? ORDER BY first_frame, "
       "foot");
   s.bind(1, clip_id);
-  while (s.step())
-    out.push_back({s.text(0) == "left" ? Foot::left : Foot::right, static_cast<int>(s.integer(1)),
-                   static_cast<int>(s.integer(2))});
+  const std::string what = "a contact of clip " + std::to_string(clip_id);
+  while (s.step()) {
+    const int first = bounded_int(s, 1, 0, kMaxFrames, path(), what + "'s first frame");
+    out.push_back({s.text(0) == "left" ? Foot::left : Foot::right, first,
+                   bounded_int(s, 2, first, kMaxFrames, path(), what + "'s last frame")});
+  }
   return out;
 }
 
@@ -426,7 +529,11 @@ InterfaceConfig MotionSetDb::config() {
   Statement s = db_->prepare("SELECT key, value FROM config");
   while (s.step())
     for (const auto& [key, member] : kInterfaceConfigFields)
-      if (key == s.text(0)) config.*member = static_cast<float>(s.real(1));
+      if (key == s.text(0)) {
+        if (const std::string problem = config_value_problem(key, s.real(1)); !problem.empty())
+          damaged(path(), "config: " + problem);
+        config.*member = static_cast<float>(s.real(1));
+      }
   return config;
 }
 

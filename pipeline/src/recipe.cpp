@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "penmime/input_file.h"
+#include "penmime/input_limits.h"
 #include "penmime/pipeline/import_error.h"
 
 namespace penmime {
@@ -55,6 +55,59 @@ struct RecipeReader {
     return out;
   }
 
+  // A frame number of a range: an integer a clip can have.
+  int frame(const json& value, const std::string& where) const {
+    if (!value.is_number_unsigned() || value.get<uint64_t>() >= uint64_t(kMaxFrames))
+      fail(where, "expected a frame number from 0 to " + std::to_string(kMaxFrames - 1) +
+                      ", found " + value.dump());
+    return value.get<int>();
+  }
+
+  // The path of a file inside --data: relative, without "..", so that a
+  // recipe from elsewhere reads nothing outside the folder it is given.
+  std::string data_file(const json& value, const std::string& where) const {
+    const std::string file = text(value, where);
+    const std::filesystem::path p(file);
+    if (file.empty() || p.is_absolute() || p.has_root_name() || p.has_root_directory())
+      fail(where, "'" + file + "' must be a path relative to --data");
+    for (const std::filesystem::path& part : p)
+      if (part == "..") fail(where, "'" + file + "' leaves --data ('..' is not allowed)");
+    return file;
+  }
+
+  // Manual values of the module's parameters, each within bounds.
+  std::map<std::string, double> parameters(const json& object, ModuleKind module,
+                                           const std::string& where) const {
+    const std::map<std::string, double> values = numbers(object, where);
+    for (const auto& [name, value] : values) {
+      const std::optional<Parameter> p = parse_parameter(name);
+      const std::vector<Parameter>& allowed = module_parameters(module);
+      if (!p || std::find(allowed.begin(), allowed.end(), *p) == allowed.end()) {
+        std::string names;
+        for (Parameter a : allowed)
+          names += (names.empty() ? "" : ", ") + std::string(parameter_name(a));
+        fail(where + "." + name, "no parameter of module " + std::string(module_name(module)) +
+                                     " (its parameters: " + names + ")");
+      }
+      if (const std::string problem = parameter_value_problem(value); !problem.empty())
+        fail(where + "." + name, problem + ", found " + json(value).dump());
+    }
+    return values;
+  }
+
+  std::map<std::string, double> config(const json& object) const {
+    const std::map<std::string, double> values = numbers(object, "config");
+    for (const auto& [key, value] : values) {
+      const bool known =
+          std::any_of(std::begin(kInterfaceConfigFields), std::end(kInterfaceConfigFields),
+                      [&](const InterfaceConfigField& f) { return f.name == key; });
+      if (!known) fail("config." + key, "no config key");
+      if (const std::string problem = config_value_problem(key, value); !problem.empty())
+        fail("config." + key, problem + ", found " + json(value).dump());
+    }
+    return values;
+  }
+
   Axis axis(const json& value, const std::string& where) const {
     const std::optional<Axis> a = parse_axis(text(value, where));
     if (!a) fail(where, "expected +x, -x, +y, -y, +z or -z");
@@ -67,7 +120,7 @@ struct RecipeReader {
                "forward"});
     RecipeExample out;
     if (!e.contains("file")) fail(where, "missing \"file\"");
-    out.file = text(e["file"], where + ".file");
+    out.file = data_file(e["file"], where + ".file");
     if (!e.contains("module")) fail(where, "missing \"module\"");
     const std::string module = text(e["module"], where + ".module");
     out.add.module = parse_module(module);
@@ -86,18 +139,23 @@ struct RecipeReader {
     }
     if (e.contains("range")) {
       const json& r = e["range"];
-      if (!r.is_array() || r.size() != 2 || !r[0].is_number_unsigned() ||
-          !r[1].is_number_unsigned() || r[1].get<int>() <= r[0].get<int>())
+      if (!r.is_array() || r.size() != 2)
+        fail(where + ".range", "expected [first, last] frames with first < last");
+      const FrameRange range{frame(r[0], where + ".range[0]"), frame(r[1], where + ".range[1]")};
+      if (range.last <= range.first)
         fail(where + ".range", "expected [first, last] frames with first < last");
       if (out.add.cycles != CycleSplit::none) fail(where, "give either \"range\" or \"segment\"");
-      out.add.range = FrameRange{r[0].get<int>(), r[1].get<int>()};
+      out.add.range = range;
     }
     if (e.contains("clip")) out.add.clip = text(e["clip"], where + ".clip");
     if (e.contains("name")) out.add.name = text(e["name"], where + ".name");
-    if (e.contains("parameters")) out.parameters = numbers(e["parameters"], where + ".parameters");
+    if (e.contains("parameters"))
+      out.parameters = parameters(e["parameters"], *out.add.module, where + ".parameters");
     if (e.contains("units")) {
       out.add.world.metres_per_unit = number(e["units"], where + ".units");
-      if (!(*out.add.world.metres_per_unit > 0)) fail(where + ".units", "must be positive");
+      if (const std::string problem = metres_per_unit_problem(*out.add.world.metres_per_unit);
+          !problem.empty())
+        fail(where + ".units", problem);
     }
     if (e.contains("up")) out.add.world.up = axis(e["up"], where + ".up");
     if (e.contains("forward")) out.add.world.forward = axis(e["forward"], where + ".forward");
@@ -116,14 +174,26 @@ struct RecipeReader {
   throw_import_error(path, line, reason);
 }
 
+// `file` must be a regular file inside `data_dir` once links are followed: a
+// link inside --data that points elsewhere is refused like "../".
+void check_data_file(const std::string& data_dir, const std::string& file) {
+  namespace fs = std::filesystem;
+  const fs::path path = fs::path(data_dir) / file;
+  if (!fs::is_regular_file(path))
+    throw SetEditError(path.string() +
+                       ": no such file (the recipe's files are relative to --data)");
+  std::error_code ec;
+  const fs::path folder = fs::canonical(data_dir, ec), target = fs::canonical(path, ec);
+  const auto [end, rest] =
+      std::mismatch(folder.begin(), folder.end(), target.begin(), target.end());
+  if (ec || end != folder.end())
+    throw SetEditError(path.string() + ": leads outside --data " + data_dir + " (through a link)");
+}
+
 }  // namespace
 
 Recipe read_recipe(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ImportError(path + ": cannot open the recipe");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_recipe(buffer.str(), path);
+  return parse_recipe(without_bom(read_import_file(path)), path);
 }
 
 Recipe parse_recipe(std::string_view text, const std::string& path) {
@@ -141,7 +211,7 @@ Recipe parse_recipe(std::string_view text, const std::string& path) {
   Recipe recipe;
   recipe.name = root.contains("name") ? reader.text(root["name"], "name")
                                       : std::filesystem::path(path).stem().string();
-  if (root.contains("config")) recipe.config = reader.numbers(root["config"], "config");
+  if (root.contains("config")) recipe.config = reader.config(root["config"]);
   if (!root.contains("examples") || !root["examples"].is_array() || root["examples"].empty())
     reader.fail("examples", "expected a non-empty array of examples");
   for (size_t i = 0; i < root["examples"].size(); ++i)
@@ -155,10 +225,7 @@ void build_set(const Recipe& recipe, const std::string& data_dir, const std::str
   namespace fs = std::filesystem;
   if (fs::exists(output) && !replace)
     throw SetEditError(output + ": already exists (give --force to replace it)");
-  for (const RecipeExample& e : recipe.examples)
-    if (!fs::is_regular_file(fs::path(data_dir) / e.file))
-      throw SetEditError((fs::path(data_dir) / e.file).string() +
-                         ": no such file (the recipe's files are relative to --data)");
+  for (const RecipeExample& e : recipe.examples) check_data_file(data_dir, e.file);
   const std::string temp = output + ".tmp-build";
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(temp + suffix);
   try {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "penmime/input_limits.h"
 #include "penmime/pipeline/example_parameters.h"
 #include "penmime/pipeline/foot_contacts.h"
 #include "penmime/pipeline/import.h"
@@ -131,6 +132,12 @@ void store_computed_parameters(MotionSetDb& set, int64_t example_id, const Clip&
                                ModuleKind module, int first, int last) {
   for (const auto& [parameter, value] : compute_parameters(clip, module, first, last))
     set.set_parameter(example_id, parameter, value, false);
+}
+
+std::string number_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
 }
 
 ExampleRecord existing_example(MotionSetDb& set, const std::string& name) {
@@ -333,7 +340,9 @@ void set_manual_parameter(MotionSetDb& set, const std::string& example, const st
                           double value) {
   const ExampleRecord e = existing_example(set, example);
   const Parameter p = module_parameter(e, name);
-  if (!std::isfinite(value)) throw SetEditError("parameter " + name + ": value must be finite");
+  if (const std::string problem = parameter_value_problem(value); !problem.empty())
+    throw SetEditError("parameter " + name + " of " + example + ": " + problem + ", found " +
+                       number_text(value));
   Transaction transaction(set.db());
   set.set_parameter(e.id, p, value, true);
   transaction.commit();
@@ -356,14 +365,19 @@ void clear_manual_parameter(MotionSetDb& set, const std::string& example, const 
 }
 
 void set_config_value(MotionSetDb& set, const std::string& key, double value) {
-  if (!std::isfinite(value)) throw SetEditError("config " + key + ": value must be finite");
-  Transaction transaction(set.db());
-  if (!set.set_config(key, value)) {
+  const bool known =
+      std::any_of(std::begin(kInterfaceConfigFields), std::end(kInterfaceConfigFields),
+                  [&](const InterfaceConfigField& f) { return f.name == key; });
+  if (!known) {
     std::string names;
     for (const auto& [name, field] : kInterfaceConfigFields)
       names += (names.empty() ? "" : ", ") + std::string(name);
     throw SetEditError("'" + key + "' is no config key (keys: " + names + ")");
   }
+  if (const std::string problem = config_value_problem(key, value); !problem.empty())
+    throw SetEditError("config: " + problem + ", found " + number_text(value));
+  Transaction transaction(set.db());
+  set.set_config(key, value);
   transaction.commit();
 }
 

@@ -1,14 +1,64 @@
 #include "penmime/pipeline/sqlite.h"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
+#include <cctype>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 namespace penmime {
 namespace {
 
+// What went wrong, in the user's terms: SQLite's own text for a constraint
+// ("NOT NULL constraint failed: clip.name") names tables a user never sees.
+std::string reason(sqlite3* db) {
+  if (!db) return "out of memory";
+  switch (sqlite3_errcode(db)) {
+    case SQLITE_CONSTRAINT:
+    case SQLITE_MISMATCH:
+      return "a value breaks the set's rules (the set may be damaged)";
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+      return "not a penmime motion set, or a damaged one";
+    case SQLITE_READONLY:
+      return "the set is on a read-only location";
+    case SQLITE_FULL:
+      return "the disk is full";
+    default:
+      return sqlite3_errmsg(db);
+  }
+}
+
 [[noreturn]] void fail(sqlite3* db, const std::string& path, const std::string& what) {
-  throw DatabaseError(path + ": " + what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+  throw DatabaseError(path + ": " + what + ": " + reason(db));
+}
+
+// `path` as an SQLite URI ("file:/a%20b.sqlite"): everything but unreserved
+// characters and '/' percent-encoded, so '?' and '#' in a name stay a name.
+std::string file_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (const unsigned char c : path) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
+      uri += char(c);
+    } else {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "%%%02X", c);
+      uri += hex;
+    }
+  }
+  return uri;
+}
+
+// A WAL database is read through its -shm file, which a reader must be able
+// to create. On a read-only folder or mount it cannot, so a file without a
+// -wal (every edit checkpoints it) is opened as immutable instead.
+bool needs_immutable_open(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::filesystem::path folder = p.parent_path().empty() ? "." : p.parent_path();
+  std::error_code ec;
+  return ::access(folder.c_str(), W_OK) != 0 && !std::filesystem::exists(path + "-wal", ec);
 }
 
 }  // namespace
@@ -91,11 +141,16 @@ bool Statement::is_null(int column) const {
 }
 
 Database::Database(const std::string& path, Mode mode) : path_(path) {
-  const int flags = mode == Mode::read_only    ? SQLITE_OPEN_READONLY
-                    : mode == Mode::read_write ? SQLITE_OPEN_READWRITE
-                                               : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
-  if (sqlite3_open_v2(path.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
-    const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+  int flags = mode == Mode::read_only    ? SQLITE_OPEN_READONLY
+              : mode == Mode::read_write ? SQLITE_OPEN_READWRITE
+                                         : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  std::string name = path;
+  if (mode == Mode::read_only && needs_immutable_open(path)) {
+    name = file_uri(path) + "?immutable=1";
+    flags |= SQLITE_OPEN_URI;
+  }
+  if (sqlite3_open_v2(name.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
+    const std::string message = reason(db_);
     sqlite3_close(db_);
     throw DatabaseError(path + ": cannot open: " + message);
   }
@@ -112,9 +167,8 @@ void Database::exec(std::string_view sql) {
   char* message = nullptr;
   const std::string s(sql);
   if (sqlite3_exec(db_, s.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
-    const std::string m = message ? message : sqlite3_errmsg(db_);
     sqlite3_free(message);
-    throw DatabaseError(path_ + ": " + m);
+    throw DatabaseError(path_ + ": " + reason(db_));
   }
 }
 

@@ -272,6 +272,12 @@ void apply_world_frame(Asset& asset, const WorldFrame& frame) {
   for (Eigen::Matrix4f& ibm : asset.inverse_bind_matrices) ibm = scale.matrix() * ibm;
   for (MeshPrimitive& mesh : asset.meshes)
     mesh.bind = mesh.rigid_joint >= 0 ? scale * mesh.bind : frame.applied * mesh.bind;
+  // Values a float holds in the file's units may not hold in metres (1e38 cm).
+  for (const Clip& clip : asset.clips)
+    for (const Eigen::Vector3f& t : clip.translations)
+      if (!t.allFinite())
+        throw_import_error(asset.path, 0,
+                           "clip '" + clip.name + "': a position is too large once in metres");
 }
 
 }  // namespace penmime

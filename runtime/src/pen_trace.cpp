@@ -4,9 +4,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
-#include <sstream>
+
+#include "penmime/input_file.h"
 
 namespace penmime {
 namespace {
@@ -61,6 +61,7 @@ std::string parse_sample(std::string_view line, double previous_t, PenSample& ou
 }  // namespace
 
 PenTraceResult parse_pen_trace(std::string_view text, const std::string& name) {
+  text = without_bom(text);
   PenTraceResult result;
   int line_number = 0;
   bool header_seen = false;
@@ -95,15 +96,13 @@ PenTraceResult parse_pen_trace(std::string_view text, const std::string& name) {
 }
 
 PenTraceResult read_pen_trace(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::string text;
+  if (const std::string reason = read_input_file(path, text); !reason.empty()) {
     PenTraceResult r;
-    r.error = path + ": cannot open the pen trace";
+    r.error = path + ": " + reason;
     return r;
   }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_pen_trace(buffer.str(), path);
+  return parse_pen_trace(text, path);
 }
 
 std::string format_pen_trace(const std::vector<PenSample>& samples) {

@@ -464,7 +464,7 @@ TEST(GltfBadFiles, MissingFileNamesThePathAndTheReason) {
     read_gltf(path);
     ADD_FAILURE() << "no error";
   } catch (const ImportError& e) {
-    EXPECT_EQ(e.what(), path + ": cannot open file: No such file or directory");
+    EXPECT_EQ(e.what(), path + ": no such file");
   }
 }
 

@@ -75,8 +75,8 @@ TEST(TabletCli, DecodeRefusesBadInputWithOneLine) {
   EXPECT_EQ(not_hex.err, "penmime: --report: 'z' is not a hex digit\n");
   const auto pad =
       run_penmime("tablet decode " + shell_quoted(path) + " --report 110000000000000000");
-  EXPECT_EQ(pad.exit_code, 1);
-  EXPECT_EQ(pad.err, "penmime: --report: report 17 is not a pen report\n");
+  EXPECT_EQ(pad.exit_code, 2);
+  EXPECT_EQ(pad.err, "penmime: --report: report 17 is not a pen report (pen reports: 16)\n");
 
   const auto dir =
       std::filesystem::temp_directory_path() / ("penmime-hid-cli-" + std::to_string(::getpid()));
@@ -93,8 +93,9 @@ TEST(TabletCli, DecodeRefusesBadInputWithOneLine) {
       .write("\x05\x01\x09\x02\xA1\x01\x09\x30\x09\x31\x15\x81\x25\x7F\x75\x08\x95\x02\x81\x06\xC0",
              21);
   const auto no_pen = run_penmime("tablet decode " + shell_quoted(mouse.string()));
-  EXPECT_EQ(no_pen.exit_code, 1);
-  EXPECT_EQ(no_pen.err, "penmime: no pen: no X and Y in a Digitizer Pen or Stylus collection\n");
+  EXPECT_EQ(no_pen.exit_code, 2);
+  EXPECT_EQ(no_pen.err, "penmime: " + mouse.string() +
+                            ": no pen: no X and Y in a Digitizer Pen or Stylus collection\n");
   std::filesystem::remove_all(dir);
 }
 

@@ -15,4 +15,9 @@ class ImportError : public std::runtime_error {
 // "path:line: reason" (line > 0) or "path: reason".
 [[noreturn]] void throw_import_error(const std::string& path, int line, const std::string& reason);
 
+// The bytes of the input file at `path` (penmime/input_file.h: regular files
+// only, at most 1 GiB); throws ImportError("path: reason") otherwise, and for
+// a Git LFS pointer, which names the file it stands for instead of holding it.
+std::string read_import_file(const std::string& path);
+
 }  // namespace penmime

@@ -103,6 +103,10 @@ class MotionSetDb {
   std::unique_ptr<Database> db_;
 };
 
+// Throws DatabaseError saying so when the set at `path` (existing or to be
+// made) or its folder is read-only: a read-only mount, or permissions.
+void check_writable_location(const std::string& path);
+
 // Why `s` differs from `reference` ("joint 3 is 'Spine1', the set's is 'Spine'"),
 // or "" when a clip of `s` can join a set of `reference`: same names and
 // parents, rest offsets within 1 cm (End Site markers, and joints marked in

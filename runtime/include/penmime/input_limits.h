@@ -1,0 +1,49 @@
+#pragma once
+// The limits every reader enforces on untrusted input (README "Limits",
+// SECURITY.md): beyond them a file is refused with a message, never read
+// into unbounded memory, time or stack. Far above any real skeleton, take
+// or setting, so that only broken or hostile input meets them.
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "penmime/motion_set.h"
+
+namespace penmime {
+
+inline constexpr int kMaxJoints = 10000;         // joints of a skeleton (End Sites included)
+inline constexpr int kMaxHierarchyDepth = 1000;  // joints from the root to the deepest leaf
+inline constexpr int kMaxFrames = 10'000'000;    // frames of a clip (46 h at 60 fps)
+inline constexpr double kMaxClipSamples = 5e7;   // frames x joints of a clip (1.4 GB of poses)
+inline constexpr size_t kMaxInputBytes = size_t{1} << 30;  // any file read whole (1 GiB)
+inline constexpr double kMinMetresPerUnit = 1e-6;          // --units and a recipe's "units"
+inline constexpr double kMaxMetresPerUnit = 1e3;
+// |value| of an example parameter: m/s, degrees (per second), metres.
+inline constexpr double kMaxParameterMagnitude = 1e4;
+inline constexpr double kMaxRunSeconds = 3600;  // `penmime run --max-duration` default
+
+// Why `value` is no acceptable metres-per-unit scale, or "".
+inline std::string metres_per_unit_problem(double value) {
+  if (std::isfinite(value) && value >= kMinMetresPerUnit && value <= kMaxMetresPerUnit) return "";
+  return "metres per unit must be a number from 1e-06 to 1000";
+}
+
+// Why `value` is no acceptable value of an example parameter, or "".
+inline std::string parameter_value_problem(double value) {
+  if (std::isfinite(value) && std::abs(value) <= kMaxParameterMagnitude) return "";
+  return "a parameter value must be a number from -10000 to 10000";
+}
+
+// Why `value` is no acceptable value of the InterfaceConfig field `key`, or
+// "": the filter alphas are fractions in (0, 1], every gain and threshold a
+// non-negative number below 1e6 (a float keeps it exactly enough).
+inline std::string config_value_problem(std::string_view key, double value) {
+  const bool alpha = key == "filter_alpha" || key == "responsive_alpha";
+  if (alpha) return value > 0 && value <= 1 ? "" : std::string(key) + " must be in (0, 1]";
+  if (std::isfinite(value) && value >= 0 && value < 1e6) return "";
+  return std::string(key) + " must be a number from 0 to 1e6";
+}
+
+}  // namespace penmime

@@ -98,6 +98,8 @@ class Failure : public ::testing::Test {
     fs::remove_all(dir_);
   }
 
+ public:
+  // Public: the read-only checks below run it for several fixtures.
   ChildResult run(const std::vector<std::string>& args, const ChildOptions& options = {}) {
     const std::string err_path = (dir_ / "stderr.txt").string();
     const pid_t pid = fork();
@@ -128,6 +130,7 @@ class Failure : public ::testing::Test {
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, file_bytes(err_path)};
   }
 
+ protected:
   // Files in `folder` whose name holds the writer's temporary suffix.
   std::vector<std::string> temporary_files(const fs::path& folder) const {
     std::vector<std::string> found;
@@ -240,6 +243,135 @@ TEST_F(Failure, SetAddOnAFullDiskKeepsTheSet) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   expect_one_line_about(r.err, small);
   EXPECT_EQ(dump(small), before);
+}
+
+// ---- read-only media (issue 21 item 6) ---------------------------------
+
+// A folder that cannot be written: the read-only commands work (the set is
+// opened immutable: a WAL set is otherwise read through a -shm file beside
+// it), a command that writes says the location is read-only.
+void expect_read_only_location_works(Failure& f, const std::string& set, const fs::path& out,
+                                     const ChildOptions& options) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"set", "info", set}, {"set", "validate", set}}) {
+    const ChildResult r = f.run(args, options);
+    EXPECT_EQ(r.exit_code, 0) << args[1] << ": " << r.err;
+  }
+  const ChildResult exported = f.run({"export", set, "-o", out.string()}, options);
+  EXPECT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_TRUE(fs::exists(out));
+  const ChildResult config = f.run({"set", "config", set, "speed_gain", "0.03"}, options);
+  EXPECT_EQ(config.exit_code, 2) << config.err;
+  expect_one_line_about(config.err, set);
+  EXPECT_NE(config.err.find("read-only"), std::string::npos) << config.err;
+}
+
+TEST_F(Failure, ASetInAReadOnlyFolderIsReadAndNotWritten) {
+  const fs::path locked = dir_ / "read-only";
+  fs::create_directory(locked);
+  const std::string set = (locked / "studio.pmset.sqlite").string();
+  fs::copy_file(set_, set);
+  fs::permissions(set, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                              fs::perms::group_exec | fs::perms::others_read |
+                              fs::perms::others_exec);
+  // The package goes to a folder the unprivileged child may write.
+  const fs::path out_dir = dir_ / "out";
+  fs::create_directory(out_dir);
+  fs::permissions(out_dir, fs::perms::all);
+  if (getuid() == 0) ASSERT_EQ(chmod(dir_.c_str(), 0755), 0);
+  expect_read_only_location_works(*this, set, out_dir / "studio.pmpkg", {.unprivileged = true});
+  EXPECT_EQ(temporary_files(locked), std::vector<std::string>{});
+  EXPECT_EQ(fs::directory_iterator(locked)->path().filename(), "studio.pmset.sqlite");
+}
+
+// A tmpfs mounted read-only (a CD, a read-only share). Needs the right to mount.
+class ReadOnlyMount : public Failure {
+ protected:
+  void SetUp() override {
+    Failure::SetUp();
+    mount_ = dir_ / "mount";
+    fs::create_directory(mount_);
+    const std::string at = "'" + mount_.string() + "'";
+    if (std::system(("mount -t tmpfs -o size=8m tmpfs " + at + " 2>/dev/null").c_str()) != 0)
+      GTEST_SKIP() << "cannot mount a tmpfs here (needs root and CAP_SYS_ADMIN)";
+    mounted_ = true;
+    fs::copy_file(set_, mount_ / "studio.pmset.sqlite");
+    ASSERT_EQ(std::system(("mount -o remount,ro " + at).c_str()), 0);
+  }
+  void TearDown() override {
+    if (mounted_) std::system(("umount '" + mount_.string() + "'").c_str());
+    Failure::TearDown();
+  }
+  fs::path mount_;
+  bool mounted_ = false;
+};
+
+TEST_F(ReadOnlyMount, ASetOnAReadOnlyMountIsReadAndNotWritten) {
+  expect_read_only_location_works(*this, (mount_ / "studio.pmset.sqlite").string(),
+                                  dir_ / "studio.pmpkg", {});
+}
+
+// ---- nothing partial on a full disk (issue 21 item 11) -------------------
+
+// A 64 KiB tmpfs: too small for a new set. Needs the right to mount.
+class FullDisk : public Failure {
+ protected:
+  void SetUp() override {
+    Failure::SetUp();
+    mount_ = dir_ / "full";
+    fs::create_directory(mount_);
+    if (std::system(
+            ("mount -t tmpfs -o size=64k tmpfs '" + mount_.string() + "' 2>/dev/null").c_str()) !=
+        0)
+      GTEST_SKIP() << "cannot mount a tmpfs here (needs root and CAP_SYS_ADMIN)";
+    mounted_ = true;
+  }
+  void TearDown() override {
+    if (mounted_) std::system(("umount '" + mount_.string() + "'").c_str());
+    Failure::TearDown();
+  }
+  fs::path mount_;
+  bool mounted_ = false;
+};
+
+TEST_F(FullDisk, SetNewLeavesNothing) {
+  // Fill the disk but a few KiB, so the new set's pages do not fit.
+  const fs::path filler = mount_ / "filler";
+  std::ofstream(filler, std::ios::binary) << std::string(56 * 1024, 'x');
+  const std::string set = (mount_ / "new.pmset.sqlite").string();
+  const ChildResult r = run({"set", "new", set, "--name", "full"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  expect_one_line_about(r.err, set);
+  fs::remove(filler);
+  EXPECT_EQ(fs::directory_iterator(mount_), fs::directory_iterator()) << "leftovers on the disk";
+}
+
+TEST_F(FullDisk, SynthLeavesNoPartialFolder) {
+  const fs::path out = mount_ / "clips";
+  const ChildResult r = run({"synth", "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  expect_one_line_about(r.err, out.string());
+  EXPECT_EQ(fs::directory_iterator(mount_), fs::directory_iterator()) << "leftovers on the disk";
+}
+
+// The same without mounting: a file size limit makes every write past it fail.
+TEST_F(Failure, SetNewPastTheFileSizeLimitLeavesNothing) {
+  const std::string set = (dir_ / "new.pmset.sqlite").string();
+  const ChildResult r = run({"set", "new", set, "--name", "limited"}, {.file_size_limit = 4096});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  expect_one_line_about(r.err, set);
+  EXPECT_FALSE(fs::exists(set));
+  EXPECT_EQ(temporary_files(dir_), std::vector<std::string>{});
+}
+
+TEST_F(Failure, SynthPastTheFileSizeLimitLeavesNoPartialFolder) {
+  const fs::path out = dir_ / "clips";
+  const ChildResult r = run({"synth", "-o", out.string()}, {.file_size_limit = 16 * 1024});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  expect_one_line_about(r.err, out.string());
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(temporary_files(dir_), std::vector<std::string>{});
 }
 
 }  // namespace

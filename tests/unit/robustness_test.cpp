@@ -14,6 +14,7 @@
 
 #include "penmime/figure.h"
 #include "penmime/package.h"
+#include "penmime/pen_interface.h"
 #include "test_support.h"
 
 namespace penmime {
@@ -189,6 +190,45 @@ TEST_F(Robustness, ABrokenFirstTimeStampDoesNotStopTheFigure) {
   }
   EXPECT_EQ(figure.module(), ModuleKind::locomotion);
   EXPECT_GT(figure.character_frame().ground_position.norm(), 1.0f);
+}
+
+// A stroke of `seconds` at 60 mm/s away from the user, from device time `t0`.
+void stroke(Figure& figure, double t0, double seconds) {
+  constexpr double kFrame = 1.0 / 60;
+  for (int frame = 0; frame < int(seconds * 60); ++frame) {
+    PenSample s;
+    s.t = t0 + frame * kFrame;
+    s.x = 150;
+    s.y = float(200 - 60 * frame * kFrame);
+    s.pressure = 0.4f;
+    s.in_range = true;
+    figure.update(kFrame, std::span(&s, 1));
+  }
+}
+
+// Issue 21 item 4: time stamps far apart, or so large that a tick no longer
+// changes them (at 3e14 s, 1/60 s is below the double's resolution), cost at
+// most a second of ticks per update: the call returns, the pen counts as gone
+// across the gap and the figure rests. A stroke on a device clock that
+// large still leaves a finite figure; up to 1e9 s it walks as at 0.
+TEST_F(Robustness, GapsAndHugeTimeStampsCostBoundedWorkAndRest) {
+  for (const double t : {1e5, 1e9, 3e14, 1e15}) {
+    SCOPED_TRACE(t);
+    PenInterface pen(loaded_.set->config);
+    PenSample early;
+    early.t = 0;
+    early.pressure = 0.4f;
+    early.in_range = true;
+    pen.push(std::span(&early, 1));
+    pen.update(t, CharacterFrame{}, ModuleKind::locomotion);
+    EXPECT_FALSE(pen.intent().in_range);
+    EXPECT_EQ(pen.intent().module, ModuleKind::standing);
+
+    Figure figure(*loaded_.set);
+    stroke(figure, t, 4);
+    EXPECT_TRUE(all_finite(figure));
+    if (t <= 1e9) EXPECT_EQ(figure.module(), ModuleKind::locomotion);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,389 @@
+// Hostile files and arguments (issue 21 items 4, 5, 7-11): every reader and
+// command refuses them with one line and exit code 2, in bounded time and
+// memory, and reads nothing outside what the user named. The inputs are
+// generated here from the fixtures; each test names the cause it covers.
+
+#include <sys/stat.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "penmime/figure.h"
+#include "penmime/input_limits.h"
+#include "penmime/package.h"
+#include "penmime/pen_trace.h"
+#include "penmime/pipeline/bvh.h"
+#include "penmime/pipeline/gltf.h"
+#include "penmime/pipeline/import.h"
+#include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/recipe.h"
+#include "test_support.h"
+
+namespace penmime {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_penmime;
+
+std::string in_quotes(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+// The message of the ImportError `f` throws, or "" when it throws none.
+template <typename F>
+std::string import_error(F&& f) {
+  try {
+    f();
+  } catch (const ImportError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// One line on stderr that contains `part`, exit code 2.
+void expect_refused(const test::CommandResult& r, const std::string& part) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+}
+
+// A BVH of `joints` joints, each the child of the previous one (`deep`) or
+// of the root (flat), with one frame.
+std::string generated_bvh(int joints, bool deep) {
+  std::string text =
+      "HIERARCHY\nROOT J0\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition "
+      "Zposition Zrotation Xrotation Yrotation\n";
+  for (int j = 1; j < joints; ++j) {
+    text += " JOINT J" + std::to_string(j) + "\n {\n OFFSET 0 1 0\n CHANNELS 0\n";
+    if (!deep) text += " }\n";
+  }
+  if (deep)
+    for (int j = 1; j < joints; ++j) text += " }\n";
+  text += "}\nMOTION\nFrames: 1\nFrame Time: 0.033333\n0 90 0 0 0 0\n";
+  return text;
+}
+
+class HostileInput : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = test::fresh_test_dir("hostile"); }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+// ---- item 5: BVH hierarchy depth; item 9: joints --------------------------
+
+TEST_F(HostileInput, ADeepBvhHierarchyIsRefusedAtTheDepthLimit) {
+  for (const int depth : {kMaxHierarchyDepth + 1, 30000}) {
+    const std::string why =
+        import_error([&] { parse_bvh(generated_bvh(depth, true), "deep.bvh"); });
+    EXPECT_NE(why.find("more than 1000 joints deep"), std::string::npos) << depth << ": " << why;
+  }
+  // At the limit it reads.
+  EXPECT_EQ(parse_bvh(generated_bvh(kMaxHierarchyDepth, true), "deep.bvh").skeleton().joint_count(),
+            kMaxHierarchyDepth);
+  write_text(dir_ / "deep.bvh", generated_bvh(100000, true));
+  expect_refused(run_penmime("inspect " + in_quotes(dir_ / "deep.bvh")), "joints deep");
+}
+
+TEST_F(HostileInput, AFlatHierarchyBeyondTheJointLimitIsRefused) {
+  const std::string why =
+      import_error([&] { parse_bvh(generated_bvh(100000, false), "flat.bvh"); });
+  EXPECT_NE(why.find("more than 10000 joints"), std::string::npos) << why;
+}
+
+// Reading, inspect and fk are linear in joints: a flat skeleton at the limit
+// runs in the time of a few hundred joints' work each (CTest's timeout
+// catches a quadratic step; the figures are in the commit message).
+TEST_F(HostileInput, AFlatHierarchyAtTheJointLimitInspectsAndRunsFk) {
+  write_text(dir_ / "flat.bvh", generated_bvh(kMaxJoints, false));
+  const auto inspect = run_penmime("inspect " + in_quotes(dir_ / "flat.bvh") + " --units 0.01");
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
+  EXPECT_NE(inspect.out.find("joints: 10000"), std::string::npos);
+  const auto fk = run_penmime("fk " + in_quotes(dir_ / "flat.bvh") + " --units 0.01 --raw");
+  ASSERT_EQ(fk.exit_code, 0) << fk.err;
+  const nlohmann::json line = nlohmann::json::parse(fk.out);
+  ASSERT_EQ(line["joints"].size(), size_t(kMaxJoints));
+  // The root is at 90 (its Yposition), every child one unit above it.
+  EXPECT_EQ(line["joints"]["J0"], nlohmann::json::array({0.0, 90.0, 0.0}));
+  EXPECT_EQ(line["joints"]["J9999"], nlohmann::json::array({0.0, 91.0, 0.0}));
+}
+
+// ---- item 10: BOM, control characters, long lines, LFS pointers ----------
+
+TEST_F(HostileInput, AByteOrderMarkStartsABvhAndAPenTrace) {
+  const std::string bvh = file_text(test::fixture("stick_figure.bvh"));
+  write_text(dir_ / "bom.bvh", "\xEF\xBB\xBF" + bvh);
+  const auto r = run_penmime("inspect " + in_quotes(dir_ / "bom.bvh"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const PenTraceResult trace = parse_pen_trace(
+      "\xEF\xBB\xBF# penmime pen trace 1\nt,x,y,pressure,tilt_x,tilt_y,buttons,in_range\n"
+      "0,1,2,0.5,0,0,0,1\n",
+      "bom.pen.csv");
+  ASSERT_TRUE(trace) << trace.error;
+  EXPECT_EQ(trace.samples.size(), 1u);
+}
+
+TEST_F(HostileInput, ErrorLinesEscapeControlCharactersAndStayShort) {
+  const std::string token = "\x1b[31mred\x07" + std::string(5000, 'x');
+  write_text(dir_ / "control.bvh", "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n " + token + "\n}\n");
+  const auto r = run_penmime("inspect " + in_quotes(dir_ / "control.bvh"));
+  expect_refused(r, "\\x1b[31mred\\x07");
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos);
+  EXPECT_LE(r.err.size(), 420u);
+}
+
+TEST_F(HostileInput, AGitLfsPointerSaysWhatItIs) {
+  const std::string pointer =
+      "version https://git-lfs.github.com/spec/v1\noid sha256:"
+      "4d7a214614ab2935c943f9e0ff69d22eadbb8f32b1258daaa5e2ca24d17e2393\nsize 12345\n";
+  for (const char* name : {"walk.bvh", "figure.gltf", "figure.glb"}) {
+    write_text(dir_ / name, pointer);
+    expect_refused(run_penmime("inspect " + in_quotes(dir_ / name)), "Git LFS pointer");
+  }
+}
+
+// ---- item 8: glTF values tinygltf would misread ---------------------------
+
+class GltfJson : public HostileInput {
+ protected:
+  // The cubic_rotation fixture with `change` applied to its JSON, imported.
+  std::string import_changed(const std::function<void(nlohmann::json&)>& change) {
+    nlohmann::json doc = nlohmann::json::parse(file_text(test::fixture("cubic_rotation.gltf")));
+    change(doc);
+    const fs::path path = dir_ / "changed.gltf";
+    write_text(path, doc.dump());
+    return import_error([&] { import_file(path.string()); });
+  }
+};
+
+TEST_F(GltfJson, TheFixtureImportsUnchanged) {
+  EXPECT_EQ(import_changed([](nlohmann::json&) {}), "");
+}
+
+TEST_F(GltfJson, ANegativeByteOffsetIsRefused) {
+  const std::string why =
+      import_changed([](nlohmann::json& d) { d["bufferViews"][0]["byteOffset"] = -4; });
+  EXPECT_NE(why.find("bufferViews[0].byteOffset: expected a non-negative integer, found -4"),
+            std::string::npos)
+      << why;
+  const std::string fraction =
+      import_changed([](nlohmann::json& d) { d["accessors"][1]["byteOffset"] = 2.5; });
+  EXPECT_NE(fraction.find("accessors[1].byteOffset"), std::string::npos) << fraction;
+}
+
+TEST_F(GltfJson, AChannelTargetingNodeMinusOneIsRefused) {
+  const std::string why = import_changed(
+      [](nlohmann::json& d) { d["animations"][0]["channels"][1]["target"]["node"] = -1; });
+  EXPECT_NE(why.find("animations[0].channels[1].target.node: expected a non-negative integer"),
+            std::string::npos)
+      << why;
+}
+
+TEST_F(GltfJson, AnUnknownChannelPathIsRefused) {
+  const std::string why = import_changed(
+      [](nlohmann::json& d) { d["animations"][0]["channels"][0]["target"]["path"] = "foo"; });
+  EXPECT_NE(why.find("animations[0].channels[0].target.path: unknown path \"foo\""),
+            std::string::npos)
+      << why;
+}
+
+TEST_F(GltfJson, MoreNodesThanTheJointLimitAreRefused) {
+  const std::string why = import_changed([](nlohmann::json& d) {
+    for (int k = 0; k < kMaxJoints; ++k) d["nodes"].push_back({{"name", "n" + std::to_string(k)}});
+  });
+  EXPECT_NE(why.find("nodes: more than the limit of 10000"), std::string::npos) << why;
+}
+
+// ---- item 8: --units -----------------------------------------------------
+
+TEST_F(HostileInput, UnitsThatAreNoScaleAreRefused) {
+  const std::string bvh = in_quotes(test::fixture("stick_figure.bvh"));
+  for (const char* units : {"nan", "1e308", "inf", "0", "-1", "1e-300"})
+    expect_refused(run_penmime("fk " + bvh + " --units " + units), "--units");
+  EXPECT_EQ(run_penmime("fk " + bvh + " --units 0.01 --frames 0").exit_code, 0);
+}
+
+TEST_F(HostileInput, PositionsTooLargeInMetresAreRefused) {
+  std::string bvh = file_text(test::fixture("stick_figure.bvh"));
+  // The root's Xposition of every frame line becomes 3e38 (a float, in the file's units).
+  std::istringstream in(bvh);
+  std::string line, out;
+  bool frames = false;
+  while (std::getline(in, line)) {
+    if (frames && !line.empty()) line = "3e38" + line.substr(line.find(' '));
+    if (line.starts_with("Frame Time")) frames = true;
+    out += line + "\n";
+  }
+  write_text(dir_ / "huge.bvh", out);
+  expect_refused(run_penmime("fk " + in_quotes(dir_ / "huge.bvh") + " --units 1000"),
+                 "too large once in metres");
+}
+
+// ---- item 7: recipes -------------------------------------------------------
+
+std::string recipe_with(const std::string& example_fields, const std::string& top = "") {
+  return R"({"name": "r", )" + top + R"("examples": [{"file": "walk.bvh", "module": "locomotion")" +
+         example_fields + "}]}";
+}
+
+std::string recipe_error(const std::string& text) {
+  return import_error([&] { parse_recipe(text, "hostile.json"); });
+}
+
+TEST(HostileRecipe, FilesOutsideTheDataFolderAreRefused) {
+  for (const char* file : {"../outside.bvh", "clips/../../outside.bvh", "/etc/passwd", "//x.bvh"}) {
+    const std::string why = recipe_error(R"({"examples": [{"file": ")" + std::string(file) +
+                                         R"(", "module": "standing"}]})");
+    EXPECT_TRUE(why.starts_with("hostile.json: examples[0].file: '" + std::string(file) + "'"))
+        << why;
+  }
+}
+
+TEST(HostileRecipe, RangesBeyondTheFrameLimitAreRefused) {
+  for (const char* range : {"[0, 4294967297]", "[4294967296, 4294967297]", "[-1, 5]", "[0.5, 5]"}) {
+    const std::string why = recipe_error(recipe_with(R"(, "range": )" + std::string(range)));
+    EXPECT_NE(why.find("hostile.json: examples[0].range["), std::string::npos) << range << why;
+  }
+  EXPECT_EQ(recipe_error(recipe_with(R"(, "range": [0, 9999999])")), "");
+}
+
+TEST(HostileRecipe, ParameterAndConfigValuesOutOfBoundsAreRefused) {
+  const std::string param = recipe_error(recipe_with(R"(, "parameters": {"speed": 1e308})"));
+  EXPECT_NE(param.find("hostile.json: examples[0].parameters.speed: a parameter value must be"),
+            std::string::npos)
+      << param;
+  EXPECT_NE(param.find("1e+308"), std::string::npos) << param;
+  const std::string config = recipe_error(recipe_with("", R"("config": {"speed_gain": 1e308}, )"));
+  EXPECT_NE(config.find("hostile.json: config.speed_gain: speed_gain must be"), std::string::npos)
+      << config;
+  const std::string alpha = recipe_error(recipe_with("", R"("config": {"filter_alpha": 2}, )"));
+  EXPECT_NE(alpha.find("filter_alpha must be in (0, 1]"), std::string::npos) << alpha;
+  const std::string units = recipe_error(recipe_with(R"(, "units": 1e308)"));
+  EXPECT_NE(units.find("examples[0].units: metres per unit"), std::string::npos) << units;
+}
+
+TEST(HostileRecipe, UnknownParametersAndConfigKeysNameTheRecipeAndTheExample) {
+  const std::string param = recipe_error(recipe_with(R"(, "parameters": {"height": 1})"));
+  EXPECT_NE(param.find("hostile.json: examples[0].parameters.height: no parameter of module "
+                       "locomotion (its parameters: speed, angle"),
+            std::string::npos)
+      << param;
+  const std::string key = recipe_error(recipe_with("", R"("config": {"sped_gain": 1}, )"));
+  EXPECT_NE(key.find("hostile.json: config.sped_gain: no config key"), std::string::npos) << key;
+}
+
+TEST_F(HostileInput, ALinkInTheDataFolderToAFileOutsideIsRefused) {
+  fs::create_directories(dir_ / "data");
+  fs::copy_file(test::fixture("stick_figure.bvh"), dir_ / "outside.bvh");
+  fs::create_symlink(dir_ / "outside.bvh", dir_ / "data" / "walk.bvh");
+  write_text(dir_ / "recipe.json", R"({"examples": [{"file": "walk.bvh", "module": "standing"}]})");
+  const auto r = run_penmime("build " + in_quotes(dir_ / "recipe.json") + " --data " +
+                             in_quotes(dir_ / "data") + " -o " + in_quotes(dir_ / "out.pmset.sqlite"));
+  expect_refused(r, "leads outside --data");
+  EXPECT_FALSE(fs::exists(dir_ / "out.pmset.sqlite"));
+}
+
+// ---- item 4: pen time stamps, run's duration bound, --fps ------------------
+
+std::string trace_with_times(std::initializer_list<const char*> times) {
+  std::string text = "# penmime pen trace 1\nt,x,y,pressure,tilt_x,tilt_y,buttons,in_range\n";
+  for (const char* t : times) text += std::string(t) + ",100,100,0.1,0,0,0,1\n";
+  return text;
+}
+
+class HostileRun : public HostileInput {
+ protected:
+  test::CommandResult run_trace(const std::string& trace, const std::string& options = "") {
+    write_text(dir_ / "t.pen.csv", trace);
+    return run_penmime("run '" PENMIME_STUDIO_PACKAGE "' --pen " + in_quotes(dir_ / "t.pen.csv") +
+                       " " + options);
+  }
+};
+
+TEST_F(HostileRun, ATraceLongerThanTheDurationBoundIsRefused) {
+  expect_refused(run_trace(trace_with_times({"0", "1e5"})), "--max-duration");
+  expect_refused(run_trace(trace_with_times({"0", "10"}), "--max-duration 5"),
+                 "lasts 10 s, longer than the 5 s allowed");
+  EXPECT_EQ(run_trace(trace_with_times({"0", "10"}), "--max-duration 20 --fps 10").exit_code, 0);
+}
+
+TEST_F(HostileRun, TimeStampsNear1e14SecondsReplayInBoundedTime) {
+  for (const char* start : {"3e14", "1e15"}) {
+    const std::string second = std::to_string(std::stod(start) + 0.5);
+    const auto r = run_trace(trace_with_times({start, second.c_str()}), "--fps 30");
+    EXPECT_EQ(r.exit_code, 0) << start << ": " << r.err;
+  }
+}
+
+TEST_F(HostileRun, FpsThatIsNoNumberIsRefused) {
+  for (const char* fps : {"nan", "inf", "0", "1e9"})
+    expect_refused(run_trace(trace_with_times({"0", "1"}), std::string("--fps ") + fps), "--fps");
+}
+
+// ---- item 10: the package and trace a command replays ---------------------
+
+TEST_F(HostileRun, AMissingPackageIsNamedOnce) {
+  const auto r = run_penmime("run " + in_quotes(dir_ / "nosuch.pmpkg") + " --pen '" +
+                             test::fixture("../traces/slow_stroke.pen.csv") + "'");
+  expect_refused(r, "nosuch.pmpkg: no such file");
+  EXPECT_EQ(r.err.find("nosuch.pmpkg"), r.err.rfind("nosuch.pmpkg")) << r.err;
+}
+
+TEST_F(HostileRun, AMotionSetGivenAsAPackageSaysToExportIt) {
+  const std::string traces = test::fixture("../traces/slow_stroke.pen.csv");
+  const auto r = run_penmime("run '" PENMIME_STUDIO_SET "' --pen '" + traces + "'");
+  expect_refused(r, "a motion-set database, not a package: export it first");
+  expect_refused(run_penmime("metrics '" PENMIME_STUDIO_SET "'"), "export it first");
+}
+
+TEST_F(HostileRun, APenTraceOfZerosIsRefusedWithOneCleanLine) {
+  write_text(dir_ / "zeros.pen.csv", std::string(1 << 20, '\0'));
+  const auto r =
+      run_penmime("run '" PENMIME_STUDIO_PACKAGE "' --pen " + in_quotes(dir_ / "zeros.pen.csv"));
+  expect_refused(r, "zeros.pen.csv:1: expected the header");
+  EXPECT_EQ(r.err.find('\0'), std::string::npos);
+  EXPECT_LE(r.err.size(), 420u);
+}
+
+// ---- item 11: non-regular inputs -----------------------------------------
+
+// A FIFO without a writer would block open(); every reader refuses it first.
+TEST_F(HostileInput, AFifoIsRefusedWithoutBlocking) {
+  const fs::path fifo = dir_ / "fifo.pen.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expect_refused(run_penmime("run '" PENMIME_STUDIO_PACKAGE "' --pen " + in_quotes(fifo)),
+                 "not a regular file");
+  const fs::path bvh = dir_ / "fifo.bvh";
+  ASSERT_EQ(::mkfifo(bvh.c_str(), 0600), 0);
+  expect_refused(run_penmime("inspect " + in_quotes(bvh)), "not a regular file");
+  expect_refused(run_penmime("build " + in_quotes(fifo) + " --data " + in_quotes(dir_) + " -o " +
+                             in_quotes(dir_ / "x.pmset.sqlite")),
+                 "not a regular file");
+  expect_refused(run_penmime("run " + in_quotes(fifo) + " --pen '" +
+                             test::fixture("../traces/slow_stroke.pen.csv") + "'"),
+                 "not a regular file");
+}
+
+TEST_F(HostileInput, SynthRefusesAFileAsItsFolder) {
+  write_text(dir_ / "file", "x");
+  expect_refused(run_penmime("synth -o " + in_quotes(dir_ / "file")), "is not a folder");
+  EXPECT_EQ(file_text(dir_ / "file"), "x");
+}
+
+}  // namespace
+}  // namespace penmime

@@ -1,0 +1,166 @@
+// A motion-set database is untrusted input like any file (issue 21 items 5,
+// 10): rows the schema's checks should have kept out (a hand-edited file, a
+// tool that bypassed them) are refused when read, with one line naming the
+// set and exit code 2, never a crash or a bare bad_alloc. Each case corrupts
+// a copy of the studio set with SQL, checks switched off where needed.
+
+#include <sqlite3.h>
+
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "test_support.h"
+
+namespace penmime {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_penmime;
+
+class HostileSet : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::fresh_test_dir("hostile-set");
+    set_ = (dir_ / "studio.pmset.sqlite").string();
+    ASSERT_TRUE(fs::exists(PENMIME_STUDIO_SET)) << PENMIME_STUDIO_SET;
+    fs::copy_file(PENMIME_STUDIO_SET, set_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `sql` on the copy with CHECK constraints and foreign keys off.
+  void corrupt(const std::string& sql) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(set_.c_str(), &db), SQLITE_OK);
+    char* error = nullptr;
+    const std::string all =
+        "PRAGMA ignore_check_constraints = ON; PRAGMA foreign_keys = OFF; " + sql;
+    EXPECT_EQ(sqlite3_exec(db, all.c_str(), nullptr, nullptr, &error), SQLITE_OK)
+        << (error ? error : "") << "\n"
+        << sql;
+    sqlite3_free(error);
+    sqlite3_close(db);
+  }
+
+  // The first frames float of the first clip becomes `bits` (written through
+  // the C API: SQL's || would turn the BLOB into text).
+  void corrupt_first_float(uint32_t bits) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(set_.c_str(), &db), SQLITE_OK);
+    sqlite3_stmt* s = nullptr;
+    sqlite3_prepare_v2(db, "SELECT id, frames FROM clip ORDER BY id LIMIT 1", -1, &s, nullptr);
+    ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
+    const int64_t id = sqlite3_column_int64(s, 0);
+    std::string frames(static_cast<const char*>(sqlite3_column_blob(s, 1)),
+                       sqlite3_column_bytes(s, 1));
+    sqlite3_finalize(s);
+    std::memcpy(frames.data(), &bits, sizeof bits);
+    sqlite3_prepare_v2(db, "UPDATE clip SET frames = ? WHERE id = ?", -1, &s, nullptr);
+    sqlite3_bind_blob(s, 1, frames.data(), int(frames.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_int64(s, 2, id);
+    EXPECT_EQ(sqlite3_step(s), SQLITE_DONE);
+    sqlite3_finalize(s);
+    sqlite3_close(db);
+  }
+
+  // Every command that reads the set refuses it with one line about it
+  // (`set info --json` and `export` read everything, `set validate` the clips).
+  void expect_every_read_refused(const std::string& part, bool validate_reads_it = true) {
+    const std::string set = "'" + set_ + "'";
+    const std::string package = "'" + (dir_ / "out.pmpkg").string() + "'";
+    std::vector<std::string> commands{"set info --json " + set, "export " + set + " -o " + package};
+    if (validate_reads_it) commands.push_back("set validate " + set);
+    for (const std::string& command : commands) {
+      const test::CommandResult r = run_penmime(command);
+      EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << command << ": " << r.err;
+      EXPECT_NE(r.err.find(set_ + ": the set is damaged: "), std::string::npos)
+          << command << ": " << r.err;
+      EXPECT_NE(r.err.find(part), std::string::npos) << command << ": " << r.err;
+    }
+    EXPECT_FALSE(fs::exists(dir_ / "out.pmpkg"));
+  }
+
+  fs::path dir_;
+  std::string set_;
+};
+
+TEST_F(HostileSet, TheCopyReadsUnchanged) {
+  const test::CommandResult r = run_penmime("set info '" + set_ + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST_F(HostileSet, AnExampleWhoseLastFrameRunsPastItsClip) {
+  corrupt("UPDATE example SET last_frame = 100000 WHERE id = (SELECT MIN(id) FROM example)");
+  expect_every_read_refused("'s last frame (its clip has ");
+}
+
+TEST_F(HostileSet, AModuleKindOutsideTheSchemasList) {
+  corrupt("UPDATE module SET kind = 'dance' WHERE id = (SELECT MIN(id) FROM module)");
+  expect_every_read_refused("module kind 'dance' is not one of the schema's");
+  const test::CommandResult analyze = run_penmime("set analyze '" + set_ + "'");
+  EXPECT_EQ(analyze.exit_code, 2) << analyze.err;
+}
+
+TEST_F(HostileSet, FrameCountsNear2To31And2To63) {
+  for (const char* count : {"2147483647", "2147483648", "9223372036854775807", "-1"}) {
+    SetUp();
+    corrupt(std::string("UPDATE clip SET frame_count = ") + count);
+    expect_every_read_refused("frame count is ");
+    TearDown();
+  }
+}
+
+TEST_F(HostileSet, AFramesBlobOfTheWrongSize) {
+  corrupt("UPDATE clip SET frames = substr(frames, 1, 100)");
+  expect_every_read_refused("a frames BLOB of a wrong size");
+}
+
+TEST_F(HostileSet, NonFiniteFramesAndValues) {
+  corrupt_first_float(0x7fc00000);  // NaN
+  expect_every_read_refused("a non-finite value or a zero rotation");
+}
+
+TEST_F(HostileSet, AJointWhoseParentComesAfterIt) {
+  corrupt("UPDATE joint SET parent = 1000 WHERE idx = 3");
+  expect_every_read_refused("joint 3's parent is 1000");
+}
+
+TEST_F(HostileSet, UnknownKeyframeKindsAndParameterNames) {
+  corrupt("UPDATE keyframe SET kind = 'cartwheel'");
+  expect_every_read_refused("kind 'cartwheel' is not one of the schema's");
+  SetUp();
+  corrupt("UPDATE parameter SET name = 'wobble' WHERE rowid = (SELECT MIN(rowid) FROM parameter)");
+  expect_every_read_refused("'wobble' is not one of the schema's");
+}
+
+TEST_F(HostileSet, ConfigAndParameterValuesOutOfBounds) {
+  corrupt("INSERT OR REPLACE INTO config(key, value) VALUES ('speed_gain', 1e308)");
+  expect_every_read_refused("config: speed_gain must be", false);
+  SetUp();
+  corrupt("UPDATE parameter SET value = 1e999");  // +infinity
+  expect_every_read_refused("'s value is not a finite number");
+}
+
+// `set param` and `set config` refuse the values a recipe may not hold either.
+TEST_F(HostileSet, SetParamAndSetConfigRefuseValuesOutOfBounds) {
+  const std::string info_before = run_penmime("set info --json '" + set_ + "'").out;
+  const std::string set = "'" + set_ + "'";
+  const test::CommandResult param = run_penmime("set param " + set + " walk speed 1e308");
+  EXPECT_EQ(param.exit_code, 2) << param.err;
+  EXPECT_NE(param.err.find("a parameter value must be a number from -10000 to 10000, found 1e+308"),
+            std::string::npos)
+      << param.err;
+  for (const char* value : {"1e308", "nan", "-1", "inf"}) {
+    const test::CommandResult config = run_penmime("set config " + set + " speed_gain " + value);
+    EXPECT_EQ(config.exit_code, 2) << value << ": " << config.err;
+    EXPECT_NE(config.err.find("speed_gain must be a number from 0 to 1e6"), std::string::npos)
+        << value << ": " << config.err;
+    EXPECT_EQ(config.err.find("constraint"), std::string::npos) << config.err;
+  }
+  EXPECT_EQ(run_penmime("set info --json '" + set_ + "'").out, info_before);
+}
+
+}  // namespace
+}  // namespace penmime

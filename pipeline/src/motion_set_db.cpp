@@ -5,6 +5,7 @@
 #include <bit>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -80,6 +81,18 @@ double finite_real(const Statement& s, int column, const std::string& path,
                    const std::string& what) {
   const double v = s.real(column);
   if (s.is_null(column) || !std::isfinite(v)) damaged(path, what + " is not a finite number");
+  return v;
+}
+
+// A clip's frame time, within the limits (the engine divides by it).
+double frame_time_of(const Statement& s, int column, const std::string& path,
+                     const std::string& clip) {
+  const double v = finite_real(s, column, path, clip + "'s frame time");
+  if (!(v >= kMinFrameTime && v <= kMaxFrameTime)) {
+    char text[64];
+    std::snprintf(text, sizeof text, "'s frame time %g s is outside 1e-4 to 10 s", v);
+    damaged(path, clip + text);
+  }
   return v;
 }
 
@@ -235,8 +248,7 @@ std::string skeleton_difference(const Skeleton& set, const Skeleton& s,
 
 static ClipRecord clip_record(const Statement& s, const std::string& path) {
   const std::string what = "clip " + std::to_string(s.integer(0));
-  const double frame_time = finite_real(s, 4, path, what + "'s frame time");
-  if (!(frame_time > 0)) damaged(path, what + "'s frame time is not positive");
+  const double frame_time = frame_time_of(s, 4, path, what);
   return {s.integer(0), s.text(1),
           s.text(2),    s.text(3),
           frame_time,   bounded_int(s, 5, 1, kMaxFrames, path, what + "'s frame count")};
@@ -309,8 +321,7 @@ Clip MotionSetDb::load_clip(int64_t clip_id) {
   Clip clip;
   clip.name = s.text(0);
   clip.skeleton = skeleton();
-  clip.frame_time = finite_real(s, 1, path(), what + "'s frame time");
-  if (!(clip.frame_time > 0)) damaged(path(), what + "'s frame time is not positive");
+  clip.frame_time = frame_time_of(s, 1, path(), what);
   const int frames = bounded_int(s, 2, 1, kMaxFrames, path(), what + "'s frame count");
   // Sizes are checked before anything is allocated for them.
   const size_t poses = size_t(frames) * size_t(clip.skeleton.joint_count());

@@ -18,7 +18,10 @@ inline constexpr int kMaxHierarchyDepth = 1000;  // joints from the root to the 
 inline constexpr int kMaxFrames = 10'000'000;    // frames of a clip (46 h at 60 fps)
 inline constexpr double kMaxClipSamples = 5e7;   // frames x joints of a clip (1.4 GB of poses)
 inline constexpr size_t kMaxInputBytes = size_t{1} << 30;  // any file read whole (1 GiB)
-inline constexpr double kMinMetresPerUnit = 1e-6;          // --units and a recipe's "units"
+// Seconds per frame: 10 kHz to one frame in 10 s. The engine divides by it.
+inline constexpr double kMinFrameTime = 1e-4;
+inline constexpr double kMaxFrameTime = 10;
+inline constexpr double kMinMetresPerUnit = 1e-6;  // --units and a recipe's "units"
 inline constexpr double kMaxMetresPerUnit = 1e3;
 // |value| of an example parameter: m/s, degrees (per second), metres.
 inline constexpr double kMaxParameterMagnitude = 1e4;

@@ -8,8 +8,7 @@
 #include <cstring>
 #include <vector>
 
-#include "fuzz_checks.h"
-#include "penmime/figure.h"
+#include "fuzz_figure.h"
 #include "penmime/package.h"
 
 namespace {
@@ -18,26 +17,13 @@ void store_u64(uint8_t* p, uint64_t v) {
   for (int b = 0; b < 8; ++b) p[b] = uint8_t(v >> (8 * b));
 }
 
-// A second of a pen stroke with a press and a release: locomotion, a jump.
-void drive(const penmime::MotionSet& set) {
-  penmime::Figure figure(set);
-  for (int frame = 0; frame < 60; ++frame) {
-    const double t = frame / 60.0;
-    const penmime::PenSample pen{t, float(100 + 80 * t),  100, frame < 40 ? 0.5f : 0.0f, 0,
-                                 0, frame < 40 ? 1u : 0u, true};
-    figure.update(1 / 60.0, {&pen, 1});
-    for (const Eigen::Affine3f& m : figure.world_transforms())
-      penmime::fuzz::check(m.matrix().allFinite(), "a joint transform that is not finite");
-  }
-}
-
 void load(const uint8_t* data, size_t size) {
   const penmime::PackageLoadResult result = penmime::load_package(data, size);
   if (!result) {
     penmime::fuzz::check_one_line(result.error);
     return;
   }
-  drive(*result.set);
+  penmime::fuzz::drive_figure(*result.set);
 }
 
 }  // namespace

@@ -112,6 +112,16 @@ TEST_F(HostileSet, FrameCountsNear2To31And2To63) {
   }
 }
 
+// fuzz_motion_set's first find: 2.7e-322 s reached the blending (SEGV).
+TEST_F(HostileSet, FrameTimesOutsideTheLimits) {
+  for (const char* seconds : {"2.7e-322", "1e-300", "1e300"}) {
+    SetUp();
+    corrupt(std::string("UPDATE clip SET frame_time = ") + seconds);
+    expect_every_read_refused("s is outside 1e-4 to 10 s");
+    TearDown();
+  }
+}
+
 TEST_F(HostileSet, AFramesBlobOfTheWrongSize) {
   corrupt("UPDATE clip SET frames = substr(frames, 1, 100)");
   expect_every_read_refused("a frames BLOB of a wrong size");

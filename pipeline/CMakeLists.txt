@@ -7,6 +7,7 @@ add_library(penmime_pipeline
   src/bvh_writer.cpp
   src/gltf_reader.cpp
   src/gltf_external_files.cpp
+  src/gltf_json_checks.cpp
   src/joint_naming.cpp
   src/world_frame.cpp
   src/import.cpp
@@ -55,6 +56,7 @@ add_executable(penmime
   cli/synth_command.cpp
   cli/progress_bar.cpp
   cli/run_command.cpp
+  cli/runtime_inputs.cpp
   cli/tablet_command.cpp
   cli/metrics_command.cpp
   cli/metrics_report.cpp

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "penmime/blend_weights.h"
+#include "penmime/input_limits.h"
 #include "penmime/package.h"
 #include "penmime/pose_blend.h"
 

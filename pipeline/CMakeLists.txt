@@ -7,6 +7,8 @@ add_library(penmime_pipeline
   src/bvh_writer.cpp
   src/gltf_reader.cpp
   src/joint_naming.cpp
+  src/joint_roles.cpp
+  src/retarget.cpp
   src/world_frame.cpp
   src/import.cpp
   src/root_motion.cpp
@@ -27,6 +29,8 @@ add_library(penmime_pipeline
   src/set_assembly.cpp
   src/set_validation.cpp
   src/recipe.cpp
+  src/set_borrow.cpp
+  src/studio_set.cpp
   src/gltf_writer.cpp
   src/studio_rig.cpp src/studio_animation.cpp src/studio_gait.cpp src/studio_in_place.cpp src/studio_motions.cpp
 )
@@ -34,8 +38,11 @@ add_library(penmime_pipeline
 # and each later version's migration (sql/migration_*.sql) beside it.
 file(READ sql/schema.sql PENMIME_SCHEMA_SQL)
 file(READ sql/migration_2_mesh.sql PENMIME_MIGRATION_2_SQL)
+file(READ sql/migration_3_borrowed.sql PENMIME_MIGRATION_3_SQL)
+file(READ ${PROJECT_SOURCE_DIR}/motionsets/studio/recipe.json PENMIME_STUDIO_RECIPE)
 configure_file(sql/schema_sql.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/schema_sql.h @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS sql/schema.sql sql/migration_2_mesh.sql)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS sql/schema.sql sql/migration_2_mesh.sql
+  sql/migration_3_borrowed.sql ${PROJECT_SOURCE_DIR}/motionsets/studio/recipe.json)
 target_include_directories(penmime_pipeline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(penmime_pipeline PRIVATE PENMIME_VERSION="${PROJECT_VERSION}")
 target_include_directories(penmime_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -57,6 +64,7 @@ add_executable(penmime
   cli/tablet_command.cpp
   cli/metrics_command.cpp
   cli/metrics_report.cpp
+  cli/retarget_command.cpp
 )
 target_link_libraries(penmime PRIVATE penmime_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(PENMIME_TABLET)

@@ -29,6 +29,7 @@ target_link_libraries(motion_set_db_test PRIVATE SQLite::SQLite3)
 penmime_test(pen_interface_test unit/pen_interface_test.cpp)
 penmime_test(motion_engine_test unit/motion_engine_test.cpp unit/allocation_counter.cpp)
 penmime_test(studio_test unit/studio_test.cpp)
+penmime_test(retarget_test unit/retarget_test.cpp)
 penmime_test(scenario_test unit/scenario_test.cpp)
 target_compile_definitions(scenario_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"

@@ -5,13 +5,14 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "penmime/pipeline/retarget.h"
 
 namespace penmime::cli {
 namespace {
 
 struct InspectArgs {
   std::string file;
-  bool json = false;
+  bool json = false, roles = false;
   ImportOptions import;
 };
 
@@ -106,6 +107,34 @@ void print_text(const NormalisedAsset& n) {
   }
 }
 
+// The joint map retargeting finds (`--roles`), and the reference it measures from.
+int print_roles(const NormalisedAsset& n, bool json) {
+  RetargetProfile p;
+  try {
+    p = make_profile(n.asset.clips.front());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(n.asset.path + ": " + e.what());
+  }
+  const Skeleton& s = p.skeleton;
+  if (json) {
+    nlohmann::ordered_json j;
+    j["file"] = n.asset.path;
+    j["method"] = p.roles.method;
+    j["roles"] = nlohmann::ordered_json::parse(roles_json(p.roles, s));
+    j["reference"] = p.base_source;
+    j["leg_length_m"] = p.leg_length;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%s: joint roles by %s; reference pose: %s; leg length %.3f m\n",
+              n.asset.path.c_str(), p.roles.method.c_str(), p.base_source.c_str(), p.leg_length);
+  for (const auto& [role, joint] : p.roles.entries())
+    std::printf("  %-16s %s\n", role.c_str(), s.names[joint].c_str());
+  for (const std::string& role : role_names())
+    if (role != "spine" && p.roles.joint(role) < 0) std::printf("  %-16s (none)\n", role.c_str());
+  return 0;
+}
+
 }  // namespace
 
 void add_inspect_command(CLI::App& app, CommandBody& body) {
@@ -113,10 +142,12 @@ void add_inspect_command(CLI::App& app, CommandBody& body) {
   CLI::App* cmd = app.add_subcommand("inspect", "skeleton, clips, fps, duration, height, units");
   cmd->add_option("FILE", args->file, "a .bvh, .gltf or .glb file")->required();
   cmd->add_flag("--json", args->json, "print JSON");
+  cmd->add_flag("--roles", args->roles, "the joint map retargeting finds (pelvis, spine, legs...)");
   args->import.add_to(*cmd);
   cmd->callback([args, &body] {
     body = [args] {
       const NormalisedAsset n = import_normalised(args->file, args->import, false);
+      if (args->roles) return print_roles(n, args->json);
       if (args->json)
         std::cout << inspect_json(n).dump(2) << "\n";
       else

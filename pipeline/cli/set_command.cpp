@@ -1,4 +1,4 @@
-// `penmime set new|add|mark|analyze|validate|info|param|config`: motion-set
+// `penmime set new|add|mark|analyze|validate|info|param|config|borrow|unborrow`: motion-set
 // database work (DESIGN §4, §8). Each subcommand is one edit of the set.
 
 #include <cmath>
@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "penmime/pipeline/set_borrow.h"
 #include "penmime/pipeline/set_edits.h"
 #include "penmime/pipeline/set_validation.h"
 #include "progress_bar.h"
@@ -108,6 +109,7 @@ nlohmann::ordered_json info_json(MotionSetDb& set, const Validation& v) {
   j["clips"] = clips;
   nlohmann::ordered_json modules = nlohmann::ordered_json::array();
   const std::vector<ExampleRecord> examples = set.examples();
+  const std::vector<BorrowedClip> borrowed = borrowed_clips(set);
   for (const ModuleCheck& m : v.modules) {
     nlohmann::ordered_json module;
     module["module"] = module_name(m.module);
@@ -127,11 +129,19 @@ nlohmann::ordered_json info_json(MotionSetDb& set, const Validation& v) {
       for (const ParameterRecord& p : set.parameters(e.id))
         params[std::string(parameter_name(p.name))] = {
             {"value", p.value}, {"source", p.manual ? "manual" : "computed"}};
+      nlohmann::ordered_json from;  // null for the set's own examples
+      for (const BorrowedClip& b : borrowed)
+        if (b.clip_id == e.clip_id)
+          from = {{"set", b.source_set},
+                  {"name", b.source_name},
+                  {"clip", b.source_clip},
+                  {"leg_ratio", b.leg_ratio}};
       list.push_back({{"name", e.name},
                       {"clip_id", e.clip_id},
                       {"frames", {e.first_frame, e.last_frame}},
                       {"keyframes", keys},
-                      {"parameters", params}});
+                      {"parameters", params},
+                      {"borrowed_from", from}});
     }
     module["examples"] = list;
     modules.push_back(module);
@@ -148,9 +158,11 @@ nlohmann::ordered_json info_json(MotionSetDb& set, const Validation& v) {
 }
 
 void print_info(MotionSetDb& set, const Validation& v) {
-  std::printf("%s: motion set '%s', %d joints, %zu clips\n", set.path().c_str(), set.name().c_str(),
-              set.skeleton().joint_count(), set.clips().size());
+  std::printf("%s: motion set '%s', %d joints, %zu clips, %zu modules\n", set.path().c_str(),
+              set.name().c_str(), set.skeleton().joint_count(), set.clips().size(),
+              v.modules.size());
   const std::vector<ExampleRecord> examples = set.examples();
+  const std::vector<BorrowedClip> borrowed = borrowed_clips(set);
   for (const ModuleCheck& m : v.modules) {
     std::printf("module %s\n  keyframe sequence: %s\n", std::string(module_name(m.module)).c_str(),
                 keyframe_sequence_text(m.sequence).c_str());
@@ -160,6 +172,10 @@ void print_info(MotionSetDb& set, const Validation& v) {
       for (const ParameterRecord& p : set.parameters(e.id))
         std::printf(" %s=%.3f%s", std::string(parameter_name(p.name)).c_str(), p.value,
                     p.manual ? "(manual)" : "");
+      for (const BorrowedClip& b : borrowed)
+        if (b.clip_id == e.clip_id)
+          std::printf("  borrowed from '%s' (%s, clip %s, leg ratio %.3f)", b.source_name.c_str(),
+                      b.source_set.c_str(), b.source_clip.c_str(), b.leg_ratio);
       std::printf("\n");
     }
   }
@@ -167,7 +183,7 @@ void print_info(MotionSetDb& set, const Validation& v) {
 }
 
 struct SetArgs {
-  std::string set, name, clip, module, range, cycles, example, keyframes, parameter, key;
+  std::string set, name, clip, module, range, cycles, example, keyframes, parameter, key, from, map;
   std::vector<std::string> files;
   double value = NAN;
   bool auto_mark = false, json = false, clear = false;
@@ -349,6 +365,49 @@ void add_config(CLI::App& set_cmd, CommandBody& body) {
   });
 }
 
+void add_borrow(CLI::App& set_cmd, CommandBody& body) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd = set_cmd.add_subcommand(
+      "borrow", "add another set's examples of a module, retargeted onto this set's skeleton");
+  cmd->add_option("SET", a->set)->required();
+  cmd->add_option("--from", a->from, "the .pmset.sqlite file to borrow from")->required();
+  cmd->add_option("--module", a->module, "the module to borrow")->required();
+  cmd->add_option("--map", a->map, "joint-map override: {\"source\": {...}, \"target\": {...}}");
+  cmd->callback([a, &body] {
+    body = [a] {
+      const ModuleKind module = module_option(a->module);
+      const MapOverride map = a->map.empty() ? MapOverride{} : read_map_override(a->map);
+      MotionSetDb set = MotionSetDb::open(a->set, true);
+      const BorrowReport r = borrow_module(set, a->from, module, map);
+      print_list("borrowed examples", r.examples_added);
+      if (!r.examples_present.empty())
+        print_list("already borrowed (no change)", r.examples_present);
+      std::printf("module %s from %s, leg ratio %.3f\n", a->module.c_str(), a->from.c_str(),
+                  r.leg_ratio);
+      print_warnings(r.warnings);
+      return 0;
+    };
+  });
+}
+
+void add_unborrow(CLI::App& set_cmd, CommandBody& body) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd = set_cmd.add_subcommand("unborrow", "remove borrowed examples (of one module)");
+  cmd->add_option("SET", a->set)->required();
+  cmd->add_option("--module", a->module, "only this module's (default: every borrowed example)");
+  cmd->callback([a, &body] {
+    body = [a] {
+      const std::optional<ModuleKind> module =
+          a->module.empty() ? std::nullopt : std::optional(module_option(a->module));
+      MotionSetDb set = MotionSetDb::open(a->set, true);
+      const std::vector<std::string> removed = unborrow(set, module);
+      if (removed.empty()) std::printf("no borrowed examples (no change)\n");
+      print_list("removed", removed);
+      return 0;
+    };
+  });
+}
+
 }  // namespace
 
 void add_set_command(CLI::App& app, CommandBody& body) {
@@ -362,6 +421,8 @@ void add_set_command(CLI::App& app, CommandBody& body) {
   add_info(*set_cmd, body);
   add_param(*set_cmd, body);
   add_config(*set_cmd, body);
+  add_borrow(*set_cmd, body);
+  add_unborrow(*set_cmd, body);
 }
 
 }  // namespace penmime::cli

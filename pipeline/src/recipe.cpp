@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/set_borrow.h"
+#include "penmime/pipeline/studio_set.h"
 
 namespace penmime {
 namespace {
@@ -103,6 +105,24 @@ struct RecipeReader {
     if (e.contains("forward")) out.add.world.forward = axis(e["forward"], where + ".forward");
     return out;
   }
+
+  RecipeBorrow borrow(const json& b, const std::string& where) const {
+    only_keys(b, where, {"from", "module", "map"});
+    RecipeBorrow out;
+    if (!b.contains("from")) fail(where, "missing \"from\"");
+    out.from = text(b["from"], where + ".from");
+    if (!b.contains("module")) fail(where, "missing \"module\"");
+    const std::string module = text(b["module"], where + ".module");
+    const std::optional<ModuleKind> m = parse_module(module);
+    if (!m) fail(where + ".module", "unknown module '" + module + "'");
+    out.module = *m;
+    if (b.contains("map")) {
+      if (!b["map"].is_object())
+        fail(where + ".map", "expected {\"source\": {...}, \"target\": {...}}");
+      out.map = b["map"].dump();
+    }
+    return out;
+  }
 };
 
 // "path:line: reason" from nlohmann's parse error, whose byte offset locates it.
@@ -114,6 +134,35 @@ struct RecipeReader {
   const size_t colon = reason.find(": ", reason.find("parse error"));
   if (colon != std::string::npos) reason = reason.substr(colon + 2);
   throw_import_error(path, line, reason);
+}
+
+// The recipe's borrowed modules; the studio set, when one comes from it, is
+// built once beside the set being built and removed afterwards.
+void borrow_modules(MotionSetDb& set, const Recipe& recipe, const std::string& data_dir,
+                    const std::string& temp) {
+  namespace fs = std::filesystem;
+  const std::string studio = temp + "-studio.pmset.sqlite";
+  const auto remove_studio = [&] {
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(studio + suffix);
+  };
+  try {
+    for (size_t i = 0; i < recipe.borrows.size(); ++i) {
+      const RecipeBorrow& b = recipe.borrows[i];
+      std::string from = (fs::path(data_dir) / b.from).string();
+      if (b.from == "studio") {
+        if (!fs::exists(studio)) build_studio_set(studio);
+        from = studio;
+      }
+      const MapOverride map =
+          b.map.empty() ? MapOverride{}
+                        : parse_map_override(b.map, "borrow[" + std::to_string(i) + "].map");
+      borrow_module(set, from, b.module, map, b.from == "studio" ? "studio (built in)" : b.from);
+    }
+  } catch (...) {
+    remove_studio();
+    throw;
+  }
+  remove_studio();
 }
 
 }  // namespace
@@ -137,7 +186,7 @@ Recipe parse_recipe(std::string_view text, const std::string& path) {
     throw ImportError(path + ": " + what.substr(what.find("] ") + 2));
   }
   const RecipeReader reader{path};
-  reader.only_keys(root, "recipe", {"name", "config", "examples"});
+  reader.only_keys(root, "recipe", {"name", "config", "examples", "borrow"});
   Recipe recipe;
   recipe.name = root.contains("name") ? reader.text(root["name"], "name")
                                       : std::filesystem::path(path).stem().string();
@@ -147,6 +196,12 @@ Recipe parse_recipe(std::string_view text, const std::string& path) {
   for (size_t i = 0; i < root["examples"].size(); ++i)
     recipe.examples.push_back(
         reader.example(root["examples"][i], "examples[" + std::to_string(i) + "]"));
+  if (root.contains("borrow")) {
+    if (!root["borrow"].is_array()) reader.fail("borrow", "expected an array");
+    for (size_t i = 0; i < root["borrow"].size(); ++i)
+      recipe.borrows.push_back(
+          reader.borrow(root["borrow"][i], "borrow[" + std::to_string(i) + "]"));
+  }
   return recipe;
 }
 
@@ -175,6 +230,7 @@ void build_set(const Recipe& recipe, const std::string& data_dir, const std::str
             set_manual_parameter(set, example, name, value);
       }
       for (const auto& [key, value] : recipe.config) set_config_value(set, key, value);
+      borrow_modules(set, recipe, data_dir, temp);
       if (progress) progress(recipe.examples.size(), recipe.examples.size(), "");
     }
     // The old set's WAL must not outlive it: it would be replayed into the new file.

@@ -336,12 +336,13 @@ TEST_F(MotionSetCommands, SkinnedMeshOfTheFirstGltfRoundTrips) {
 
 TEST_F(MotionSetCommands, VersionOneSetMigratesAndTakesAMesh) {
   PENMIME_SHARED_OR_SKIP(robot, "gltf/RobotExpressive.glb");
-  // A version 1 file is a version 2 one without the mesh table.
+  // A version 1 file is a version 3 one without the mesh and borrowed tables.
   const std::string set = walk_set();
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(set.c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db,
-                         "DROP TABLE mesh; UPDATE meta SET value = '1' WHERE key = "
+                         "DROP TABLE mesh; DROP TABLE borrowed; UPDATE meta SET value = '1' "
+                         "WHERE key = "
                          "'schema_version'",
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
@@ -389,7 +390,7 @@ TEST(RecipeReader, OverflowingNumbersAndControlCharactersGiveOneLine) {
   EXPECT_EQ(error_of(R"({"examples": [{"file": "a.bvh", "module": "standing", "units": 6e666}]})"),
             "r.json: number overflow parsing '6e666'");
   EXPECT_EQ(error_of("{\"bad\\nkey\": 1, \"examples\": []}"),
-            "r.json: recipe: unknown key 'bad?key' (known: name, config, examples)");
+            "r.json: recipe: unknown key 'bad?key' (known: name, config, examples, borrow)");
 }
 
 }  // namespace

@@ -17,7 +17,7 @@
 
 namespace penmime {
 
-inline constexpr int kSchemaVersion = 2;  // 2: the skinned mesh
+inline constexpr int kSchemaVersion = 3;  // 2: the skinned mesh; 3: borrowed clips
 
 struct ClipRecord {
   int64_t id = 0;

@@ -15,6 +15,12 @@
 //        "name": "walk",              optional: the example's name
 //        "parameters": {"tilt": 0},   optional: manual values
 //        "units": 0.01, "up": "+y", "forward": "+z"}   optional: override detection
+//     ],
+//     "borrow": [                     optional: modules the data lacks (set_borrow.h)
+//       {"from": "studio",            the built-in studio set, or a .pmset.sqlite
+//                                     file relative to --data
+//        "module": "jump",
+//        "map": {"target": {"left_toe": null}}}   optional: joint-map override
 //     ]
 //   }
 
@@ -33,10 +39,17 @@ struct RecipeExample {
   std::map<std::string, double> parameters;
 };
 
+struct RecipeBorrow {
+  std::string from;  // "studio", or a set file relative to the data folder
+  ModuleKind module = ModuleKind::jump;
+  std::string map;   // {"source": ..., "target": ...} as JSON text, or ""
+};
+
 struct Recipe {
   std::string name;
   std::map<std::string, double> config;
   std::vector<RecipeExample> examples;
+  std::vector<RecipeBorrow> borrows;  // applied after the examples, in order
 };
 
 // Throws ImportError: "path:line: reason" for JSON syntax, "path: examples[2].module:

@@ -60,13 +60,6 @@ Limb limb_of(const std::string& name) {
   return Limb::none;
 }
 
-bool descends_from(const Skeleton& s, int joint, int ancestor) {
-  if (joint < 0 || ancestor < 0) return false;
-  for (int j = s.parents[joint]; j >= 0; j = s.parents[j])
-    if (j == ancestor) return true;
-  return false;
-}
-
 int common_ancestor(const Skeleton& s, int a, int b) {
   if (a < 0) return b;
   if (b < 0) return a;
@@ -286,6 +279,13 @@ int* role_slot(RoleMap& r, const std::string& role) {
 }
 
 }  // namespace
+
+bool descends_from(const Skeleton& s, int joint, int ancestor) {
+  if (joint < 0 || ancestor < 0) return false;
+  for (int j = s.parents[joint]; j >= 0; j = s.parents[j])
+    if (j == ancestor) return true;
+  return false;
+}
 
 const std::vector<std::string>& role_names() {
   static const std::vector<std::string> names = [] {

@@ -31,12 +31,6 @@ Eigen::Vector3f at(const Transforms& world, int j) {
   return world[j].translation();
 }
 
-bool descends_from(const Skeleton& s, int joint, int ancestor) {
-  for (int j = s.parents[joint]; j >= 0; j = s.parents[j])
-    if (j == ancestor) return true;
-  return false;
-}
-
 // The toe's End Site when it has a length: the tip, the last point to leave the ground.
 int toe_tip(const Skeleton& s, int toe) {
   if (toe < 0) return -1;

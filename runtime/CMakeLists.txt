@@ -10,6 +10,7 @@ add_library(penmime_runtime
   src/package_reader.cpp
   src/timewarp.cpp
   src/pose_blend.cpp
+  src/root_correction.cpp
   src/leg_ik.cpp
   src/foot_constraints.cpp
   src/posture_layer.cpp

@@ -13,6 +13,7 @@
 #include "penmime/leg_ik.h"
 #include "penmime/pose_blend.h"
 #include "penmime/posture_layer.h"
+#include "penmime/root_correction.h"
 #include "penmime/timewarp.h"
 
 namespace penmime {
@@ -43,6 +44,7 @@ bool has_blend_tracks(const Module& m, int joints) {
   const BlendTracks& t = m.blend_tracks;
   if (t.reference.size() != static_cast<size_t>(joints) || t.rows.size() != m.examples.size() ||
       t.roots.size() != m.examples.size() || t.frames.size() != m.examples.size() ||
+      t.mean_root.size() != m.examples.size() ||
       t.fixed_translation.size() != static_cast<size_t>(joints))
     return false;
   for (const JointRun& r : t.moving_translations)
@@ -345,6 +347,14 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
                                             locate_frame(clip, t0), active_at[k]);
     velocity += active_weight[k] / (t1 - t0) * step.offset;
     yaw_rate += active_weight[k] / (t1 - t0) * step.yaw;
+  }
+  if (options.root_correction) {
+    const ParameterValues& p = blend_parameters();
+    const RootCorrection c =
+        root_correction(*module, active, active_weight, p[static_cast<int>(Parameter::speed)],
+                        p[static_cast<int>(Parameter::angle)]);
+    velocity = c.apply(velocity);
+    yaw_rate += c.yaw_rate_offset;
   }
   velocity = (1 - held_share) * velocity + held_share * held.velocity;
   yaw_rate = (1 - held_share) * yaw_rate + held_share * held.yaw_rate;

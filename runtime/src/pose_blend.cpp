@@ -10,6 +10,7 @@
 #endif
 
 #include "cpu_clones.h"
+#include "penmime/root_correction.h"
 
 namespace penmime {
 namespace {
@@ -347,6 +348,7 @@ void derive_example_frames(const Module& m, BlendTracks& tracks) {
     for (size_t f = 0; f < track.size(); f += 4) pelvis.add(track[f].pelvis_rotation);
   tracks.pelvis_reference = pelvis.result();
   tracks.frames.resize(tracks.roots.size());
+  tracks.mean_root.resize(tracks.roots.size());
   for (size_t i = 0; i < tracks.roots.size(); ++i) {
     const std::vector<RootSample>& track = tracks.roots[i];
     const Example& e = m.examples[i];
@@ -362,6 +364,7 @@ void derive_example_frames(const Module& m, BlendTracks& tracks) {
       fill_row_root(tracks, e.motion, static_cast<int>(f), track[f],
                     &tracks.rows[i][f * tracks.layout.floats]);
     }
+    tracks.mean_root[i] = mean_root_motion(out, e.motion.duration());
     // Each contact's frames: those near it (a frame's margin either way, in
     // double, so that no rounding leaves one out), each then tested exactly.
     const double last_frame = static_cast<double>(track.size()) - 1;

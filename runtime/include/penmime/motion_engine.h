@@ -31,6 +31,9 @@ using GroundHeight = float (*)(const void* user, float x, float z);
 struct EngineOptions {
   bool foot_constraints = true;  // off: raw blended feet (to measure what the IK does)
   bool posture_layer = true;
+  // Each cycle's mean root motion moved to what the module's parameters ask
+  // (root_correction.h); off: the blend's own (to measure what it does).
+  bool root_correction = true;
   // nullptr: the flat ground y = 0. The pelvis keeps its height above the
   // ground under the character frame, each foot its height above the ground under it.
   GroundHeight ground = nullptr;

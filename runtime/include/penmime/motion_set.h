@@ -100,6 +100,13 @@ struct JointRun {
   int first = 0, count = 0;  // joints first .. first + count - 1
 };
 
+// An example's mean root motion over its whole clip, in its character frame
+// (x, z m/s; rad/s): what root_correction.h compares with a request.
+struct MeanRootMotion {
+  Eigen::Vector2f velocity = Eigen::Vector2f::Zero();
+  float yaw_rate = 0;
+};
+
 // One frame of an example as an update reads it, besides its blend row:
 // derived from the root samples and the contacts (derive_example_frames).
 struct ExampleFrame {
@@ -138,6 +145,7 @@ struct BlendTracks {
   std::vector<std::vector<float>> rows;
   Eigen::Quaternionf pelvis_reference = Eigen::Quaternionf::Identity();  // in the character frame
   std::vector<std::vector<ExampleFrame>> frames;                         // per example: frame_count
+  std::vector<MeanRootMotion> mean_root;  // per example (root_correction.h)
 };
 
 struct Module {

@@ -12,6 +12,8 @@ add_library(penmime_pipeline
   src/root_motion.cpp
   src/figure_recording.cpp
   src/leg_joints.cpp
+  src/body_root.cpp
+  src/in_place_travel.cpp
   src/foot_contacts.cpp
   src/keyframes.cpp
   src/segmentation.cpp
@@ -26,6 +28,7 @@ add_library(penmime_pipeline
   src/set_edits.cpp
   src/set_assembly.cpp
   src/set_validation.cpp
+  src/example_checks.cpp
   src/recipe.cpp
   src/gltf_writer.cpp
   src/studio_rig.cpp src/studio_animation.cpp src/studio_gait.cpp src/studio_in_place.cpp src/studio_motions.cpp

@@ -22,7 +22,9 @@ void add_build_command(CLI::App& app, CommandBody& body) {
   cmd->callback([a, &body] {
     body = [a] {
       const Recipe recipe = read_recipe(a->recipe);
-      build_set(recipe, a->data, a->output, a->force, terminal_progress("building"));
+      const std::vector<std::string> warnings =
+          build_set(recipe, a->data, a->output, a->force, terminal_progress("building"));
+      for (const std::string& w : warnings) std::printf("warning: %s\n", w.c_str());
       std::printf("built %s ('%s') from %zu recipe entries\n", a->output.c_str(),
                   recipe.name.c_str(), recipe.examples.size());
       return 0;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "penmime/pipeline/body_root.h"
 
 namespace penmime::cli {
 namespace {
@@ -34,6 +35,36 @@ MeshSummary summarise_meshes(const Asset& a) {
   return m;
 }
 
+// The body root and why; the joints above it and in which clips they move.
+struct BodyRootSummary {
+  BodyRoot root;
+  std::vector<std::string> above;
+  std::string motion_above;
+};
+
+BodyRootSummary summarise_body_root(const Asset& a) {
+  const Skeleton& s = a.skeleton();
+  BodyRootSummary out{find_body_root(s), {}, ""};
+  for (int j = s.parents[out.root.joint]; j >= 0; j = s.parents[j])
+    out.above.insert(out.above.begin(), s.names[j]);
+  if (out.above.empty()) return out;
+  size_t moving = 0;
+  std::string example;
+  for (const Clip& c : a.clips)
+    if (!moving_joints_above(c, out.root.joint).empty() && moving++ == 0) example = c.name;
+  out.motion_above = moving == 0 ? "static in every clip"
+                                 : "moving in " + std::to_string(moving) + " of " +
+                                       std::to_string(a.clips.size()) + " clips (e.g. '" + example +
+                                       "'): the pelvis's world position still counts";
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 nlohmann::ordered_json inspect_json(const NormalisedAsset& n) {
   const Asset& a = n.asset;
   const Skeleton& s = a.skeleton();
@@ -51,6 +82,11 @@ nlohmann::ordered_json inspect_json(const NormalisedAsset& n) {
                                      : nlohmann::ordered_json(s.names[s.parents[k]])}});
   j["joint_count"] = s.joint_count();
   j["joints"] = joints;
+  const BodyRootSummary root = summarise_body_root(a);
+  j["body_root"] = {{"joint", s.names[root.root.joint]},
+                    {"reason", root.root.reason},
+                    {"above", root.above},
+                    {"above_motion", root.motion_above}};
   nlohmann::ordered_json clips = nlohmann::ordered_json::array();
   for (const Clip& c : a.clips)
     clips.push_back({{"name", c.name},
@@ -94,6 +130,11 @@ void print_text(const NormalisedAsset& n) {
   std::printf("joints: %d\n", s.joint_count());
   std::fflush(stdout);
   print_hierarchy(s, 0, 0);
+  const BodyRootSummary root = summarise_body_root(a);
+  std::printf("body root: %s — %s", s.names[root.root.joint].c_str(), root.root.reason.c_str());
+  if (!root.above.empty())
+    std::printf("; above it: %s, %s", joined(root.above).c_str(), root.motion_above.c_str());
+  std::printf("\n");
   std::printf("clips: %zu\n", a.clips.size());
   for (const Clip& c : a.clips)
     std::printf("  %-24s %6d frames  %8.3f fps  %8.3f s\n", c.name.c_str(), c.frame_count, c.fps(),

@@ -28,7 +28,7 @@ double rounded(double v, double scale = 1e4) {
 
 nlohmann::ordered_json frame_line(const Figure& f) {
   using nlohmann::ordered_json;
-  const Eigen::Vector3f root = f.world_transforms()[0].translation();
+  const Eigen::Vector3f root = f.root_position();
   const ParameterValues& p = f.parameters();
   ordered_json params = ordered_json::object();
   for (int k = 0; k < kParameterCount; ++k)

@@ -167,7 +167,8 @@ void print_info(MotionSetDb& set, const Validation& v) {
 }
 
 struct SetArgs {
-  std::string set, name, clip, module, range, cycles, example, keyframes, parameter, key;
+  std::string set, name, clip, module, range, cycles, example, keyframes, parameter, key,
+      root_motion;
   std::vector<std::string> files;
   double value = NAN;
   bool auto_mark = false, json = false, clear = false;
@@ -199,6 +200,10 @@ void add_add(CLI::App& set_cmd, CommandBody& body) {
   cmd->add_option("--cycles", a->cycles, "examples of one gait cycle: every | middle")
       ->check(CLI::IsMember({"every", "middle"}));
   cmd->add_option("--name", a->name, "the example's name (default: from the clip)");
+  cmd->add_option("--root-motion", a->root_motion,
+                  "auto (default: travel from the planted feet for an in-place clip of a "
+                  "travelling module, with a warning) | keep | from-feet")
+      ->check(CLI::IsMember({"auto", "keep", "from-feet"}));
   a->import.add_to(*cmd);
   cmd->callback([a, &body] {
     body = [a] {
@@ -211,6 +216,7 @@ void add_add(CLI::App& set_cmd, CommandBody& body) {
       if (!a->cycles.empty())
         r.cycles = a->cycles == "every" ? CycleSplit::every_cycle : CycleSplit::middle_cycle;
       if (!a->name.empty()) r.name = a->name;
+      if (!a->root_motion.empty()) r.root_motion = *parse_root_motion(a->root_motion);
       MotionSetDb set = MotionSetDb::open(a->set, true);
       const AddReport report = add_to_set(set, r, terminal_progress("importing"));
       print_list("added clips", report.clips_added);

@@ -63,12 +63,6 @@ std::vector<int> joints_named_like(const Skeleton& skeleton,
   return out;
 }
 
-int find_pelvis(const Skeleton& skeleton) {
-  for (int j = 0; j < skeleton.joint_count(); ++j)
-    if (skeleton.child_count(j) >= 2) return j;
-  return 0;
-}
-
 bool has_cmu_names(const Skeleton& skeleton) {
   return skeleton.find("LHipJoint") >= 0 && skeleton.find("lowerback") >= 0;
 }

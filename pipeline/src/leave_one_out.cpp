@@ -26,13 +26,14 @@ bool follows_sequence(const Module& module, const Example& example) {
   return true;
 }
 
-// The example's anchor times: its keyframes, or its first and last frame.
+// The example's anchor times, as the engine's timewarp knots (timewarp.h):
+// its first frame, its keyframes and its last frame, so that the whole
+// example is sampled, not only the stretch between two keyframes.
 std::vector<double> anchors(const Example& example, bool use_keyframes) {
-  std::vector<double> times;
+  std::vector<double> times{0.0};
   if (use_keyframes)
     for (const Keyframe& k : example.keyframes) times.push_back(k.time);
-  else
-    times = {0.0, example.motion.duration()};
+  times.push_back(example.motion.duration());
   return times;
 }
 
@@ -107,7 +108,7 @@ class LeaveOneOut {
   LeaveOneOut(const Module& module, const Skeleton& skeleton, int pelvis,
               const Eigen::Vector3f& facing)
       : module_(module), skeleton_(skeleton), pelvis_(pelvis), facing_(facing) {
-    use_keyframes_ = module.keyframe_sequence.size() >= 2;
+    use_keyframes_ = !module.keyframe_sequence.empty();
     for (const Example& e : module.examples) {
       if (e.motion.joint_count() != skeleton.joint_count() || e.motion.frame_count < 1)
         throw std::invalid_argument("leave_one_out_errors: example '" + e.name +

@@ -19,6 +19,11 @@ constexpr int kMeasureCycles = 2;
 constexpr double kPointTimeout = 30;  // s: a point whose cycles never come ends anyway
 constexpr double kFloorFraction = 0.1;
 constexpr double kDegrees = 180.0 / std::numbers::pi;
+// Locomotion whose examples all travel slower than this does not move (an
+// in-place clip): it is asked for walking speeds instead, and shows the
+// error of a figure that stays where it is.
+constexpr float kMovingSpeed = 0.2f;
+constexpr float kWalkMin = 0.5f, kWalkMax = 1.5f;
 
 using Point = Eigen::Vector2d;  // (speed, turning rate)
 
@@ -160,7 +165,10 @@ TrackingErrors measure_tracking(const MotionSet& set, TrackingPosture posture) {
   const PosturePlane plane(*loco, examples);
 
   std::vector<Point> grid;
-  for (int i = 0; i < kGrid; ++i)
+  if (speed->max < kMovingSpeed)
+    for (int i = 0; i < kGrid; ++i)
+      grid.emplace_back(kWalkMin + (i + 0.5) / kGrid * (kWalkMax - kWalkMin), 0.0);
+  for (int i = 0; i < kGrid && speed->max >= kMovingSpeed; ++i)
     for (int k = 0; k < kGrid; ++k) {
       // Rows alternate direction, so that each point is a small change from the last.
       const int j = i % 2 ? kGrid - 1 - k : k;
@@ -181,7 +189,10 @@ TrackingErrors measure_tracking(const MotionSet& set, TrackingPosture posture) {
   const auto floor = [](const metrics::ParameterRange& r) {
     return std::max(kFloorFraction * std::abs(r.largest_magnitude), 1e-3);
   };
-  out.speed = relative_errors(out.points, true, floor(*speed));
+  // Not moving: the requests are walking speeds, the floor theirs.
+  const metrics::ParameterRange walking{kWalkMin, kWalkMax, 1.0f, kWalkMax};
+  out.speed =
+      relative_errors(out.points, true, floor(speed->max < kMovingSpeed ? walking : *speed));
   out.turn_rate = relative_errors(out.points, false, floor(*turn));
   return out;
 }

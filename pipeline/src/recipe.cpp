@@ -64,7 +64,7 @@ struct RecipeReader {
   RecipeExample example(const json& e, const std::string& where) const {
     only_keys(e, where,
               {"file", "module", "segment", "range", "clip", "name", "parameters", "units", "up",
-               "forward"});
+               "forward", "root_motion"});
     RecipeExample out;
     if (!e.contains("file")) fail(where, "missing \"file\"");
     out.file = text(e["file"], where + ".file");
@@ -91,6 +91,14 @@ struct RecipeReader {
         fail(where + ".range", "expected [first, last] frames with first < last");
       if (out.add.cycles != CycleSplit::none) fail(where, "give either \"range\" or \"segment\"");
       out.add.range = FrameRange{r[0].get<int>(), r[1].get<int>()};
+    }
+    if (e.contains("root_motion")) {
+      const std::string mode = text(e["root_motion"], where + ".root_motion");
+      const std::optional<RootMotionMode> m = parse_root_motion(mode);
+      if (!m)
+        fail(where + ".root_motion",
+             "expected \"auto\", \"keep\" or \"from-feet\", found '" + mode + "'");
+      out.add.root_motion = *m;
     }
     if (e.contains("clip")) out.add.clip = text(e["clip"], where + ".clip");
     if (e.contains("name")) out.add.name = text(e["name"], where + ".name");
@@ -150,8 +158,9 @@ Recipe parse_recipe(std::string_view text, const std::string& path) {
   return recipe;
 }
 
-void build_set(const Recipe& recipe, const std::string& data_dir, const std::string& output,
-               bool replace, const Progress& progress) {
+std::vector<std::string> build_set(const Recipe& recipe, const std::string& data_dir,
+                                   const std::string& output, bool replace,
+                                   const Progress& progress) {
   namespace fs = std::filesystem;
   if (fs::exists(output) && !replace)
     throw SetEditError(output + ": already exists (give --force to replace it)");
@@ -159,6 +168,7 @@ void build_set(const Recipe& recipe, const std::string& data_dir, const std::str
     if (!fs::is_regular_file(fs::path(data_dir) / e.file))
       throw SetEditError((fs::path(data_dir) / e.file).string() +
                          ": no such file (the recipe's files are relative to --data)");
+  std::vector<std::string> warnings;
   const std::string temp = output + ".tmp-build";
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(temp + suffix);
   try {
@@ -170,6 +180,7 @@ void build_set(const Recipe& recipe, const std::string& data_dir, const std::str
         AddRequest add = e.add;
         add.files = {(fs::path(data_dir) / e.file).string()};
         const AddReport report = add_to_set(set, add);
+        for (const std::string& w : report.warnings) warnings.push_back(e.file + ": " + w);
         for (const std::string& example : report.examples_added)
           for (const auto& [name, value] : e.parameters)
             set_manual_parameter(set, example, name, value);
@@ -184,6 +195,7 @@ void build_set(const Recipe& recipe, const std::string& data_dir, const std::str
     for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(temp + suffix);
     throw;
   }
+  return warnings;
 }
 
 }  // namespace penmime

@@ -1,6 +1,7 @@
 #include "penmime/pipeline/root_motion.h"
 
 #include "penmime/forward_kinematics.h"
+#include "penmime/pipeline/body_root.h"
 #include "penmime/pipeline/joint_naming.h"
 
 namespace penmime {
@@ -20,7 +21,7 @@ Eigen::Vector3f facing_from_sides(const Skeleton& s, const std::vector<Eigen::Af
 
 RootMotion decompose_clip_root(const Clip& clip) {
   RootMotion out;
-  out.pelvis = find_pelvis(clip.skeleton);
+  out.pelvis = find_body_root(clip.skeleton).joint;
   Pose pose;
   pose.resize(clip.joint_count(), clip.has_scales());
   std::vector<Eigen::Affine3f> world(clip.joint_count());

@@ -6,6 +6,7 @@
 
 #include "penmime/pipeline/asset.h"
 #include "penmime/pipeline/blend_basis_fit.h"
+#include "penmime/pipeline/example_checks.h"
 #include "penmime/pipeline/keyframes.h"
 #include "penmime/pipeline/leg_joints.h"
 #include "penmime/pipeline/root_motion.h"
@@ -141,6 +142,9 @@ MotionSet assemble_motion_set(MotionSetDb& set, int64_t build_time) {
                          " (see `penmime set validate`)");
     module.keyframe_sequence = module_sequence(sequences);
     module.exit_keyframes = exit_keyframes(module.keyframe_sequence);
+    if (const std::vector<SetProblem> many = check_example_count(module.kind, points.size());
+        !many.empty())
+      throw SetEditError(many.front().message);
     try {
       module.basis = fit_blend_basis(points);
     } catch (const std::invalid_argument& e) {

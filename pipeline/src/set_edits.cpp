@@ -69,6 +69,34 @@ std::vector<ImportedClip> import_clips(const AddRequest& request, const Progress
   return out;
 }
 
+// A module whose examples travel: an in-place clip of it needs its travel.
+bool travels(std::optional<ModuleKind> m) {
+  return m && *m != ModuleKind::standing && *m != ModuleKind::standing_jump &&
+         *m != ModuleKind::turn_left && *m != ModuleKind::turn_right;
+}
+
+std::string speed_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f m/s", v);
+  return text;
+}
+
+// RootMotionMode applied to a newly imported clip; its contacts follow.
+void give_travel(const AddRequest& request, ImportedClip& c, const std::array<Leg, 2>& legs,
+                 std::vector<FootContact>& contacts, std::vector<std::string>& warnings) {
+  if (request.root_motion == RootMotionMode::keep) return;
+  const InPlaceMeasure m = measure_in_place(c.clip, contacts, legs);
+  const bool automatic = request.root_motion == RootMotionMode::automatic;
+  if (automatic && !(travels(request.module) && m.in_place())) return;
+  const double added = add_travel_from_feet(c.clip, contacts, legs);
+  contacts = detect_foot_contacts(c.clip, legs);
+  if (automatic)
+    warnings.push_back("clip '" + c.clip.name + "' walks in place (root " +
+                       speed_text(m.root_speed) + ", planted feet sliding at " +
+                       speed_text(m.foot_speed) + "): its travel now comes from the feet (" +
+                       speed_text(added) + "); `--root-motion keep` leaves it in place");
+}
+
 std::optional<std::array<Leg, 2>> legs_of(const Skeleton& skeleton, std::string* why) {
   try {
     return find_legs(skeleton);
@@ -186,6 +214,7 @@ AddReport add_to_set(MotionSetDb& set, const AddRequest& request, const Progress
     if (const std::optional<ClipRecord> r = set.find_clip(c.content_hash, c.clip.name))
       c.id = r->id;
     if (legs) contacts[i] = c.id ? set.contacts(*c.id) : detect_foot_contacts(c.clip, *legs);
+    if (legs && !c.id) give_travel(request, c, *legs, contacts[i], report.warnings);
     if (!request.module) continue;
     const std::vector<FrameRange> ranges = example_ranges(request, c, contacts[i]);
     for (size_t k = 0; k < ranges.size(); ++k) {

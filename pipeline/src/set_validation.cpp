@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "penmime/pipeline/example_checks.h"
 #include "penmime/pipeline/keyframes.h"
 #include "penmime/pipeline/leave_one_out.h"
 #include "penmime/pipeline/set_assembly.h"
@@ -10,13 +11,34 @@
 namespace penmime {
 namespace {
 
+// Whether any foot contact of the example's clip overlaps its frames.
+bool has_contacts(MotionSetDb& set, const ExampleRecord& e) {
+  for (const FootContact& c : set.contacts(e.clip_id))
+    if (c.last_frame >= e.first_frame && c.first_frame <= e.last_frame) return true;
+  return false;
+}
+
+// What to do about an example without keyframes: `set mark --auto` only
+// helps when the clip has foot contacts to mark them from.
+std::string no_keyframes(MotionSetDb& set, const ExampleRecord& e) {
+  const std::string frames =
+      "frames " + std::to_string(e.first_frame) + "-" + std::to_string(e.last_frame);
+  if (has_contacts(set, e))
+    return "no keyframes in " + frames + "; run `penmime set mark SET --auto --example " + e.name +
+           "`";
+  return "no keyframes, and no foot contact was detected in " + frames +
+         ", so `set mark --auto` has nothing to mark them from: check the units and up axis "
+         "(`penmime inspect FILE`; --units / --up on `set add`), or mark them by hand "
+         "(`penmime set mark SET --example " +
+         e.name + " --keyframes right_down:FRAME,...`)";
+}
+
 void check_examples(MotionSetDb& set, Validation& v) {
   for (const ExampleRecord& e : set.examples()) {
     const std::vector<ClipKeyframe> keys = set.keyframes(e.id);
     // Standing has nothing to align: its examples may have no keyframes.
     if (keys.empty() && e.module != ModuleKind::standing)
-      v.problems.push_back({e.name, double(e.first_frame),
-                            "no keyframes; run `penmime set mark --auto` or mark them by hand"});
+      v.problems.push_back({e.name, double(e.first_frame), no_keyframes(set, e)});
     for (const ClipKeyframe& k : keys)
       if (k.frame < e.first_frame || k.frame > e.last_frame)
         v.problems.push_back(
@@ -72,6 +94,7 @@ Validation validate_set(MotionSetDb& set) {
   Validation v;
   if (set.examples().empty()) v.problems.push_back({"", -1, "the set has no examples"});
   check_examples(set, v);
+  for (SetProblem& p : check_example_motion(set)) v.problems.push_back(std::move(p));
   check_sequences_of_modules(set, v);
   if (v.problems.empty()) check_blending(set, v);
   return v;

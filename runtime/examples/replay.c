@@ -1,4 +1,4 @@
-/* Loads a package, replays a pen trace at 60 fps and prints the root's path
+/* Loads a package, replays a pen trace at 60 fps and prints the pelvis's path
  * every half second: the C API (penmime.h).
  *   replay_c SET.pmpkg TRACE.pen.csv */
 

@@ -1,4 +1,4 @@
-// Loads a package, replays a pen trace at 60 fps and prints the root's path
+// Loads a package, replays a pen trace at 60 fps and prints the pelvis's path
 // every half second: the C++ API in a few lines.
 //   replay_cpp SET.pmpkg TRACE.pen.csv
 
@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     while (next < trace.samples.size() && trace.samples[next].t <= start + frame * dt) ++next;
     figure.update(dt, std::span(trace.samples).subspan(first, next - first));
     if (frame % 30 == 0) {
-      const Eigen::Vector3f root = figure.world_transforms()[0].translation();
+      const Eigen::Vector3f root = figure.root_position();
       std::printf("%.2f %s %.3f %.3f %.3f\n", figure.time(),
                   std::string(penmime::module_name(figure.module())).c_str(), root.x(), root.y(),
                   root.z());

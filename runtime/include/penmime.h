@@ -34,7 +34,7 @@ typedef struct pm_pen_sample {
 typedef struct pm_figure_state {
   const char* module; /* "locomotion", "standing", ... (DESIGN §4); static storage */
   float phase;        /* 0..1 through the current cycle */
-  float root[3];      /* world position of the root joint, metres */
+  float root[3];      /* world position of the body root (the pelvis), metres */
   float yaw_degrees;  /* facing of the character frame; 0 = +Z, 90 = +X */
   float speed, angle, tilt, bend_stretch, duck, height; /* current parameters */
   int32_t left_contact, right_contact;

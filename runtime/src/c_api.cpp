@@ -133,7 +133,7 @@ pm_status pm_figure_get_state(const pm_figure* figure, pm_figure_state* out) {
   const penmime::Figure& f = figure->figure;
   using penmime::Parameter;
   const auto& p = f.parameters();
-  const Eigen::Vector3f root = f.world_transforms()[0].translation();
+  const Eigen::Vector3f root = f.root_position();
   const auto contacts = f.contacts();
   *out = pm_figure_state{penmime::module_name(f.module()).data(),
                          f.phase(),

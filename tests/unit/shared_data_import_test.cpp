@@ -75,7 +75,7 @@ Eigen::Vector2f mean_velocity(const Clip& clip) {
 TEST(SharedData, EveryBvhImportsWithItsFramesHeightAndGround) {
   const auto files = shared_files("mocap", ".bvh");
   if (files.empty()) GTEST_SKIP() << "shared test data not found: " PENMIME_SHARED_DATA "/mocap";
-  EXPECT_EQ(files.size(), 77u);
+  EXPECT_EQ(files.size(), 105u);  // Bandai 66 + 36 (with the standing clips), CMU 3
   for (const std::string& path : files) {
     SCOPED_TRACE(path);
     const auto [frames, frame_time] = bvh_header(path);

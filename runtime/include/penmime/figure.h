@@ -33,6 +33,8 @@ class Figure {
 
   const Pose& pose() const { return engine_.local_pose(); }
   std::span<const Eigen::Affine3f> world_transforms() const { return engine_.world_transforms(); }
+  // World position of the body root, the pelvis (DESIGN §3), not of joint 0.
+  Eigen::Vector3f root_position() const { return world_transforms()[set_.pelvis].translation(); }
   CharacterFrame character_frame() const { return engine_.character_frame(); }
   ModuleKind module() const { return engine_.module(); }
   float phase() const { return engine_.phase(); }

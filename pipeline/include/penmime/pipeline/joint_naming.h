@@ -17,10 +17,6 @@ std::vector<std::pair<int, int>> left_right_pairs(const Skeleton& skeleton);
 // Joints whose lower-cased name contains any of `parts`.
 std::vector<int> joints_named_like(const Skeleton& skeleton, const std::vector<std::string>& parts);
 
-// The pelvis: the first joint with two or more children (legs and spine
-// branch there); joint 0 if none branches.
-int find_pelvis(const Skeleton& skeleton);
-
 // True when the skeleton uses CMU's joint names (LHipJoint, lowerback).
 bool has_cmu_names(const Skeleton& skeleton);
 

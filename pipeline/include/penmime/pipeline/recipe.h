@@ -14,6 +14,7 @@
 //        "clip": "Walking",           optional: one clip of a file holding several
 //        "name": "walk",              optional: the example's name
 //        "parameters": {"tilt": 0},   optional: manual values
+//        "root_motion": "auto",       optional: auto | keep | from-feet (in_place_travel.h)
 //        "units": 0.01, "up": "+y", "forward": "+z"}   optional: override detection
 //     ]
 //   }
@@ -48,8 +49,9 @@ Recipe parse_recipe(std::string_view text, const std::string& path);
 
 // Builds the set under a temporary name and renames it to `output` when
 // complete, so a failure or a kill leaves no partial set. Refuses an existing
-// `output` unless `replace`.
-void build_set(const Recipe& recipe, const std::string& data_dir, const std::string& output,
-               bool replace, const Progress& progress = {});
+// `output` unless `replace`. Returns the warnings of the imports ("FILE: warning").
+std::vector<std::string> build_set(const Recipe& recipe, const std::string& data_dir,
+                                   const std::string& output, bool replace,
+                                   const Progress& progress = {});
 
 }  // namespace penmime

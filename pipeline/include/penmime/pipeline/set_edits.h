@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "penmime/pipeline/in_place_travel.h"
 #include "penmime/pipeline/motion_set_db.h"
 #include "penmime/pipeline/segmentation.h"
 #include "penmime/pipeline/world_frame.h"
@@ -35,6 +36,7 @@ struct AddRequest {
   std::optional<FrameRange> range;       // the example's frames (default: the whole clip)
   CycleSplit cycles = CycleSplit::none;  // every cycle, or the one nearest the clip's middle
   std::optional<std::string> name;       // the example's name (one example only)
+  RootMotionMode root_motion = RootMotionMode::automatic;  // in_place_travel.h
 };
 
 struct AddReport {

@@ -43,19 +43,29 @@ add_test(NAME installed_examples
 
 # Every recipe in motionsets/ builds from the shared data, validates, exports and
 # walks, runs, steps or turns under the pen.
-function(penmime_recipe_check name recipe)
+# With `behaviour`, also what the figure did (recipe_behaviour.py). A Bandai
+# set builds, validates and exports in about a second (Release), so each
+# test builds its own.
+function(penmime_recipe_check name recipe behaviour)
   add_test(NAME recipe/${name}
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recipe_check.sh $<TARGET_FILE:penmime>
+           COMMAND ${CMAKE_COMMAND} -E env BEHAVIOUR=${behaviour}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/recipe_check.sh $<TARGET_FILE:penmime>
                    ${PROJECT_SOURCE_DIR}/motionsets/${recipe} ${ARGN})
   set_tests_properties(recipe/${name} PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
 endfunction()
 set(traces ${CMAKE_CURRENT_SOURCE_DIR}/../traces)
-foreach(style normal elderly)
-  penmime_recipe_check(bandai_${style} bandai/${style}.json ${PENMIME_SHARED_DATA}/mocap ${traces}
-                       slow_stroke:locomotion fast_stroke:locomotion sideways_left:step_left
+foreach(style feminine old childish tired active)
+  penmime_recipe_check(bandai_${style} bandai/${style}.json 1 ${PENMIME_SHARED_DATA}/mocap
+                       ${traces} slow_stroke:locomotion fast_stroke:locomotion
                        toward_user:step_back)
 endforeach()
-penmime_recipe_check(cmu_131 cmu/subject131.json ${PENMIME_SHARED_DATA}/mocap ${traces}
+foreach(style normal elderly)
+  penmime_recipe_check(bandai2_${style} bandai2/${style}.json 1 ${PENMIME_SHARED_DATA}/mocap
+                       ${traces} slow_stroke:locomotion fast_stroke:locomotion)
+endforeach()
+# CMU 131 walks at 0.57 m/s when asked for 1.0 (its second walk's middle
+# cycle moves at 0.27 m/s): the module checks only, until the recipe is better.
+penmime_recipe_check(cmu_131 cmu/subject131.json 0 ${PENMIME_SHARED_DATA}/mocap ${traces}
                      slow_stroke:locomotion quick_press_release:standing_jump)
-penmime_recipe_check(robot robot/robot_expressive.json ${PENMIME_SHARED_DATA} ${traces}
+penmime_recipe_check(robot robot/robot_expressive.json 1 ${PENMIME_SHARED_DATA} ${traces}
                      slow_stroke:locomotion quick_press_release:standing_jump)

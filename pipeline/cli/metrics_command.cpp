@@ -28,8 +28,10 @@ that drives the engine through every module the package has):
                    constraints on and off
   speed error,     locomotion held at each point of a 5x5 grid over the
   turn-rate error  examples' (speed, turning rate) box that lies inside their
-                   convex hull: 2 cycles to settle, then the root's chord per
-                   cycle over its duration and its yaw rate over 2 cycles;
+                   convex hull: 2 cycles to settle, then the pelvis's chord per
+                   cycle over its duration and its facing's turn over 2 cycles
+                   (measured on the pose the figure produced; examples that
+                   do not move, under 0.2 m/s, are asked for 0.5-1.5 m/s);
                    |achieved - requested| / max(|requested|, 10% of the
                    examples' largest value); tilt, bend_stretch and duck at
                    the least-squares plane of the examples' values over

@@ -113,8 +113,11 @@ enum class TrackingPosture {
 
 // Locomotion held at each point of a grid over the (speed, turning rate) box
 // of the locomotion examples that lies inside their convex hull: two cycles
-// to settle, then the root's speed (chord per cycle over its duration, as
-// example parameters are measured) and yaw rate over two cycles.
+// to settle, then the pelvis's speed (chord per cycle over its duration, as
+// example parameters are measured) and its facing's yaw rate over two cycles,
+// both from the figure's world transforms. Examples that all travel slower
+// than 0.2 m/s (in place) are asked for walking speeds, 0.5-1.5 m/s at no
+// turn: a figure that stays where it is shows 100 % speed error.
 TrackingErrors measure_tracking(const MotionSet& set,
                                 TrackingPosture posture = TrackingPosture::examples);
 

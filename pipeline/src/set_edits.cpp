@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -85,10 +86,14 @@ std::string speed_text(double v) {
 void give_travel(const AddRequest& request, ImportedClip& c, const std::array<Leg, 2>& legs,
                  std::vector<FootContact>& contacts, std::vector<std::string>& warnings) {
   if (request.root_motion == RootMotionMode::keep) return;
-  const InPlaceMeasure m = measure_in_place(c.clip, contacts, legs);
+  // An in-place stance slides back at walking speed: contacts by height alone.
+  ContactThresholds by_height;
+  by_height.on_speed = by_height.off_speed = INFINITY;
+  const std::vector<FootContact> stances = detect_foot_contacts(c.clip, legs, by_height);
+  const InPlaceMeasure m = measure_in_place(c.clip, stances, legs);
   const bool automatic = request.root_motion == RootMotionMode::automatic;
   if (automatic && !(travels(request.module) && m.in_place())) return;
-  const double added = add_travel_from_feet(c.clip, contacts, legs);
+  const double added = add_travel_from_feet(c.clip, stances, legs);
   contacts = detect_foot_contacts(c.clip, legs);
   if (automatic)
     warnings.push_back("clip '" + c.clip.name + "' walks in place (root " +

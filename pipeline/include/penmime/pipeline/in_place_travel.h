@@ -28,6 +28,8 @@ struct InPlaceMeasure {
   double foot_speed = 0;  // m/s: the planted feet's mean horizontal slide
   bool in_place() const;  // the feet slide, the root stays
 };
+// `contacts`: the stances, found by height alone (an in-place stance foot
+// slides back fast enough to fail a speed threshold).
 InPlaceMeasure measure_in_place(const Clip& clip, const std::vector<FootContact>& contacts,
                                 const std::array<Leg, 2>& legs);
 

@@ -1,6 +1,7 @@
 // `penmime set new|add|mark|analyze|validate|info|param|config`: motion-set
 // database work (DESIGN §4, §8). Each subcommand is one edit of the set.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -88,6 +89,19 @@ nlohmann::ordered_json validation_json(const Validation& v) {
   return {{"ok", v.ok()}, {"problems", problems}, {"leave_one_out_m", loo}};
 }
 
+// The modules the set has no examples for: the figure never enters them
+// (the engine ignores a request for a module its set lacks).
+std::vector<std::string> missing_modules(const Validation& v) {
+  std::vector<std::string> out;
+  for (int k = 0; k < kModuleKindCount; ++k) {
+    const auto kind = static_cast<ModuleKind>(k);
+    if (std::none_of(v.modules.begin(), v.modules.end(),
+                     [&](const ModuleCheck& m) { return m.module == kind; }))
+      out.emplace_back(module_name(kind));
+  }
+  return out;
+}
+
 nlohmann::ordered_json info_json(MotionSetDb& set, const Validation& v) {
   nlohmann::ordered_json j;
   j["name"] = set.name();
@@ -137,6 +151,7 @@ nlohmann::ordered_json info_json(MotionSetDb& set, const Validation& v) {
     modules.push_back(module);
   }
   j["modules"] = modules;
+  j["missing_modules"] = missing_modules(v);
   nlohmann::ordered_json config = nlohmann::ordered_json::object();
   const InterfaceConfig c = set.config();
   for (const auto& [key, field] : kInterfaceConfigFields) config[std::string(key)] = c.*field;
@@ -163,6 +178,13 @@ void print_info(MotionSetDb& set, const Validation& v) {
       std::printf("\n");
     }
   }
+  std::string missing;
+  for (const std::string& m : missing_modules(v)) missing += (missing.empty() ? "" : ", ") + m;
+  if (!missing.empty())
+    std::printf(
+        "no examples for: %s (the figure does not enter these modules; a pen gesture "
+        "for one leaves it in its current module)\n",
+        missing.c_str());
   for (const SetProblem& p : v.problems) std::printf("warning: %s\n", problem_text(p).c_str());
 }
 

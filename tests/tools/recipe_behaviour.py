@@ -2,7 +2,7 @@
 """Checks what a figure did under the pen, from `penmime run --log` logs
 (the pelvis's world position "root" and the character frame's "yaw"):
   slow_stroke         forward (+Z) at 1.0 m/s +- 5 %, heading within 10 deg
-  hover_still         drift <= 1.5 cm/s and <= 2 deg/s
+  hover_still         drift <= 1 cm/s and <= 2 deg/s
   curved_left_stroke  turns left by 25 % either side of STUDIO_TURN degrees
   toward_user         (when the set steps back) facing changes <= 15 deg
   recipe_behaviour.py LOG_DIR [STUDIO_TURN]"""
@@ -44,7 +44,7 @@ def main():
     drift = math.hypot(rows[-1]["root"][0] - rows[0]["root"][0],
                        rows[-1]["root"][2] - rows[0]["root"][2]) / span
     turn = abs(rows[-1]["yaw"] - rows[0]["yaw"]) / span
-    check(drift <= 0.015, "hover_still: drift %.4f m/s (at most 0.015)" % drift)
+    check(drift <= 0.01, "hover_still: drift %.4f m/s (at most 0.01)" % drift)
     check(turn <= 2, "hover_still: turning %.2f deg/s (at most 2)" % turn)
 
     rows = frames(os.path.join(logs, "curved_left_stroke.jsonl"))

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "penmime/package.h"
+#include "penmime/pipeline/example_checks.h"
 #include "penmime/pipeline/import.h"
 #include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/motion_set_db.h"
@@ -103,8 +104,8 @@ TEST_F(MotionSetCommands, BandaiRecipeBuildsAValidSetWithOrderedSpeedsAndStepAng
   EXPECT_LT(parameter(j, "walk", "speed"), parameter(j, "run", "speed"));
   EXPECT_LT(parameter(j, "run", "speed"), parameter(j, "dash", "speed"));
   // walk-back keeps facing forward while it moves backwards. (walk-left and
-  // walk-right are turned walks in this data, the pelvis turned 51-79° toward
-  // the travel, so their step angles are not ±90°: see the analysis tests.)
+  // walk-right are turned walks in this data, the pelvis turned toward the
+  // travel: validation rejects them as side steps, see below.)
   EXPECT_NEAR(parameter(j, "step_back", "angle"), 180.0, 25.0);  // in [0, 360)
   // Contacts of every walking clip alternate: sorted by start, the feet take turns.
   for (const json& clip : j["clips"]) {
@@ -123,6 +124,42 @@ TEST_F(MotionSetCommands, BandaiRecipeBuildsAValidSetWithOrderedSpeedsAndStepAng
     }
   }
   EXPECT_TRUE(j["warnings"].empty()) << j["warnings"];
+}
+
+// Validation looks at what each example does and says what is wrong, where,
+// by how much and what to do: a turned walk is no side step, the first
+// frames of a walk are no standing example.
+TEST_F(MotionSetCommands, ValidateRejectsExamplesThatDoNotDoWhatTheirModuleDoes) {
+  const std::string set = path("bad.pmset.sqlite");
+  ASSERT_EQ(run("set new " + in_quotes(set) + " --name bad").exit_code, 0);
+  const std::string walk = bandai("walk_feminine"), left = bandai("walk-left_feminine");
+  if (walk.empty() || left.empty()) GTEST_SKIP() << "shared test data not found";
+  for (const std::string& add :
+       {in_quotes(walk) + " --module locomotion --cycles middle --name walk",
+        in_quotes(walk) + " --module standing --range 40:60 --name stand",
+        in_quotes(left) + " --module step_left --cycles middle --name left"}) {
+    const auto r = run("set add " + in_quotes(set) + " " + add);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const auto v = run("set validate " + in_quotes(set));
+  EXPECT_EQ(v.exit_code, 1) << v.out;
+  EXPECT_NE(v.out.find("stand: frame 40: standing example, frames 40-60: moves at "),
+            std::string::npos)
+      << v.out;
+  EXPECT_NE(v.out.find("a standing example moves at most 0.15"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("left: frame"), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("off the module's 90 (at most 45 off)"), std::string::npos) << v.out;
+  EXPECT_EQ(v.out.find("walk: frame"), std::string::npos) << "the walk itself is fine: " << v.out;
+}
+
+TEST(ExampleChecks, TooManyExamplesSayHowManyAndWhatToDo) {
+  EXPECT_TRUE(check_example_count(ModuleKind::locomotion, 128).empty());
+  const std::vector<SetProblem> p = check_example_count(ModuleKind::locomotion, 580);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].message.find("580 examples"), std::string::npos) << p[0].message;
+  EXPECT_NE(p[0].message.find("at most 128"), std::string::npos) << p[0].message;
+  EXPECT_NE(p[0].message.find("--cycles middle"), std::string::npos) << p[0].message;
+  EXPECT_EQ(p[0].message.find("fit_blend_basis"), std::string::npos) << p[0].message;
 }
 
 TEST_F(MotionSetCommands, ExportedPackageHoldsWhatTheDatabaseHolds) {

@@ -150,7 +150,8 @@ MeanMax relative_errors(const std::vector<TrackingPoint>& points, bool speed, do
 
 }  // namespace
 
-TrackingErrors measure_tracking(const MotionSet& set, TrackingPosture posture) {
+TrackingErrors measure_tracking(const MotionSet& set, TrackingPosture posture,
+                                const EngineOptions& options) {
   TrackingErrors out;
   const Module* loco = set.find(ModuleKind::locomotion);
   if (!loco) return out;
@@ -176,7 +177,7 @@ TrackingErrors measure_tracking(const MotionSet& set, TrackingPosture posture) {
                     turn->min + (j + 0.5) / kGrid * (turn->max - turn->min));
       if (inside(hull, q)) grid.push_back(q);
     }
-  MotionEngine engine(set);
+  MotionEngine engine(set, options);
   for (const Point& q : grid) {
     ParameterValues p{};
     p[static_cast<int>(Parameter::speed)] = static_cast<float>(q.x());

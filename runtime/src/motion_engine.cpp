@@ -349,7 +349,9 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
     yaw_rate += active_weight[k] / (t1 - t0) * step.yaw;
   }
   if (options.root_correction) {
-    const ParameterValues& p = blend_parameters();
+    // The filtered parameters, which the weights follow: a sudden request
+    // changes the travel no faster than it changes the pose.
+    const ParameterValues& p = is_jump(module->kind) ? frozen : smoothed;
     const RootCorrection c =
         root_correction(*module, active, active_weight, p[static_cast<int>(Parameter::speed)],
                         p[static_cast<int>(Parameter::angle)]);

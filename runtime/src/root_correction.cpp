@@ -46,9 +46,13 @@ RootCorrection root_correction(const Module& module, std::span<const int> active
   if (locomotion) {
     // Scaled to the speed, and the mean turned straight ahead: locomotion
     // goes where the figure faces (it turns by the turning rate).
+    // No faster than the fastest example: beyond it the blend has no gait.
+    float fastest = 0;
+    for (const MeanRootMotion& m : means) fastest = std::max(fastest, m.velocity.norm());
     const float mean_speed = blend.velocity.norm();
     if (mean_speed > kMinScaledSpeed && std::isfinite(speed)) {
-      out.speed_scale = std::clamp(std::max(speed, 0.0f) / mean_speed, kMinScale, kMaxScale);
+      const float wanted = std::clamp(speed, 0.0f, fastest);
+      out.speed_scale = std::clamp(wanted / mean_speed, kMinScale, kMaxScale);
       out.velocity_offset =
           Eigen::Vector2f(0, out.speed_scale * mean_speed) - out.speed_scale * blend.velocity;
     }

@@ -88,7 +88,9 @@ TEST_F(StudioMetrics, LocomotionReachesTheRequestedSpeed) {
 }
 
 // Examples labelled 1.5 times faster than they move: the grid asks for the
-// labels, the figure moves at the real speeds, and the metric must say so.
+// labels; the blend alone moves at the real speeds, and the metric must say
+// so. The root correction takes the figure to the labels (within the
+// fastest example's speed), so the error shrinks with it on.
 TEST_F(StudioMetrics, MislabelledSpeedsShowAsSpeedError) {
   MotionSet broken = studio();
   Module* loco = nullptr;
@@ -102,8 +104,11 @@ TEST_F(StudioMetrics, MislabelledSpeedsShowAsSpeedError) {
   }
   ASSERT_EQ(loco->parameters[0], Parameter::speed);
   loco->basis = fit_blend_basis(points);
-  const TrackingErrors t = measure_tracking(broken);
+  EngineOptions raw;
+  raw.root_correction = false;
+  const TrackingErrors t = measure_tracking(broken, TrackingPosture::examples, raw);
   EXPECT_GT(t.speed.mean, 0.25);
+  EXPECT_LT(measure_tracking(broken).speed.mean, t.speed.mean);
 }
 
 TEST_F(StudioMetrics, LeaveOneOutErrorPerModule) {

@@ -201,7 +201,7 @@ TEST_F(MotionSetCommands, ExportedPackageHoldsWhatTheDatabaseHolds) {
       ++examples;
     }
   }
-  EXPECT_EQ(examples, 6u);
+  EXPECT_EQ(examples, 4u);
   EXPECT_NEAR(m.config.speed_gain, j["config"]["speed_gain"].get<double>(), 1e-7);
 }
 

@@ -7,7 +7,8 @@
 // examples' own mean motions (MeanRootMotion), so the correction compares
 // that mean with the request and adjusts every step of the cycle alike: the
 // gait's own sway within the cycle is kept, its mean is moved.
-//   locomotion      velocity scaled to the requested speed (within 0.5-2x),
+//   locomotion      velocity scaled to the requested speed (within 0.5-2x,
+//                   at most the fastest example's),
 //                   its mean turned straight ahead, the yaw rate offset to
 //                   the requested turning rate
 //   standing        the mean drift removed (velocity and yaw rate)

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "penmime/motion_engine.h"
 #include "penmime/motion_set.h"
 #include "penmime/pen_sample.h"
 
@@ -119,7 +120,8 @@ enum class TrackingPosture {
 // than 0.2 m/s (in place) are asked for walking speeds, 0.5-1.5 m/s at no
 // turn: a figure that stays where it is shows 100 % speed error.
 TrackingErrors measure_tracking(const MotionSet& set,
-                                TrackingPosture posture = TrackingPosture::examples);
+                                TrackingPosture posture = TrackingPosture::examples,
+                                const EngineOptions& options = {});
 
 // Per module, in the set's order.
 std::vector<ModuleBlendError> leave_one_out_by_module(const MotionSet& set);

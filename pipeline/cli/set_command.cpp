@@ -1,6 +1,7 @@
 // `penmime set new|add|mark|analyze|validate|info|param|config|borrow|unborrow`: motion-set
 // database work (DESIGN §4, §8). Each subcommand is one edit of the set.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -89,6 +90,19 @@ nlohmann::ordered_json validation_json(const Validation& v) {
   return {{"ok", v.ok()}, {"problems", problems}, {"leave_one_out_m", loo}};
 }
 
+// The modules the set has no examples for: the figure never enters them
+// (the engine ignores a request for a module its set lacks).
+std::vector<std::string> missing_modules(const Validation& v) {
+  std::vector<std::string> out;
+  for (int k = 0; k < kModuleKindCount; ++k) {
+    const auto kind = static_cast<ModuleKind>(k);
+    if (std::none_of(v.modules.begin(), v.modules.end(),
+                     [&](const ModuleCheck& m) { return m.module == kind; }))
+      out.emplace_back(module_name(kind));
+  }
+  return out;
+}
+
 nlohmann::ordered_json info_json(MotionSetDb& set, const Validation& v) {
   nlohmann::ordered_json j;
   j["name"] = set.name();
@@ -147,6 +161,7 @@ nlohmann::ordered_json info_json(MotionSetDb& set, const Validation& v) {
     modules.push_back(module);
   }
   j["modules"] = modules;
+  j["missing_modules"] = missing_modules(v);
   nlohmann::ordered_json config = nlohmann::ordered_json::object();
   const InterfaceConfig c = set.config();
   for (const InterfaceConfigField& f : kInterfaceConfigFields)
@@ -180,11 +195,19 @@ void print_info(MotionSetDb& set, const Validation& v) {
       std::printf("\n");
     }
   }
+  std::string missing;
+  for (const std::string& m : missing_modules(v)) missing += (missing.empty() ? "" : ", ") + m;
+  if (!missing.empty())
+    std::printf(
+        "no examples for: %s (the figure does not enter these modules; a pen gesture "
+        "for one leaves it in its current module)\n",
+        missing.c_str());
   for (const SetProblem& p : v.problems) std::printf("warning: %s\n", problem_text(p).c_str());
 }
 
 struct SetArgs {
-  std::string set, name, clip, module, range, cycles, example, keyframes, parameter, key, from, map;
+  std::string set, name, clip, module, range, cycles, example, keyframes, parameter, key, from, map,
+      root_motion;
   std::vector<std::string> files;
   double value = NAN;
   bool auto_mark = false, json = false, clear = false;
@@ -216,6 +239,10 @@ void add_add(CLI::App& set_cmd, CommandBody& body) {
   cmd->add_option("--cycles", a->cycles, "examples of one gait cycle: every | middle")
       ->check(CLI::IsMember({"every", "middle"}));
   cmd->add_option("--name", a->name, "the example's name (default: from the clip)");
+  cmd->add_option("--root-motion", a->root_motion,
+                  "auto (default: travel from the planted feet for an in-place clip of a "
+                  "travelling module, with a warning) | keep | from-feet")
+      ->check(CLI::IsMember({"auto", "keep", "from-feet"}));
   a->import.add_to(*cmd);
   cmd->callback([a, &body] {
     body = [a] {
@@ -228,6 +255,7 @@ void add_add(CLI::App& set_cmd, CommandBody& body) {
       if (!a->cycles.empty())
         r.cycles = a->cycles == "every" ? CycleSplit::every_cycle : CycleSplit::middle_cycle;
       if (!a->name.empty()) r.name = a->name;
+      if (!a->root_motion.empty()) r.root_motion = *parse_root_motion(a->root_motion);
       MotionSetDb set = MotionSetDb::open(a->set, true);
       const AddReport report = add_to_set(set, r, terminal_progress("importing"));
       print_list("added clips", report.clips_added);

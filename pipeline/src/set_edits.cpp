@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -68,6 +69,38 @@ std::vector<ImportedClip> import_clips(const AddRequest& request, const Progress
   }
   if (progress) progress(request.files.size(), request.files.size(), "");
   return out;
+}
+
+// A module whose examples travel: an in-place clip of it needs its travel.
+bool travels(std::optional<ModuleKind> m) {
+  return m && *m != ModuleKind::standing && *m != ModuleKind::standing_jump &&
+         *m != ModuleKind::turn_left && *m != ModuleKind::turn_right;
+}
+
+std::string speed_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f m/s", v);
+  return text;
+}
+
+// RootMotionMode applied to a newly imported clip; its contacts follow.
+void give_travel(const AddRequest& request, ImportedClip& c, const std::array<Leg, 2>& legs,
+                 std::vector<FootContact>& contacts, std::vector<std::string>& warnings) {
+  if (request.root_motion == RootMotionMode::keep) return;
+  // An in-place stance slides back at walking speed: contacts by height alone.
+  ContactThresholds by_height;
+  by_height.on_speed = by_height.off_speed = INFINITY;
+  const std::vector<FootContact> stances = detect_foot_contacts(c.clip, legs, by_height);
+  const InPlaceMeasure m = measure_in_place(c.clip, stances, legs);
+  const bool automatic = request.root_motion == RootMotionMode::automatic;
+  if (automatic && !(travels(request.module) && m.in_place())) return;
+  const double added = add_travel_from_feet(c.clip, stances, legs);
+  contacts = detect_foot_contacts(c.clip, legs);
+  if (automatic)
+    warnings.push_back("clip '" + c.clip.name + "' walks in place (root " +
+                       speed_text(m.root_speed) + ", planted feet sliding at " +
+                       speed_text(m.foot_speed) + "): its travel now comes from the feet (" +
+                       speed_text(added) + "); `--root-motion keep` leaves it in place");
 }
 
 std::optional<std::array<Leg, 2>> legs_of(const Skeleton& skeleton, std::string* why) {
@@ -193,6 +226,7 @@ AddReport add_to_set(MotionSetDb& set, const AddRequest& request, const Progress
     if (const std::optional<ClipRecord> r = set.find_clip(c.content_hash, c.clip.name))
       c.id = r->id;
     if (legs) contacts[i] = c.id ? set.contacts(*c.id) : detect_foot_contacts(c.clip, *legs);
+    if (legs && !c.id) give_travel(request, c, *legs, contacts[i], report.warnings);
     if (!request.module) continue;
     const std::vector<FrameRange> ranges = example_ranges(request, c, contacts[i]);
     for (size_t k = 0; k < ranges.size(); ++k) {

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "penmime/motion_engine.h"
 #include "penmime/motion_set.h"
 #include "penmime/pen_sample.h"
 
@@ -113,10 +114,14 @@ enum class TrackingPosture {
 
 // Locomotion held at each point of a grid over the (speed, turning rate) box
 // of the locomotion examples that lies inside their convex hull: two cycles
-// to settle, then the root's speed (chord per cycle over its duration, as
-// example parameters are measured) and yaw rate over two cycles.
+// to settle, then the pelvis's speed (chord per cycle over its duration, as
+// example parameters are measured) and its facing's yaw rate over two cycles,
+// both from the figure's world transforms. Examples that all travel slower
+// than 0.2 m/s (in place) are asked for walking speeds, 0.5-1.5 m/s at no
+// turn: a figure that stays where it is shows 100 % speed error.
 TrackingErrors measure_tracking(const MotionSet& set,
-                                TrackingPosture posture = TrackingPosture::examples);
+                                TrackingPosture posture = TrackingPosture::examples,
+                                const EngineOptions& options = {});
 
 // Per module, in the set's order.
 std::vector<ModuleBlendError> leave_one_out_by_module(const MotionSet& set);

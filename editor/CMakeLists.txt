@@ -3,9 +3,11 @@
 # without a window.
 add_library(penmime_editor_core STATIC
   table_rows.cpp document.cpp actions.cpp import_job.cpp directory_listing.cpp
-  pen_emulation.cpp pen_preview.cpp)
+  pen_emulation.cpp pen_preview.cpp input_script.cpp)
 target_include_directories(penmime_editor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(penmime_editor_core PUBLIC penmime_pipeline)
+target_link_libraries(penmime_editor_core PUBLIC penmime_pipeline PRIVATE nlohmann_json::nlohmann_json)
+# GLFW's key codes (a header) name the keys of input scripts.
+target_include_directories(penmime_editor_core PRIVATE $<TARGET_PROPERTY:glfw,INTERFACE_INCLUDE_DIRECTORIES>)
 
 add_executable(penmime-editor
   main.cpp
@@ -29,10 +31,15 @@ add_executable(penmime-editor
   pen_gizmos.cpp
   pen_input.cpp
   tablet_source.cpp
+  widget_map.cpp
+  input_player.cpp
+  state_report.cpp
+  elided_text.cpp
 )
 # GL 3.3 core entry points come straight from libGL (GL_GLEXT_PROTOTYPES, see gl.h).
 target_link_libraries(penmime-editor PRIVATE
-  penmime_editor_core PkgConfig::imgui glfw OpenGL::GL PkgConfig::stb CLI11::CLI11 ${CMAKE_DL_LIBS})
+  penmime_editor_core PkgConfig::imgui glfw OpenGL::GL PkgConfig::stb CLI11::CLI11
+  nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # The pen preview reads live tablets when the build has them.
 if(PENMIME_TABLET)
   target_link_libraries(penmime-editor PRIVATE penmime_tablet)

@@ -12,10 +12,12 @@
 #include <filesystem>
 
 #include "gl.h"
+#include "input_player.h"
 #include "panels.h"
 #include "pen_input.h"
 #include "penmime/pen_trace.h"
 #include "screenshot.h"
+#include "state_report.h"
 
 namespace penmime::editor {
 namespace {
@@ -103,21 +105,32 @@ void shortcuts(EditorState& state) {
 void main_menu(EditorState& state, GLFWwindow* window, bool& open_popup, bool& export_popup) {
   if (!ImGui::BeginMainMenuBar()) return;
   Document* doc = state.document.get();
-  if (ImGui::BeginMenu("File")) {
+  WidgetMap& names = state.widgets;
+  const bool file_menu = ImGui::BeginMenu("File");
+  name_item(names, "Menu/File");
+  if (file_menu) {
     // Opening another set while this one has unsaved edits would lose them: save or undo first.
     if (ImGui::MenuItem("Open...", nullptr, false, !doc || !doc->dirty())) open_popup = true;
+    name_item(names, "File/Open...");
     if (ImGui::MenuItem("Save", "Ctrl+S", false, doc && doc->dirty())) save(state);
+    name_item(names, "File/Save");
     if (ImGui::MenuItem("Export package...", nullptr, false, doc != nullptr)) export_popup = true;
+    name_item(names, "File/Export package...");
     ImGui::Separator();
     if (ImGui::MenuItem("Quit")) glfwSetWindowShouldClose(window, GLFW_TRUE);
+    name_item(names, "File/Quit");
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("Edit")) {
+  const bool edit_menu = ImGui::BeginMenu("Edit");
+  name_item(names, "Menu/Edit");
+  if (edit_menu) {
     const std::string undo_label = "Undo " + (doc ? doc->undo_name() : "");
     const std::string redo_label = "Redo " + (doc ? doc->redo_name() : "");
     if (ImGui::MenuItem(undo_label.c_str(), "Ctrl+Z", false, doc && doc->can_undo())) undo(state);
+    name_item(names, "Edit/Undo");
     if (ImGui::MenuItem(redo_label.c_str(), "Ctrl+Shift+Z", false, doc && doc->can_redo()))
       redo(state);
+    name_item(names, "Edit/Redo");
     ImGui::EndMenu();
   }
   if (doc) ImGui::TextDisabled("%s%s", doc->path().c_str(), doc->dirty() ? " (unsaved)" : "");
@@ -179,30 +192,24 @@ bool unsaved_changes_dialog(EditorState& state) {
   return quit;
 }
 
-// Default places on first use; after that the ini file remembers what the user chose.
-void place(ImVec2 position, ImVec2 size) {
-  ImGui::SetNextWindowPos(position, ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(size, ImGuiCond_FirstUseEver);
-}
-
 void panels(EditorState& state, Renderer& renderer) {
-  start_panel_layout(state.panel_layout);
-  const ImVec2 display = ImGui::GetIO().DisplaySize;
-  const float top = ImGui::GetFrameHeight(), left = 380, right = 320, bottom = 180;
-  const float middle = std::max(display.x - left - right, 200.0f), height = display.y - top;
-  place(ImVec2(0, top), ImVec2(left, height * 0.4f));
+  PanelLayout& layout = state.panel_layout;
+  begin_workspace(layout);
+  const PanelRects& r = layout.rects;
+  layout.next = r.clips;
   clips_panel(state);
-  place(ImVec2(0, top + height * 0.4f), ImVec2(left, height * 0.6f));
+  layout.next = r.examples;
   examples_panel(state);
-  place(ImVec2(left, top), ImVec2(middle, height - bottom));
+  layout.next = r.viewport;
   viewport_panel(state, renderer);
-  place(ImVec2(left, display.y - bottom), ImVec2(middle, bottom));
+  layout.next = r.bottom;
   if (state.preview.active)
     pen_panel(state);
   else
     timeline_panel(state);
-  place(ImVec2(left + middle, top), ImVec2(right, height));
+  layout.next = r.parameters;
   parameter_space_panel(state);
+  end_workspace(layout);
 }
 
 // The default font is drawn at 1:1 on whole pixels, so nearest sampling shows
@@ -232,8 +239,22 @@ int run_editor(const AppOptions& options) {
     std::fprintf(stderr, "%s\n", trace.error.c_str());
     return 2;
   }
+  std::optional<InputPlayer> player;
+  if (options.input) {
+    InputScript script = read_input_script(*options.input);
+    if (!script) {
+      std::fprintf(stderr, "%s\n", script.error.c_str());
+      return 2;
+    }
+    if (!options.headless) {
+      std::fprintf(stderr, "penmime-editor: --input plays only with --headless\n");
+      return 2;
+    }
+    player.emplace(std::move(script));
+  }
   // Screenshots and headless runs take a fixed step and stop after `frames`.
   const bool fixed_step = options.screenshot || options.headless;
+  const int frames = player ? std::max(options.frames, player->last_frame() + 1) : options.frames;
   if (!glfwInit()) {
     std::fprintf(stderr, "penmime-editor: no display (GLFW could not start)\n");
     return 1;
@@ -259,6 +280,7 @@ int run_editor(const AppOptions& options) {
   {
     Renderer renderer;
     EditorState state;
+    register_layout_settings(state.panel_layout);  // before the first frame reads the ini file
     if (options.set_path) open_set(state, *options.set_path);
     if (fixed_step && !state.document) {
       std::fprintf(stderr, "penmime-editor: %s\n", state.status.c_str());
@@ -276,6 +298,7 @@ int run_editor(const AppOptions& options) {
       set_preview(state, false);
       state.playing = true;
     }
+    state.widgets.recording = player.has_value();
     std::vector<double> frame_ms;
     auto last = std::chrono::steady_clock::now();
     for (int frame = 0; exit_code == 0; ++frame) {
@@ -285,11 +308,23 @@ int run_editor(const AppOptions& options) {
       const double dt = fixed_step ? 1.0 / 60 : std::chrono::duration<double>(start - last).count();
       last = start;
       if (!state.import_job) advance_playback(state, dt);
-      // The pen clock is the steady clock the tablet stream stamps samples with.
-      if (!state.import_job && state.preview.active)
-        advance_preview(state, dt, std::chrono::duration<double>(start.time_since_epoch()).count());
+      // The pen clock is the steady clock the tablet stream stamps samples
+      // with; a fixed step keeps its own, so that a script's drag has the
+      // speed it was written with.
+      const double now =
+          fixed_step ? frame * dt : std::chrono::duration<double>(start.time_since_epoch()).count();
+      if (!state.import_job && state.preview.active) advance_preview(state, dt, now);
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
+      if (player) {
+        const std::string missed = player->play(frame, window, state.widgets);
+        if (!missed.empty()) {
+          std::fprintf(stderr, "%s\n", missed.c_str());
+          exit_code = 2;
+          break;
+        }
+      }
+      start_widget_frame(state.widgets);
       ImGui::NewFrame();
       bool open_popup = false, export_popup = false, quit = false;
       if (state.import_job) {
@@ -311,18 +346,26 @@ int run_editor(const AppOptions& options) {
       glClearColor(clear.x, clear.y, clear.z, clear.w);
       glClear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      const bool last_frame = fixed_step && frame + 1 >= options.frames;
-      // Reading back and encoding the screenshot is no part of drawing a
-      // frame: its time is left out of the last frame's.
-      std::chrono::steady_clock::duration screenshot_time{};
-      if (last_frame && options.screenshot) {
-        const auto shot = std::chrono::steady_clock::now();
-        if (!write_screenshot(*options.screenshot, width, height)) {
-          std::fprintf(stderr, "penmime-editor: cannot write %s\n", options.screenshot->c_str());
-          exit_code = 1;
-        }
-        screenshot_time = std::chrono::steady_clock::now() - shot;
+      const bool last_frame = fixed_step && frame + 1 >= frames;
+      // Reading back and encoding screenshots is no part of drawing a frame:
+      // its time is left out of the frame's.
+      const auto shot = std::chrono::steady_clock::now();
+      if (last_frame && options.screenshot &&
+          !write_screenshot(*options.screenshot, width, height)) {
+        std::fprintf(stderr, "penmime-editor: cannot write %s\n", options.screenshot->c_str());
+        exit_code = 1;
       }
+      if (player)
+        for (const InputEvent* e : player->captures(frame)) {
+          const bool written = e->kind == InputKind::screenshot
+                                   ? write_screenshot(e->text, width, height)
+                                   : write_state_report(e->text, state, frame);
+          if (!written) {
+            std::fprintf(stderr, "penmime-editor: cannot write %s\n", e->text.c_str());
+            exit_code = 1;
+          }
+        }
+      const auto screenshot_time = std::chrono::steady_clock::now() - shot;
       glfwSwapBuffers(window);
       frame_ms.push_back(std::chrono::duration<double, std::milli>(
                              std::chrono::steady_clock::now() - start - screenshot_time)

@@ -16,6 +16,7 @@
 #include "import_job.h"
 #include "panel_layout.h"
 #include "preview_state.h"
+#include "widget_map.h"
 
 namespace penmime::editor {
 
@@ -48,7 +49,10 @@ struct EditorState {
   bool frame_figure = true;  // frame the figure at the next draw (F)
   KeyframeDrag drag;
   ModuleKind plot_module = ModuleKind::locomotion;
-  int plot_axes[2] = {0, 1};         // indices into module_parameters(plot_module)
+  // Per module, indices into module_parameters() of the plot's x and y.
+  int plot_axes[kModuleKindCount][2] = {{0, 1}, {0, 1}, {0, 1}, {0, 1}, {0, 1},
+                                        {0, 1}, {0, 1}, {0, 1}, {0, 1}};
+  ImGuiTextFilter plot_filter;       // names of the examples the plot labels and lists
   CoverageShading coverage_shading;  // of the parameter-space plot, kept between frames
   int new_keyframe_kind = 0;
   char open_path[1024] = "";  // File > Open
@@ -61,6 +65,7 @@ struct EditorState {
   std::string status;    // the last refusal or result, for the status line
   PreviewState preview;  // the pen preview (viewport mode, pen source, recording)
   PanelLayout panel_layout;
+  WidgetMap widgets;  // where the named widgets are, while an input script plays
 };
 
 // The record of the example called `name`, or nullptr.

@@ -1,5 +1,5 @@
 // penmime-editor [SET.pmset.sqlite] [--headless] [--pen TRACE.pen.csv]
-//                [--screenshot OUT.png] [--frames N] [--size WxH]
+//                [--screenshot OUT.png] [--frames N] [--size WxH] [--input EVENTS.jsonl]
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   app.add_option("--pen", options.pen,
                  "drive the pen preview's figure with this trace (*.pen.csv), 1/60 s of trace "
                  "time a frame");
+  app.add_option("--input", options.input,
+                 "headless: play these mouse and key events (JSON lines, each at a frame), "
+                 "taking the screenshots and state reports they ask for");
   app.add_flag("--headless", options.headless,
                "no visible window, no vsync, the default layout; quit after --frames frames "
                "and print the frame times as JSON (for tests; needs a display, e.g. xvfb-run)");

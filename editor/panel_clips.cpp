@@ -39,15 +39,16 @@ std::vector<std::string> files_at(const std::string& path) {
 }
 
 // The module the imported clips become examples of, and whether only their middle cycle.
-void module_choice(ImportForm& form) {
+void module_choice(WidgetMap& names, ImportForm& form) {
   std::string modules = std::string("clips only") + '\0';
   for (int k = 0; k < kModuleKindCount; ++k)
     modules += std::string(module_name(static_cast<ModuleKind>(k))) + '\0';
   ImGui::SetNextItemWidth(140);
-  ImGui::Combo("##module", &form.module, modules.c_str());
+  combo(names, "Clips/module", "##module", &form.module, modules.c_str());
   ImGui::SameLine();
   ImGui::BeginDisabled(form.module == 0);
   ImGui::Checkbox("one cycle", &form.one_cycle);
+  name_item(names, "Clips/one cycle");
   ImGui::EndDisabled();
 }
 
@@ -72,7 +73,7 @@ void browse_dialog(EditorState& state) {
   const std::vector<std::string> files = chosen(form.browser);
   ImGui::Text("%zu file%s selected (Ctrl+click adds, Shift+click extends)", files.size(),
               files.size() == 1 ? "" : "s");
-  module_choice(form);
+  module_choice(state.widgets, form);
   ImGui::SameLine();
   ImGui::BeginDisabled(files.empty());
   if (ImGui::Button("Import") || (twice && !files.empty())) {
@@ -88,11 +89,13 @@ void browse_dialog(EditorState& state) {
 void import_form(EditorState& state) {
   ImportForm& form = state.import_form;
   if (ImGui::Button("Browse...")) ImGui::OpenPopup("Import clips");
+  name_item(state.widgets, "Clips/Browse...");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(-1);
   ImGui::InputTextWithHint("##path", "or type a file or folder (.bvh .gltf .glb)", form.path,
                            sizeof form.path);
-  module_choice(form);
+  name_item(state.widgets, "Clips/path");
+  module_choice(state.widgets, form);
   ImGui::SameLine();
   if (ImGui::Button("Import") && form.path[0]) {
     try {
@@ -101,6 +104,7 @@ void import_form(EditorState& state) {
       state.status = e.what();
     }
   }
+  name_item(state.widgets, "Clips/Import");
   browse_dialog(state);
 }
 
@@ -130,7 +134,7 @@ void clips_panel(EditorState& state) {
   begin_panel(state.panel_layout, "Clips");
   if (!state.document) {
     ImGui::TextDisabled("No set open (File > Open).");
-    ImGui::End();
+    end_panel();
     return;
   }
   Document& doc = *state.document;
@@ -156,6 +160,7 @@ void clips_panel(EditorState& state) {
         state.frame = 0;
         state.frame_figure = true;
       }
+      name_item(state.widgets, "Clips/clip " + c.name);
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", c.source_path.c_str());
       ImGui::TableNextColumn();
       ImGui::Text("%.0f", 1.0 / c.frame_time);
@@ -171,7 +176,7 @@ void clips_panel(EditorState& state) {
     ImGui::EndTable();
   }
   import_form(state);
-  ImGui::End();
+  end_panel();
 }
 
 }  // namespace penmime::editor

@@ -40,6 +40,7 @@ void examples_table(EditorState& state, const Validation& validation) {
     if (ImGui::Selectable(e.name.c_str(), e.name == state.example,
                           ImGuiSelectableFlags_SpanAllColumns))
       select_example(state, e);
+    name_item(state.widgets, "Examples/example " + e.name);
     ImGui::TableNextColumn();
     ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(module_color(e.module)), "%s",
                        std::string(module_name(e.module)).c_str());
@@ -76,11 +77,13 @@ void parameter_table(EditorState& state, const ExampleRecord& e) {
     // Typing a value (Enter) makes it manual: it wins over the computed one.
     if (ImGui::InputDouble("##value", &value, 0, 0, "%.4f", ImGuiInputTextFlags_EnterReturnsTrue))
       run_edit(state, set_parameter(e.name, p, value));
+    name_item(state.widgets, "Examples/parameter " + std::string(parameter_name(p)));
     ImGui::TableNextColumn();
     if (found == parameters.end()) {
       ImGui::TextDisabled("missing");
     } else if (found->manual) {
       if (ImGui::SmallButton("manual x")) run_edit(state, clear_parameter(e.name, p));
+      name_item(state.widgets, "Examples/manual " + std::string(parameter_name(p)));
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("forget the typed value, compute it again");
     } else {
       ImGui::TextDisabled("computed");
@@ -95,23 +98,27 @@ void example_details(EditorState& state, const ExampleRecord& e) {
   int module = static_cast<int>(e.module);
   ImGui::SetNextItemWidth(150);
   const std::string modules = module_names();
-  if (ImGui::Combo("module", &module, modules.c_str()) && module != static_cast<int>(e.module))
+  if (combo(state.widgets, "Examples/module", "module", &module, modules.c_str()))
     run_edit(state, set_module(e.name, static_cast<ModuleKind>(module)));
   int range[2] = {e.first_frame, e.last_frame};
   ImGui::SetNextItemWidth(150);
   if (ImGui::InputInt2("range", range, ImGuiInputTextFlags_EnterReturnsTrue))
     run_edit(state, set_range(e.name, range[0], range[1]));
+  name_item(state.widgets, "Examples/range");
   ImGui::SameLine();
   if (ImGui::SmallButton("first = here"))
     run_edit(state, set_range(e.name, int(std::round(state.frame)), e.last_frame));
+  name_item(state.widgets, "Examples/first = here");
   ImGui::SameLine();
   if (ImGui::SmallButton("last = here"))
     run_edit(state, set_range(e.name, e.first_frame, int(std::round(state.frame))));
+  name_item(state.widgets, "Examples/last = here");
   parameter_table(state, e);
   if (ImGui::Button("Delete example")) {
     run_edit(state, delete_example(e.name));
     state.example.clear();
   }
+  name_item(state.widgets, "Examples/Delete example");
 }
 
 void new_example_form(EditorState& state) {
@@ -120,10 +127,11 @@ void new_example_form(EditorState& state) {
   NewExampleForm& form = state.new_example;
   ImGui::SetNextItemWidth(120);
   ImGui::InputTextWithHint("##name", "new example", form.name, sizeof form.name);
+  name_item(state.widgets, "Examples/new name");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(120);
   const std::string modules = module_names();
-  ImGui::Combo("##newmodule", &form.module, modules.c_str());
+  combo(state.widgets, "Examples/new module", "##newmodule", &form.module, modules.c_str());
   ImGui::SameLine();
   // The new example runs from the current frame to the clip's end; the range is edited afterwards.
   if (ImGui::Button("Add from here")) {
@@ -132,6 +140,7 @@ void new_example_form(EditorState& state) {
                                 clip->frame_count - 1, form.name));
     if (const ExampleRecord* e = find_example(state, form.name)) select_example(state, *e);
   }
+  name_item(state.widgets, "Examples/Add from here");
 }
 
 }  // namespace
@@ -152,6 +161,7 @@ void validation_messages(EditorState& state, const Validation& validation) {
         select_example(state, *e);
         if (p.frame >= 0) state.frame = p.frame;
       }
+    name_item(state.widgets, "Problems/" + std::to_string(k));
     ImGui::PopID();
   }
 }
@@ -160,7 +170,7 @@ void examples_panel(EditorState& state) {
   begin_panel(state.panel_layout, "Modules & examples");
   if (!state.document) {
     ImGui::TextDisabled("No set open.");
-    ImGui::End();
+    end_panel();
     return;
   }
   const Validation& validation = state.document->validation();
@@ -168,6 +178,7 @@ void examples_panel(EditorState& state) {
   new_example_form(state);
   ImGui::SameLine();
   if (ImGui::Button("Analyze")) run_edit(state, analyze());
+  name_item(state.widgets, "Examples/Analyze");
   ImGui::Separator();
   if (const ExampleRecord* e = selected_example(state))
     example_details(state, *e);
@@ -175,7 +186,7 @@ void examples_panel(EditorState& state) {
     ImGui::TextDisabled("Select an example.");
   ImGui::Separator();
   validation_messages(state, validation);
-  ImGui::End();
+  end_panel();
 }
 
 }  // namespace penmime::editor

@@ -77,12 +77,15 @@ void export_dialog(EditorState& state, bool open) {
     ImGui::TextDisabled("Exports the set as it is now, unsaved edits included.");
   ImGui::SetNextItemWidth(ImGui::GetContentRegionAvail().x - 140);
   ImGui::InputText("##path", state.export_path, sizeof state.export_path);
+  name_item(state.widgets, "Export/path");
   ImGui::SameLine();
   ImGui::BeginDisabled(!validation.ok() || !state.export_path[0]);
   if (ImGui::Button("Export")) export_package(state);
+  name_item(state.widgets, "Export/Export");
   ImGui::EndDisabled();
   ImGui::SameLine();
   if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+  name_item(state.widgets, "Export/Cancel");
   ImGui::EndPopup();
 }
 

@@ -37,6 +37,7 @@ void source_status(EditorState& state) {
         ImGui::TextColored(ImVec4(1, 0.7f, 0.4f, 1), "no tablet");
         ImGui::TextWrapped("%s", p.tablet ? p.tablet->status().c_str() : "");
         if (ImGui::SmallButton("Look again")) p.tablet = std::make_unique<TabletSource>();
+        name_item(state.widgets, "Pen/Look again");
       }
       break;
     case PenSource::replay:
@@ -102,6 +103,7 @@ void recording(EditorState& state) {
   PenPreview& preview = p.preview;
   if (preview.recording()) {
     if (ImGui::Button("Stop")) preview.stop_recording();
+    name_item(state.widgets, "Pen/Stop");
     ImGui::SameLine();
     ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "recording %zu samples",
                        preview.performance().size());
@@ -111,13 +113,16 @@ void recording(EditorState& state) {
     if (p.source == PenSource::replay) choose_source(state, PenSource::mouse);
     preview.start_recording();
   }
+  name_item(state.widgets, "Pen/Record");
   ImGui::SameLine();
   const bool have = !preview.performance().empty();
   ImGui::BeginDisabled(!have);
   if (ImGui::Button("Replay")) start_replay(state, preview.performance());
+  name_item(state.widgets, "Pen/Replay");
   ImGui::EndDisabled();
   ImGui::SameLine();
   if (ImGui::Button("Restart")) preview.restart();
+  name_item(state.widgets, "Pen/Restart");
   if (have) {
     ImGui::SameLine();
     const double length = preview.performance().back().t;
@@ -125,18 +130,23 @@ void recording(EditorState& state) {
   }
   ImGui::SetNextItemWidth(-90);
   ImGui::InputText("##motion", p.motion_path, sizeof p.motion_path);
+  name_item(state.widgets, "Pen/motion path");
   ImGui::SameLine();
   ImGui::BeginDisabled(!have);
   if (ImGui::Button("Export", ImVec2(-1, 0))) export_motion(state);
+  name_item(state.widgets, "Pen/Export");
   ImGui::EndDisabled();
   ImGui::SetNextItemWidth(-90);
   ImGui::InputText("##trace", p.trace_path, sizeof p.trace_path);
+  name_item(state.widgets, "Pen/trace path");
   ImGui::SameLine();
   ImGui::BeginDisabled(!have);
   if (ImGui::Button("Save", ImVec2(40, 0))) export_trace(state);
+  name_item(state.widgets, "Pen/Save");
   ImGui::EndDisabled();
   ImGui::SameLine();
   if (ImGui::Button("Load", ImVec2(-1, 0))) load_trace(state);
+  name_item(state.widgets, "Pen/Load");
 }
 
 void parameter_plots(const PenPreview& preview) {
@@ -185,7 +195,7 @@ void pen_panel(EditorState& state) {
   if (!p.preview.figure()) {
     ImGui::TextDisabled("%s",
                         p.preview.error().empty() ? "No set open." : p.preview.error().c_str());
-    ImGui::End();
+    end_panel();
     return;
   }
   // Controls on the left, the plots beside them.
@@ -201,7 +211,7 @@ void pen_panel(EditorState& state) {
   ImGui::TextDisabled("motion parameters, last %d s", int(History::kLength / History::kRate));
   parameter_plots(p.preview);
   ImGui::EndChild();
-  ImGui::End();
+  end_panel();
 }
 
 }  // namespace penmime::editor

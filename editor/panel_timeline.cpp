@@ -56,17 +56,21 @@ ImU32 keyframe_color(KeyframeKind kind) {
 void transport(EditorState& state, const ClipRecord& clip) {
   if (ImGui::Button(state.playing ? "Pause" : "Play", ImVec2(56, 0)))
     state.playing = !state.playing;
+  name_item(state.widgets, "Timeline/Play");
   ImGui::SameLine();
   if (ImGui::ArrowButton("back", ImGuiDir_Left))
     state.frame = std::max(0.0, std::floor(state.frame) - 1);
+  name_item(state.widgets, "Timeline/back");
   ImGui::SameLine();
   if (ImGui::ArrowButton("forward", ImGuiDir_Right))
     state.frame = std::min<double>(clip.frame_count - 1, std::floor(state.frame) + 1);
+  name_item(state.widgets, "Timeline/forward");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(-260);
   float frame = static_cast<float>(state.frame);
   if (ImGui::SliderFloat("##frame", &frame, 0, float(clip.frame_count - 1), "frame %.0f"))
     state.frame = frame;
+  name_item(state.widgets, "Timeline/frame");
   ImGui::SameLine();
   ImGui::Text("%.2f s / %.2f s  %s", state.frame * clip.frame_time,
               (clip.frame_count - 1) * clip.frame_time, clip.name.c_str());
@@ -112,6 +116,7 @@ void keyframe_markers(EditorState& state, const ExampleRecord& e, ImDrawList* dr
     ImGui::SetCursorScreenPos(ImVec2(x - 8, y));
     ImGui::PushID(k);
     ImGui::InvisibleButton("key", ImVec2(16, kKeyRow));
+    name_item(state.widgets, "Timeline/keyframe " + std::to_string(k));
     if (ImGui::IsItemActive() && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 1)) {
       // Whole frames, strictly between the neighbours and inside the range.
       const double lo = k > 0 ? keyframes[k - 1].frame + 1 : e.first_frame;
@@ -144,16 +149,19 @@ void keyframe_tools(EditorState& state, const ExampleRecord* e) {
   for (int k = 0; k < kKeyframeKindCount; ++k)
     kinds += std::string(keyframe_name(static_cast<KeyframeKind>(k))) + '\0';
   ImGui::SetNextItemWidth(110);
-  ImGui::Combo("##kind", &state.new_keyframe_kind, kinds.c_str());
+  combo(state.widgets, "Timeline/kind", "##kind", &state.new_keyframe_kind, kinds.c_str());
   ImGui::SameLine();
   if (ImGui::Button("Add keyframe here"))
     run_edit(state, add_keyframe(e->name, {std::round(state.frame),
                                            static_cast<KeyframeKind>(state.new_keyframe_kind)}));
+  name_item(state.widgets, "Timeline/Add keyframe here");
   ImGui::SameLine();
   if (ImGui::Button("Auto-mark example")) run_edit(state, auto_mark(e->name));
+  name_item(state.widgets, "Timeline/Auto-mark example");
   ImGui::EndDisabled();
   ImGui::SameLine();
   if (ImGui::Button("Auto-mark all")) run_edit(state, auto_mark(std::nullopt));
+  name_item(state.widgets, "Timeline/Auto-mark all");
   ImGui::SameLine();
   ImGui::TextDisabled(e ? "keyframes of %s" : "select an example to edit its keyframes",
                       e ? e->name.c_str() : "");
@@ -166,7 +174,7 @@ void timeline_panel(EditorState& state) {
   const ClipRecord* clip = current_clip(state);
   if (!clip) {
     ImGui::TextDisabled("Select a clip or an example.");
-    ImGui::End();
+    end_panel();
     return;
   }
   transport(state, *clip);
@@ -192,6 +200,7 @@ void timeline_panel(EditorState& state) {
   // The canvas behind the markers: click or drag to scrub, click a span to select its example.
   ImGui::SetCursorScreenPos(ImVec2(axis.x0, origin.y));
   ImGui::InvisibleButton("scrub", ImVec2(axis.width, height));
+  name_item(state.widgets, "Timeline/canvas");
   if (ImGui::IsItemActive()) state.frame = axis.frame(ImGui::GetIO().MousePos.x);
   if (ImGui::IsItemClicked() && ImGui::GetIO().MousePos.y < spans_y + kSpanRow)
     for (const ExampleRecord& other : state.document->contents().examples)
@@ -202,7 +211,7 @@ void timeline_panel(EditorState& state) {
   draw->AddLine(ImVec2(cursor, origin.y), ImVec2(cursor, origin.y + height),
                 IM_COL32(255, 255, 255, 220), 2);
   keyframe_tools(state, e);
-  ImGui::End();
+  end_panel();
 }
 
 }  // namespace penmime::editor

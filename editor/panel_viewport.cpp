@@ -139,21 +139,26 @@ void toolbar(EditorState& state) {
   PreviewState& p = state.preview;
   int mode = p.active ? 0 : 1;
   bool changed = ImGui::RadioButton("Pen preview", &mode, 0);
+  name_item(state.widgets, "Viewport/Pen preview");
   ImGui::SameLine();
   changed |= ImGui::RadioButton("Clips", &mode, 1);
+  name_item(state.widgets, "Viewport/Clips");
   if (changed) set_preview(state, mode == 0);
   ImGui::SameLine();
   if (p.active) {
     int source = int(p.source);
     ImGui::SetNextItemWidth(100);
-    if (ImGui::Combo("##source", &source, kPenSourceNames)) choose_source(state, PenSource(source));
+    if (combo(state.widgets, "Viewport/source", "##source", &source, kPenSourceNames))
+      choose_source(state, PenSource(source));
     ImGui::SameLine();
   }
   if (state.document && state.document->mesh()) {
     ImGui::Checkbox("mesh", &state.show_mesh);  // off: the skeleton's capsules
+    name_item(state.widgets, "Viewport/mesh");
     ImGui::SameLine();
   }
   ImGui::Checkbox("follow", &state.follow);
+  name_item(state.widgets, "Viewport/follow");
   const char* hint = mouse_is_pen(state)
                          ? "LMB move  RMB tilt  MMB press  wheel pressure  Alt: view"
                          : "LMB orbit  MMB pan  wheel zoom  F frame";
@@ -172,7 +177,8 @@ void viewport_panel(EditorState& state, Renderer& renderer) {
   ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
   // The 3D image covers the whole content region: a background under it would
   // be filled for nothing (a software rasteriser pays for every pixel).
-  begin_panel(state.panel_layout, "Viewport", ImGuiWindowFlags_NoBackground);
+  begin_panel(state.panel_layout, "Viewport",
+              ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse, false);
   ImGui::PopStyleVar();
   const ImVec2 size = ImGui::GetContentRegionAvail();
   const int width = std::max(int(size.x), 16), height = std::max(int(size.y), 16);
@@ -185,6 +191,7 @@ void viewport_panel(EditorState& state, Renderer& renderer) {
   ImGui::InvisibleButton("view", ImVec2(float(width), float(height)),
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonMiddle |
                              ImGuiButtonFlags_MouseButtonRight);
+  name_item(state.widgets, "Viewport/view");
   navigate(state, figure, float(height));
   // The scene is drawn into the window when ImGui renders this window, under
   // the gizmos and the toolbar drawn next; GL counts y from the bottom.
@@ -208,7 +215,7 @@ void viewport_panel(EditorState& state, Renderer& renderer) {
                        why.empty() ? "no set open" : why.c_str());
     ImGui::PopTextWrapPos();
   }
-  ImGui::End();
+  end_panel();
 }
 
 }  // namespace penmime::editor

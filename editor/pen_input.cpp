@@ -76,6 +76,10 @@ void advance_preview(EditorState& state, double dt, double now) {
   PreviewState& p = state.preview;
   if (!state.document || !p.preview.sync(*state.document)) return;
   p.fresh.clear();
+  if (p.plot_drive) {
+    p.preview.drive(dt, p.plot_drive->module, p.plot_drive->parameters);
+    return;
+  }
   switch (p.source) {
     case PenSource::mouse:
       p.fresh.push_back(p.mouse.update(now, p.mouse_input));

@@ -60,6 +60,16 @@ void PenPreview::update(double dt, std::span<const PenSample> samples) {
   if (!figure_) return;
   figure_->update(dt, samples);
   if (recording_) performance_.insert(performance_.end(), samples.begin(), samples.end());
+  record_history();
+}
+
+void PenPreview::drive(double dt, ModuleKind module, const ParameterValues& parameters) {
+  if (!figure_) return;
+  figure_->drive(dt, module, parameters);
+  record_history();
+}
+
+void PenPreview::record_history() {
   while (next_history_time_ <= figure_->time()) {
     sample_history();
     next_history_time_ += 1 / History::kRate;

@@ -53,6 +53,9 @@ class PenPreview {
   // Advances the figure by `dt` with the samples that arrived meanwhile; while
   // recording, they are kept.
   void update(double dt, std::span<const PenSample> samples);
+  // Advances the figure by `dt` in `module` at `parameters` (the parameter-space
+  // plot drives it), the pen left out.
+  void drive(double dt, ModuleKind module, const ParameterValues& parameters);
 
   const Figure* figure() const { return figure_.get(); }
   const MotionSet* motion_set() const { return set_.get(); }
@@ -72,6 +75,7 @@ class PenPreview {
 
  private:
   void sample_history();
+  void record_history();  // the samples due up to the figure's time
 
   int revision_ = -1;
   std::unique_ptr<MotionSet> set_;

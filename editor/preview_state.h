@@ -4,6 +4,7 @@
 // and the forms of the record panel.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,12 @@ namespace penmime::editor {
 
 enum class PenSource { mouse, gamepad, tablet, replay };
 inline constexpr const char* kPenSourceNames = "Mouse\0Gamepad\0Tablet\0Replay\0";
+
+// The parameter-space plot driving the figure instead of the pen (while it is dragged).
+struct PlotDrive {
+  ModuleKind module;
+  ParameterValues parameters;
+};
 
 struct PreviewState {
   bool active = false;  // the viewport shows the pen preview, not clip playback
@@ -29,6 +36,7 @@ struct PreviewState {
   double replay_elapsed = 0;
   std::vector<PenSample> fresh;  // the samples of this frame
   PenSample pen;                 // the latest sample, for the gizmos
+  std::optional<PlotDrive> plot_drive;
   char motion_path[1024] = "performance.bvh";
   char trace_path[1024] = "performance.pen.csv";
 };

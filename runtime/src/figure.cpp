@@ -27,4 +27,11 @@ void Figure::update(double dt, std::span<const PenSample> samples) {
   engine_.advance(static_cast<float>(dt));
 }
 
+void Figure::drive(double dt, ModuleKind module, const ParameterValues& parameters) {
+  time_ += dt;
+  engine_.request(module);
+  engine_.set_parameters(parameters);
+  engine_.advance(static_cast<float>(dt));
+}
+
 }  // namespace penmime

@@ -1,6 +1,7 @@
-// The editor's panels leave out their own background only where nothing
-// could show through: a panel that tiles the window is drawn without one (the
-// frame's clear has that colour), and panels that overlap keep theirs.
+// The editor's tiled layout (editor/panel_layout.h): over window sizes from
+// 1024x768 to 2560x1440 and sizes the user may have dragged to, the panels
+// tile the area without overlapping, each keeps a usable size, and the sizes
+// go through ImGui's ini file and back; an ini file's nonsense is ignored.
 
 #include "panel_layout.h"
 
@@ -8,78 +9,89 @@
 #include <imgui.h>
 
 #include <array>
+#include <string>
 
 namespace {
 
 using namespace penmime::editor;
 
-struct Panel {
-  const char* name;
-  ImVec2 position, size;
-};
-
-// One ImGui frame of the panels, begun by begin_panel (or, with `layout`
-// null, by ImGui::Begin: with backgrounds); per panel, the vertices its
-// window holds right after (its decorations: background, title bar, border).
-std::array<int, 2> draw_frame(PanelLayout* layout, const std::array<Panel, 2>& panels) {
-  ImGui::NewFrame();
-  if (layout) start_panel_layout(*layout);
-  std::array<int, 2> vertices{};
-  for (size_t k = 0; k < panels.size(); ++k) {
-    ImGui::SetNextWindowPos(panels[k].position, ImGuiCond_Always);
-    ImGui::SetNextWindowSize(panels[k].size, ImGuiCond_Always);
-    if (layout)
-      begin_panel(*layout, panels[k].name);
-    else
-      ImGui::Begin(panels[k].name);
-    vertices[k] = ImGui::GetWindowDrawList()->VtxBuffer.Size;
-    ImGui::End();
-  }
-  ImGui::Render();
-  return vertices;
+bool overlap(const PanelRect& a, const PanelRect& b) {
+  return std::min(a.max.x, b.max.x) > std::max(a.min.x, b.min.x) &&
+         std::min(a.max.y, b.max.y) > std::max(a.min.y, b.min.y);
 }
 
-class PanelLayoutTest : public ::testing::Test {
+float area(const PanelRect& r) {
+  return r.size().x * r.size().y;
+}
+
+TEST(PanelLayout, PanelsTileEveryWindowSizeWithUsableRoom) {
+  const ImVec2 windows[] = {{1024, 768},  {1280, 720},  {1366, 768},  {1600, 900},
+                            {1920, 1080}, {2560, 1440}, {1024, 1440}, {2560, 768}};
+  const PanelSizes chosen[] = {{},
+                               {900, 900, 700, 0.9f},  // dragged far open
+                               {10, 10, 10, 0.01f},    // dragged shut
+                               {600, 200, 300, 0.5f}};
+  int layouts = 0;
+  for (const ImVec2 window : windows)
+    for (const PanelSizes& sizes : chosen) {
+      const ImVec2 origin(0, 19), room(window.x, window.y - 19);
+      const PanelRects r = panel_rects(sizes, origin, room);
+      const std::array<PanelRect, 5> all = {r.clips, r.examples, r.viewport, r.bottom,
+                                            r.parameters};
+      float covered = 0;
+      for (size_t a = 0; a < all.size(); ++a) {
+        covered += area(all[a]);
+        EXPECT_GE(all[a].min.x, origin.x);
+        EXPECT_LE(all[a].max.x, origin.x + room.x);
+        EXPECT_GE(all[a].min.y, origin.y);
+        EXPECT_LE(all[a].max.y, origin.y + room.y);
+        EXPECT_GE(all[a].size().x, 200) << window.x << "x" << window.y << " panel " << a;
+        EXPECT_GE(all[a].size().y, 100) << window.x << "x" << window.y << " panel " << a;
+        for (size_t b = a + 1; b < all.size(); ++b)
+          EXPECT_FALSE(overlap(all[a], all[b])) << window.x << "x" << window.y;
+      }
+      // All but the gutters between the panels.
+      EXPECT_GT(covered, 0.97f * room.x * room.y) << window.x << "x" << window.y;
+      EXPECT_GE(r.viewport.size().x, 0.39f * window.x) << "the viewport keeps the middle";
+      ++layouts;
+    }
+  EXPECT_EQ(layouts, 32);
+}
+
+TEST(PanelLayout, SizesThatFitAreKeptAsChosen) {
+  const PanelSizes sizes{420, 300, 240, 0.3f};
+  EXPECT_EQ(fitted(sizes, ImVec2(1920, 1060)), sizes);
+  const PanelRects r = panel_rects(sizes, ImVec2(0, 20), ImVec2(1920, 1060));
+  EXPECT_FLOAT_EQ(r.clips.size().x, 420);
+  EXPECT_FLOAT_EQ(r.parameters.size().x, 300);
+  EXPECT_FLOAT_EQ(r.bottom.max.y - r.viewport.max.y, 240);
+}
+
+class PanelLayoutIni : public ::testing::Test {
  protected:
   void SetUp() override {
     ImGui::CreateContext();
-    ImGuiIO& io = ImGui::GetIO();
-    io.IniFilename = nullptr;
-    io.DisplaySize = ImVec2(800, 600);
-    unsigned char* pixels = nullptr;
-    int width = 0, height = 0;
-    io.Fonts->GetTexDataAsRGBA32(&pixels, &width, &height);
+    ImGui::GetIO().IniFilename = nullptr;
+    register_layout_settings(layout);
   }
   void TearDown() override { ImGui::DestroyContext(); }
   PanelLayout layout;
 };
 
-const std::array<Panel, 2> kTiled = {Panel{"left", {0, 0}, {400, 600}},
-                                     Panel{"right", {400, 0}, {400, 600}}};
-
-TEST_F(PanelLayoutTest, TiledPanelsLeaveTheirBackgroundToTheClear) {
-  const std::array<int, 2> with_background = draw_frame(nullptr, kTiled);
-  EXPECT_EQ(draw_frame(&layout, kTiled), with_background);  // not seen yet
-  const std::array<int, 2> tiled = draw_frame(&layout, kTiled);
-  for (int k = 0; k < 2; ++k) EXPECT_LT(tiled[k], with_background[k]) << kTiled[k].name;
+TEST_F(PanelLayoutIni, SizesGoThroughTheIniFileAndBack) {
+  layout.sizes = {455, 333, 222, 0.625f};
+  const std::string ini = ImGui::SaveIniSettingsToMemory();
+  EXPECT_NE(ini.find("[PenmimeLayout][Panels]"), std::string::npos) << ini;
+  layout.sizes = {};
+  ImGui::LoadIniSettingsFromMemory(ini.c_str());
+  EXPECT_EQ(layout.sizes, (PanelSizes{455, 333, 222, 0.625f}));
 }
 
-TEST_F(PanelLayoutTest, OverlappingPanelsBothKeepTheirBackground) {
-  const std::array<Panel, 2> overlapping = {Panel{"left", {0, 0}, {400, 600}},
-                                            Panel{"right", {300, 100}, {400, 400}}};
-  const std::array<int, 2> with_background = draw_frame(nullptr, overlapping);
-  draw_frame(&layout, overlapping);
-  EXPECT_EQ(draw_frame(&layout, overlapping), with_background);
-}
-
-TEST_F(PanelLayoutTest, APanelMovedOntoAnotherGetsItsBackgroundBack) {
-  std::array<Panel, 2> moved = kTiled;
-  moved[1].position = ImVec2(200, 0);
-  const std::array<int, 2> with_background = draw_frame(nullptr, moved);
-  draw_frame(&layout, kTiled);
-  draw_frame(&layout, kTiled);
-  draw_frame(&layout, moved);  // the overlap is seen at the end of this frame
-  EXPECT_EQ(draw_frame(&layout, moved), with_background);
+TEST_F(PanelLayoutIni, NonsenseInTheIniFileIsIgnored) {
+  ImGui::LoadIniSettingsFromMemory(
+      "[PenmimeLayout][Panels]\nLeft=-5\nRight=nan\nBottom=1e30\nLeftSplit=7\nWidth=3\n"
+      "[PenmimeLayout][Other]\nLeft=500\n");
+  EXPECT_EQ(layout.sizes, PanelSizes{});
 }
 
 }  // namespace

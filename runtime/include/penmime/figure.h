@@ -28,6 +28,10 @@ class Figure {
   // since the last call. Samples carry their device's clock; the figure's
   // clock is aligned to it at the first sample.
   void update(double dt, std::span<const PenSample> samples = {});
+  // Advances the figure by `dt` seconds in `module` at `parameters` instead
+  // of the pen's (a blend-space editor's preview point drives it); the pen's
+  // samples meanwhile are dropped, so the pen takes over from where it is next.
+  void drive(double dt, ModuleKind module, const ParameterValues& parameters);
   // MotionEngine::place.
   void place(const CharacterFrame& frame) { engine_.place(frame); }
 

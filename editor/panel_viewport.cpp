@@ -188,23 +188,12 @@ void viewport_panel(EditorState& state, Renderer& renderer) {
                                                 : figure_at(state);
   if (state.show_mesh && state.document) figure.mesh = state.document->mesh();
   const ImVec2 corner = ImGui::GetCursorScreenPos();
-  ImGui::InvisibleButton("view", ImVec2(float(width), float(height)),
-                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonMiddle |
-                             ImGuiButtonFlags_MouseButtonRight);
-  name_item(state.widgets, "Viewport/view");
-  navigate(state, figure, float(height));
-  // The scene is drawn into the window when ImGui renders this window, under
-  // the gizmos and the toolbar drawn next; GL counts y from the bottom.
-  const ImGuiIO& io = ImGui::GetIO();
-  const ImVec2 scale = io.DisplayFramebufferScale;
-  renderer.queue(state.camera, std::move(figure), int(corner.x * scale.x),
-                 int((io.DisplaySize.y - corner.y - float(height)) * scale.y),
-                 int(float(width) * scale.x), int(float(height) * scale.y));
+  // ImGui gives the hover to the first item submitted under the mouse: the
+  // toolbar goes before the view's button, or the button would take its
+  // clicks. It is drawn over the scene and the gizmos all the same (channel 1).
   ImDrawList* draw = ImGui::GetWindowDrawList();
-  draw->AddCallback(draw_scene, &renderer);
-  draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
-  if (live)
-    draw_pen_gizmos(state.preview, state.camera, corner, ImVec2(float(width), float(height)));
+  draw->ChannelsSplit(2);
+  draw->ChannelsSetCurrent(1);
   ImGui::SetCursorScreenPos(ImVec2(corner.x + 8, corner.y + 6));
   toolbar(state);
   if (state.preview.active && !live) {
@@ -215,6 +204,25 @@ void viewport_panel(EditorState& state, Renderer& renderer) {
                        why.empty() ? "no set open" : why.c_str());
     ImGui::PopTextWrapPos();
   }
+  draw->ChannelsSetCurrent(0);
+  ImGui::SetCursorScreenPos(corner);
+  ImGui::InvisibleButton("view", ImVec2(float(width), float(height)),
+                         ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonMiddle |
+                             ImGuiButtonFlags_MouseButtonRight);
+  name_item(state.widgets, "Viewport/view");
+  navigate(state, figure, float(height));
+  // The scene is drawn into the window when ImGui renders this window, under
+  // the gizmos and the toolbar; GL counts y from the bottom.
+  const ImGuiIO& io = ImGui::GetIO();
+  const ImVec2 scale = io.DisplayFramebufferScale;
+  renderer.queue(state.camera, std::move(figure), int(corner.x * scale.x),
+                 int((io.DisplaySize.y - corner.y - float(height)) * scale.y),
+                 int(float(width) * scale.x), int(float(height) * scale.y));
+  draw->AddCallback(draw_scene, &renderer);
+  draw->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
+  if (live)
+    draw_pen_gizmos(state.preview, state.camera, corner, ImVec2(float(width), float(height)));
+  draw->ChannelsMerge();
   end_panel();
 }
 

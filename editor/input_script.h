@@ -15,7 +15,8 @@
 //   {"frame": 5, "key_down": "shift"}, {"frame": 9, "key_up": "shift"}
 //   {"frame": 5, "text": "walk_new"}        typed characters
 //   {"frame": 5, "screenshot": "out.png"}, {"frame": 5, "state": "out.json"}
-// A widget is found where it was drawn in the frame before. No window or
+// A widget is found where it was drawn in the frame before; the first frames
+// lay the windows out, so a script's first click comes at frame 3 or later. No window or
 // widget code here: the parser is tested without a display.
 
 #include <optional>

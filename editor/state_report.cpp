@@ -1,5 +1,7 @@
 #include "state_report.h"
 
+#include <imgui_internal.h>
+
 #include <nlohmann/json.hpp>
 
 #include "penmime/pipeline/file_write.h"
@@ -82,6 +84,11 @@ bool write_state_report(const std::string& path, EditorState& state, int frame) 
               {"recording", p.preview.recording()},
               {"performance_samples", p.preview.performance().size()},
               {"widgets", widgets}};
+  // Which window has the mouse, for a script whose click went elsewhere.
+  const ImGuiContext& g = *ImGui::GetCurrentContext();
+  if (g.HoveredWindow) out["hovered_window"] = g.HoveredWindow->Name;
+  out["hovered_id"] = g.HoveredIdPreviousFrame;
+  out["mouse"] = {g.IO.MousePos.x, g.IO.MousePos.y};
   if (state.document) out["document"] = document_report(state);
   if (const Figure* figure = p.active ? p.preview.figure() : nullptr)
     out["figure"] = figure_report(*figure);

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -123,6 +124,209 @@ TEST_F(EditorClicks, TheViewportToolbarSwitchesModeSourceAndFollow) {
   EXPECT_EQ(r.at.at("gamepad")["pen_source"], "gamepad") << "the pen-source combo";
   EXPECT_EQ(r.at.at("unfollowed")["pen_source"], "mouse");
   EXPECT_FALSE(r.at.at("unfollowed")["follow"].get<bool>()) << "the follow checkbox";
+}
+
+// A table row, aimed left of the column borders (the row's centre may be one,
+// which a press would drag).
+json row(const std::string& name) {
+  return {{"widget", name}, {"at", {0.15, 0.5}}};
+}
+
+// The keyframes of the selected example in a report, as frames.
+std::vector<double> keyframe_frames(const json& report) {
+  std::vector<double> out;
+  for (const json& k : report.at("document").at("keyframes")) out.push_back(k["frame"]);
+  return out;
+}
+
+// A point of the timeline's canvas at `frame` of a clip of `frames` frames.
+json timeline_at(double frame, int frames, double y = 0.4) {
+  return {{"widget", "Timeline/canvas"}, {"at", {frame / (frames - 1), y}}};
+}
+
+TEST_F(EditorClicks, TheTimelineScrubsPlaysAndEditsKeyframesWithUndo) {
+  // walk_slow: 53 frames, its example 5..43 with keyframes at 5, 24, 43.
+  const int n = 53;
+  click(3, "Viewport/Clips");
+  click(5, row("Examples/example walk_slow"));
+  state(8, "selected");
+  click(10, timeline_at(14.5, n));
+  state(13, "scrubbed");
+  click(15, "Timeline/forward");
+  click(18, "Timeline/back");
+  click(21, "Timeline/back");
+  state(24, "stepped");
+  click(26, "Timeline/Play");
+  state(46, "playing");
+  click(48, "Timeline/Play");
+  click(51, timeline_at(14.2, n));
+  click(54, "Timeline/kind");
+  click(58, "Timeline/kind/left_up");
+  click(61, "Timeline/Add keyframe here");
+  state(64, "added");
+  // Keyframe 2 (24) dragged to frame 30, then keyframe 0 (5) deleted.
+  at(66, {{"drag", {"Timeline/keyframe 2", timeline_at(30, n, 0.9)}}, {"frames", 8}});
+  state(78, "moved");
+  click(80, "Timeline/keyframe 0", "right");
+  state(83, "deleted");
+  at(85, {{"key", "ctrl+z"}});
+  state(88, "undone");
+  click(90, "Menu/Edit");
+  click(94, "Edit/Undo");
+  state(97, "undone twice");
+  at(99, {{"key", "ctrl+shift+z"}});
+  state(102, "redone");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.at.size(), 10u) << r.output;
+  const json& selected = r.at.at("selected");
+  EXPECT_EQ(selected["mode"], "clips");
+  EXPECT_EQ(selected["example"], "walk_slow");
+  EXPECT_EQ(selected["clip_frames"], n);
+  EXPECT_EQ(keyframe_frames(selected), (std::vector<double>{5, 24, 43}));
+  EXPECT_NEAR(r.at.at("scrubbed")["current_frame"].get<double>(), 14.5, 0.2) << "scrubbing";
+  EXPECT_NEAR(r.at.at("stepped")["current_frame"].get<double>(), 13, 1e-9) << "+1 -1 -1";
+  EXPECT_TRUE(r.at.at("playing")["playing"].get<bool>());
+  // Pressed at 26, played from the release at 27 to 46: 19 frames at 60 fps of a 30 fps clip.
+  EXPECT_NEAR(r.at.at("playing")["current_frame"].get<double>(), 13 + 9.5, 0.6) << "playing";
+  const json& added = r.at.at("added");
+  EXPECT_FALSE(added["playing"].get<bool>()) << "paused";
+  EXPECT_EQ(keyframe_frames(added), (std::vector<double>{5, 14, 24, 43}));
+  EXPECT_EQ(added["document"]["keyframes"][1]["kind"], "left_up");
+  EXPECT_TRUE(added["document"]["dirty"].get<bool>());
+  EXPECT_EQ(keyframe_frames(r.at.at("moved")), (std::vector<double>{5, 14, 30, 43})) << "drag";
+  EXPECT_EQ(keyframe_frames(r.at.at("deleted")), (std::vector<double>{14, 30, 43}))
+      << "right-click deletes";
+  EXPECT_EQ(keyframe_frames(r.at.at("undone")), (std::vector<double>{5, 14, 30, 43}));
+  EXPECT_EQ(keyframe_frames(r.at.at("undone twice")), (std::vector<double>{5, 14, 24, 43}));
+  EXPECT_EQ(keyframe_frames(r.at.at("redone")), (std::vector<double>{5, 14, 30, 43}));
+}
+
+TEST_F(EditorClicks, ExamplesAreAddedTypedSavedAndDeletedWithUndo) {
+  // The clip "walk" (43 frames) gets a turn_left example from frame 10 (no
+  // turn_left example uses that clip, so the range is free).
+  click(3, "Viewport/Clips");
+  click(5, row("Clips/clip walk"));
+  for (int k = 0; k < 10; ++k) click(8 + 2 * k, "Timeline/forward");
+  click(30, "Examples/new name");
+  at(33, {{"text", "walk_turn_test"}});
+  click(35, "Examples/new module");
+  click(39, "Examples/new module/turn_left");
+  click(42, "Examples/Add from here");
+  state(45, "added");
+  type_into(47, "Examples/parameter angle", "33.5");
+  state(55, "typed");
+  for (int k = 0; k < 5; ++k) click(57 + 2 * k, "Timeline/forward");
+  click(68, "Examples/last = here");
+  state(71, "ranged");
+  at(73, {{"key", "ctrl+s"}});
+  state(76, "saved");
+  click(78, "Examples/manual angle");
+  state(81, "computed");
+  click(83, "Examples/Delete example");
+  state(86, "deleted");
+  at(88, {{"key", "ctrl+z"}});
+  state(91, "undone");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.at.size(), 7u) << r.output;
+  const auto example = [&](const std::string& report) -> json {
+    for (const json& e : r.at.at(report)["document"]["examples"])
+      if (e["name"] == "walk_turn_test") return e;
+    return nullptr;
+  };
+  const json added = example("added");
+  ASSERT_FALSE(added.is_null()) << r.at.at("added")["status"];
+  EXPECT_EQ(added["module"], "turn_left");
+  EXPECT_EQ(added["first_frame"], 10);
+  EXPECT_EQ(added["last_frame"], 42);
+  EXPECT_EQ(r.at.at("added")["example"], "walk_turn_test") << "the new example is selected";
+  const json& angle = r.at.at("typed")["document"]["parameters"]["angle"];
+  EXPECT_DOUBLE_EQ(angle["value"].get<double>(), 33.5) << r.at.at("typed")["status"];
+  EXPECT_TRUE(angle["manual"].get<bool>());
+  EXPECT_EQ(example("ranged")["last_frame"], 15) << r.at.at("ranged")["status"];
+  EXPECT_FALSE(r.at.at("saved")["document"]["dirty"].get<bool>());
+  EXPECT_FALSE(r.at.at("computed")["document"]["parameters"]["angle"]["manual"].get<bool>());
+  EXPECT_TRUE(example("deleted").is_null());
+  EXPECT_FALSE(example("undone").is_null());
+  // On disk: the state of the save.
+  MotionSetDb saved = MotionSetDb::open(set_, false);
+  const std::optional<ExampleRecord> e = saved.find_example("walk_turn_test");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->module, ModuleKind::turn_left);
+  EXPECT_EQ(e->first_frame, 10);
+  EXPECT_EQ(e->last_frame, 15);
+  bool manual = false;
+  for (const ParameterRecord& p : saved.parameters(e->id))
+    if (p.name == Parameter::angle) manual = p.manual && p.value == 33.5;
+  EXPECT_TRUE(manual) << "the typed angle was saved";
+}
+
+TEST_F(EditorClicks, FileMenuExportsThePackage) {
+  const std::string package = (dir_ / "clicked.pmpkg").string();
+  click(3, "Menu/File");
+  click(7, "File/Export package...");
+  type_into(11, "Export/path", package);
+  state(18, "typed");
+  click(20, "Export/Export");
+  state(24, "exported");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.at.size(), 2u) << r.output;
+  EXPECT_EQ(r.at.at("exported")["status"].get<std::string>().rfind("exported " + package, 0), 0u)
+      << r.at.at("exported")["status"];
+  const PackageLoadResult loaded = load_package_file(package);
+  ASSERT_TRUE(loaded.set) << loaded.error;
+  size_t examples = 0;
+  for (const Module& m : loaded.set->modules) examples += m.examples.size();
+  EXPECT_EQ(examples, r.at.at("exported")["document"]["examples"].size());
+}
+
+TEST_F(EditorClicks, AMouseStrokeInTheViewportWalksTheFigureAndRecords) {
+  // The viewport's default camera looks along +Z: up the screen is forward.
+  // 60 % of the view's height in 100 frames (~190 px/s at 0.25 mm/px: 47 mm/s) is a walk.
+  const std::string motion = (dir_ / "stroke.bvh").string();
+  state(3, "start");
+  click(5, "Pen/Record");
+  at(10, {{"drag",
+           {{{"widget", "Viewport/view"}, {"at", {0.5, 0.8}}},
+            {{"widget", "Viewport/view"}, {"at", {0.5, 0.2}}}}},
+          {"frames", 100}});
+  state(60, "walking");
+  state(111, "released");
+  click(150, "Pen/Stop");
+  state(153, "stopped");
+  type_into(155, "Pen/motion path", motion);
+  click(162, "Pen/Export");
+  click(165, "Pen/Replay");
+  state(168, "replaying");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.at.size(), 5u) << r.output;
+  const auto ground = [&](const std::string& report) {
+    const json& g = r.at.at(report)["figure"]["ground_position"];
+    return std::array<double, 2>{g[0].get<double>(), g[1].get<double>()};
+  };
+  const auto start = ground("start"), walking = ground("walking"), end = ground("released");
+  EXPECT_EQ(r.at.at("walking")["figure"]["module"], "locomotion");
+  EXPECT_GT(r.at.at("walking")["figure"]["parameters"]["speed"].get<double>(), 0.4);
+  EXPECT_GT(end[1] - start[1], 0.5) << "the figure walked forward (+Z)";
+  EXPECT_LT(std::abs(end[0] - start[0]), 0.3 * (end[1] - start[1])) << "straight ahead";
+  EXPECT_GT(end[1], walking[1]);
+  // The left button drew with the pen: it did not orbit the camera.
+  EXPECT_DOUBLE_EQ(r.at.at("released")["camera"]["yaw"].get<double>(),
+                   r.at.at("start")["camera"]["yaw"].get<double>());
+  EXPECT_TRUE(r.at.at("walking")["recording"].get<bool>());
+  EXPECT_FALSE(r.at.at("stopped")["recording"].get<bool>());
+  EXPECT_GT(r.at.at("stopped")["performance_samples"].get<int>(), 100);
+  EXPECT_EQ(r.at.at("replaying")["pen_source"], "replay");
+  std::ifstream bvh(motion);
+  std::string first;
+  bvh >> first;
+  EXPECT_EQ(first, "HIERARCHY") << "the recorded motion exported as BVH";
+  std::cout << "[ stroke ] travel " << end[1] - start[1] << " m forward, " << end[0] - start[0]
+            << " m sideways; speed mid-stroke "
+            << r.at.at("walking")["figure"]["parameters"]["speed"] << " m/s\n";
 }
 
 }  // namespace

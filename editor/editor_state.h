@@ -49,6 +49,7 @@ struct EditorState {
   bool frame_figure = true;  // frame the figure at the next draw (F)
   KeyframeDrag drag;
   ModuleKind plot_module = ModuleKind::locomotion;
+  ModuleKind plot_followed = ModuleKind::locomotion;  // the figure's module the plot last followed
   // Per module, indices into module_parameters() of the plot's x and y.
   int plot_axes[kModuleKindCount][2] = {{0, 1}, {0, 1}, {0, 1}, {0, 1}, {0, 1},
                                         {0, 1}, {0, 1}, {0, 1}, {0, 1}};

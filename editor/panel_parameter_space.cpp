@@ -344,12 +344,13 @@ void parameter_space_panel(EditorState& state) {
   }
   const SetContents& contents = state.document->contents();
   const Figure* figure = state.preview.active ? state.preview.preview.figure() : nullptr;
-  // Follow the preview figure's module (not while the plot drives it), else the selected
-  // example's; otherwise keep the chosen one.
-  if (figure && !state.preview.plot_drive)
-    state.plot_module = figure->module();
-  else if (const ExampleRecord* e = figure ? nullptr : selected_example(state))
+  // Follow the preview figure into each module it enters (a module chosen
+  // meanwhile stays, to be dragged), else the selected example's module.
+  if (figure && figure->module() != state.plot_followed) {
+    state.plot_module = state.plot_followed = figure->module();
+  } else if (const ExampleRecord* e = figure ? nullptr : selected_example(state)) {
     state.plot_module = e->module;
+  }
   const std::vector<ModuleKind> modules = modules_of(contents);
   if (std::find(modules.begin(), modules.end(), state.plot_module) == modules.end())
     state.plot_module = modules.front();

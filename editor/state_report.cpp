@@ -90,6 +90,13 @@ bool write_state_report(const std::string& path, EditorState& state, int frame) 
   out["hovered_id"] = g.HoveredIdPreviousFrame;
   out["mouse"] = {g.IO.MousePos.x, g.IO.MousePos.y};
   if (state.document) out["document"] = document_report(state);
+  if (p.plot_drive) {
+    json values = json::object();
+    for (int k = 0; k < kParameterCount; ++k)
+      values[std::string(parameter_name(Parameter(k)))] = p.plot_drive->parameters[k];
+    out["plot_drive"] = {{"module", std::string(module_name(p.plot_drive->module))},
+                         {"parameters", values}};
+  }
   if (const Figure* figure = p.active ? p.preview.figure() : nullptr)
     out["figure"] = figure_report(*figure);
   try {

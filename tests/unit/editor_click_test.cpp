@@ -329,5 +329,43 @@ TEST_F(EditorClicks, AMouseStrokeInTheViewportWalksTheFigureAndRecords) {
             << r.at.at("walking")["figure"]["parameters"]["speed"] << " m/s\n";
 }
 
+TEST_F(EditorClicks, DraggingTheParameterSpaceDrivesTheFigure) {
+  // The figure stands; the plot is switched to locomotion and dragged near
+  // its fast end (x is speed): the figure runs without any pen, then, released,
+  // the pen has it again and it comes to rest.
+  state(3, "start");
+  click(4, "Parameter space/module");
+  click(8, "Parameter space/module/locomotion");
+  state(11, "chosen");
+  at(12, {{"drag",
+           {{{"widget", "Parameter space/plot"}, {"at", {0.7, 0.5}}},
+            {{"widget", "Parameter space/plot"}, {"at", {0.75, 0.5}}}}},
+          {"frames", 120}});
+  state(70, "driving");
+  state(131, "driven");
+  state(200, "released");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.at.size(), 5u) << r.output;
+  EXPECT_EQ(r.at.at("start")["plot_module"], "standing") << "the plot follows the figure";
+  EXPECT_EQ(r.at.at("chosen")["plot_module"], "locomotion") << "the module combo";
+  const json& driving = r.at.at("driving");
+  ASSERT_TRUE(driving.contains("plot_drive")) << "pressing in the plot drives the figure";
+  EXPECT_EQ(driving["plot_drive"]["module"], "locomotion");
+  const double speed = driving["plot_drive"]["parameters"]["speed"];
+  EXPECT_GT(speed, 2) << "the fast end of the speed axis";
+  EXPECT_EQ(driving["figure"]["module"], "locomotion");
+  EXPECT_NEAR(driving["figure"]["parameters"]["speed"].get<double>(), speed, 0.5);
+  const auto ground = [&](const std::string& report) {
+    const json& g = r.at.at(report)["figure"]["ground_position"];
+    return std::hypot(g[0].get<double>(), g[1].get<double>());
+  };
+  // About 2 s at speed, less the start from standing.
+  EXPECT_GT(ground("driven") - ground("start"), 2.0) << "the figure ran";
+  EXPECT_FALSE(r.at.at("released").contains("plot_drive")) << "released: the pen has it again";
+  std::cout << "[ blend space ] speed " << speed << " m/s from the plot; travel "
+            << ground("driven") - ground("start") << " m in 2 s\n";
+}
+
 }  // namespace
 }  // namespace penmime

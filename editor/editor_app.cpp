@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "elided_text.h"
 #include "gl.h"
 #include "input_player.h"
 #include "panels.h"
@@ -133,9 +134,14 @@ void main_menu(EditorState& state, GLFWwindow* window, bool& open_popup, bool& e
     name_item(names, "Edit/Redo");
     ImGui::EndMenu();
   }
-  if (doc) ImGui::TextDisabled("%s%s", doc->path().c_str(), doc->dirty() ? " (unsaved)" : "");
+  if (doc) {
+    // The file's name; its folder on hover.
+    const std::string name = std::filesystem::path(doc->path()).filename().string();
+    ImGui::TextDisabled("%s%s", name.c_str(), doc->dirty() ? " (unsaved)" : "");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", doc->path().c_str());
+  }
   ImGui::Separator();
-  ImGui::TextUnformatted(state.status.c_str());
+  text_elided(state.status);
   ImGui::EndMainMenuBar();
 }
 
@@ -223,6 +229,16 @@ void sample_font_atlas_nearest() {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+// "studio.pmset.sqlite - penmime-editor", "*" while unsaved.
+void show_title(GLFWwindow* window, const EditorState& state) {
+  std::string title = "penmime-editor";
+  if (state.document)
+    title = std::filesystem::path(state.document->path()).filename().string() +
+            (state.document->dirty() ? "*" : "") + " - " + title;
+  static std::string shown;  // the window's, set only when it changes
+  if (title != shown) glfwSetWindowTitle(window, (shown = title).c_str());
 }
 
 double median(std::vector<double> v) {
@@ -326,6 +342,7 @@ int run_editor(const AppOptions& options) {
       }
       start_widget_frame(state.widgets);
       ImGui::NewFrame();
+      show_title(window, state);
       bool open_popup = false, export_popup = false, quit = false;
       if (state.import_job) {
         import_progress(state);  // until it ends, the Document is the import's

@@ -161,7 +161,8 @@ void clips_panel(EditorState& state) {
         state.frame_figure = true;
       }
       name_item(state.widgets, "Clips/clip " + c.name);
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", c.source_path.c_str());
+      if (ImGui::IsItemHovered())  // the column may cut the name
+        ImGui::SetTooltip("%s\n%s", c.name.c_str(), c.source_path.c_str());
       ImGui::TableNextColumn();
       ImGui::Text("%.0f", 1.0 / c.frame_time);
       ImGui::TableNextColumn();

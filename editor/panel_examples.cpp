@@ -41,6 +41,9 @@ void examples_table(EditorState& state, const Validation& validation) {
                           ImGuiSelectableFlags_SpanAllColumns))
       select_example(state, e);
     name_item(state.widgets, "Examples/example " + e.name);
+    if (ImGui::IsItemHovered())  // the column may cut the name
+      ImGui::SetTooltip("%s: %s, frames %d:%d", e.name.c_str(),
+                        std::string(module_name(e.module)).c_str(), e.first_frame, e.last_frame);
     ImGui::TableNextColumn();
     ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(module_color(e.module)), "%s",
                        std::string(module_name(e.module)).c_str());
@@ -105,7 +108,9 @@ void example_details(EditorState& state, const ExampleRecord& e) {
   if (ImGui::InputInt2("range", range, ImGuiInputTextFlags_EnterReturnsTrue))
     run_edit(state, set_range(e.name, range[0], range[1]));
   name_item(state.widgets, "Examples/range");
-  ImGui::SameLine();
+  // On a line of their own when the panel is narrow.
+  if (ImGui::GetContentRegionAvail().x > 2 * ImGui::CalcTextSize("first = here").x + 40)
+    ImGui::SameLine();
   if (ImGui::SmallButton("first = here"))
     run_edit(state, set_range(e.name, int(std::round(state.frame)), e.last_frame));
   name_item(state.widgets, "Examples/first = here");
@@ -156,12 +161,18 @@ void validation_messages(EditorState& state, const Validation& validation) {
     const std::string line = (p.example.empty() ? "" : p.example + ": ") + p.message;
     ImGui::PushID(static_cast<int>(k));
     // A click goes to the example and the frame where the problem shows.
-    if (ImGui::Selectable(line.c_str()) && !p.example.empty())
+    // Wrapped as text, so that a long message is read whole.
+    const float wrap = ImGui::GetContentRegionAvail().x;
+    const float height = ImGui::CalcTextSize(line.c_str(), nullptr, false, wrap).y;
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    if (ImGui::Selectable("##problem", false, 0, ImVec2(wrap, height)) && !p.example.empty())
       if (const ExampleRecord* e = find_example(state, p.example)) {
         select_example(state, *e);
         if (p.frame >= 0) state.frame = p.frame;
       }
     name_item(state.widgets, "Problems/" + std::to_string(k));
+    ImGui::GetWindowDrawList()->AddText(nullptr, 0, at, ImGui::GetColorU32(ImGuiCol_Text),
+                                        line.c_str(), nullptr, wrap);
     ImGui::PopID();
   }
 }

@@ -47,12 +47,17 @@ void write_all(ImGuiContext*, ImGuiSettingsHandler* handler, ImGuiTextBuffer* ou
                handler->TypeName, s.left, s.right, s.bottom, s.left_split);
 }
 
+// The width the two side columns may take together.
+float side_room(ImVec2 area) {
+  return std::max(area.x * (1 - kMiddleShare) - 2 * kGutter, 2 * kMinSide);
+}
+
 }  // namespace
 
 PanelSizes fitted(const PanelSizes& sizes, ImVec2 area) {
   PanelSizes s = sizes;
   // The side columns give way first, in proportion, down to their minimum.
-  const float sides = std::max(area.x * (1 - kMiddleShare) - 2 * kGutter, 2 * kMinSide);
+  const float sides = side_room(area);
   s.left = std::max(s.left, kMinSide), s.right = std::max(s.right, kMinSide);
   if (s.left + s.right > sides) {
     const float scale = sides / (s.left + s.right);
@@ -117,10 +122,15 @@ void end_workspace(PanelLayout& layout) {
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
   PanelSizes s = fitted(layout.sizes, viewport->WorkSize);
   const PanelSizes before = s;
-  s.left += splitter("##split left", ImVec2(r.clips.max.x, r.clips.min.y),
-                     ImVec2(r.viewport.min.x, r.examples.max.y), true);
-  s.right -= splitter("##split right", ImVec2(r.viewport.max.x, r.parameters.min.y),
-                      ImVec2(r.parameters.min.x, r.parameters.max.y), true);
+  // A column grows into the middle, up to its share, never into the other column.
+  const float room = side_room(viewport->WorkSize);
+  s.left = std::min(s.left + splitter("##split left", ImVec2(r.clips.max.x, r.clips.min.y),
+                                      ImVec2(r.viewport.min.x, r.examples.max.y), true),
+                    room - s.right);
+  s.right =
+      std::min(s.right - splitter("##split right", ImVec2(r.viewport.max.x, r.parameters.min.y),
+                                  ImVec2(r.parameters.min.x, r.parameters.max.y), true),
+               room - s.left);
   s.bottom -= splitter("##split bottom", ImVec2(r.viewport.min.x, r.viewport.max.y),
                        ImVec2(r.viewport.max.x, r.bottom.min.y), false);
   const float column = r.examples.max.y - r.clips.min.y - kGutter;

@@ -367,5 +367,43 @@ TEST_F(EditorClicks, DraggingTheParameterSpaceDrivesTheFigure) {
             << ground("driven") - ground("start") << " m in 2 s\n";
 }
 
+TEST_F(EditorClicks, TheSplittersResizeThePanelsAndSmallWindowsFit) {
+  // The gutter left of the viewport, dragged 50 px right (the left column
+  // grows from 380 to 430 px; it could to 436 before the right one gives way).
+  state(3, "start");
+  at(4, {{"drag",
+          {{{"widget", "Viewport/view"}, {"at", {-0.005, 0.5}}},
+           {{"widget", "Viewport/view"}, {"at", {-0.005 + 50.0 / 568, 0.5}}}}},
+         {"frames", 10}});
+  state(18, "dragged");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto start = widget(r.at.at("start"), "Viewport/view");
+  const auto dragged = widget(r.at.at("dragged"), "Viewport/view");
+  ASSERT_NEAR(start[2] - start[0], 568, 1) << "the layout this test aims at";
+  EXPECT_NEAR(dragged[0] - start[0], 50, 2) << "the viewport's left edge moved with the drag";
+  EXPECT_NEAR(dragged[2], start[2], 1) << "its right edge stayed";
+  EXPECT_NEAR(widget(r.at.at("dragged"), "Examples/Analyze")[0],
+              widget(r.at.at("start"), "Examples/Analyze")[0], 1);
+  // The smallest window the editor is made for: every control inside it.
+  script_.clear();
+  click(3, "Viewport/Clips");
+  click(6, row("Examples/example walk_slow"));
+  state(9, "small");
+  const EditorRun small = play("1024x768");
+  ASSERT_EQ(small.exit_code, 0) << small.output;
+  const json& widgets = small.at.at("small")["widgets"];
+  for (const std::string name :
+       {"Viewport/Clips", "Viewport/follow", "Timeline/Add keyframe here", "Timeline/Auto-mark all",
+        "Examples/Add from here", "Examples/Analyze", "Examples/last = here",
+        "Examples/Delete example", "Parameter space/plot", "Clips/Import"}) {
+    ASSERT_TRUE(widgets.contains(name)) << name;
+    const auto w = widget(small.at.at("small"), name);
+    EXPECT_GE(w[0], 0) << name;
+    EXPECT_LE(w[2], 1024) << name;
+    EXPECT_LE(w[3], 768) << name;
+  }
+}
+
 }  // namespace
 }  // namespace penmime

@@ -1,8 +1,9 @@
 // The 3D viewport: the pen preview's figure, or the current clip's pose at
-// the current frame, with Blender-like navigation (orbit: LMB or Alt+LMB,
-// pan: MMB or Shift+LMB, zoom: wheel, F frames the figure). While the mouse
-// is the preview's pen, its buttons and wheel belong to the pen and the
-// navigation needs Alt (Alt+LMB orbit, Alt+Shift+LMB pan, Alt/Ctrl+wheel zoom).
+// the current frame, navigated as in Blender: MMB orbits, Shift+MMB pans,
+// Ctrl+MMB or the wheel zooms (LMB stands for MMB), numpad 1 / 3 / 7 look
+// from the front, the right and the top, Home frames the figure and the
+// origin, F the figure. While the mouse is the preview's pen, its buttons and
+// wheel belong to the pen and the same navigation needs Alt.
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -70,6 +71,10 @@ FigureDrawing preview_figure(const Figure& figure) {
   for (const Eigen::Affine3f& w : figure.world_transforms()) out.joints.push_back(w.translation());
   out.world.assign(figure.world_transforms().begin(), figure.world_transforms().end());
   out.parents = set.skeleton.parents;
+  // The joints above the pelvis (a static root at the origin) are no bones of the figure.
+  for (int j = set.skeleton.parents[set.pelvis]; j >= 0; j = set.skeleton.parents[j])
+    out.parents[j] = -1;
+  out.parents[set.pelvis] = -1;
   out.highlighted.assign(out.joints.size(), false);
   const std::array<bool, 2> contacts = figure.contacts();
   for (int foot = 0; foot < 2; ++foot)
@@ -102,23 +107,40 @@ void mouse_pen_input(EditorState& state, bool navigating) {
   if (ImGui::IsItemHovered() && !io.KeyAlt && !io.KeyCtrl) in.wheel += io.MouseWheel;
 }
 
+// Numpad views and framing keys, while the mouse is over the view.
+void view_keys(EditorState& state, const FigureDrawing& figure) {
+  if (!ImGui::IsItemHovered() || ImGui::GetIO().WantTextInput) return;
+  Camera& c = state.camera;
+  if (ImGui::IsKeyPressed(GLFW_KEY_KP_1, false)) c.yaw = 0, c.pitch = 0;  // front: facing us
+  if (ImGui::IsKeyPressed(GLFW_KEY_KP_3, false)) c.yaw = float(M_PI / 2), c.pitch = 0;
+  if (ImGui::IsKeyPressed(GLFW_KEY_KP_7, false)) c.pitch = 1.5f;  // top
+  if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) state.frame_figure = true;
+  if (ImGui::IsKeyPressed(GLFW_KEY_HOME, false) && !figure.joints.empty()) {
+    std::vector<Eigen::Vector3f> all = figure.joints;
+    all.push_back(Eigen::Vector3f::Zero());
+    frame_points(c, all);
+  }
+}
+
 void navigate(EditorState& state, const FigureDrawing& figure, float height) {
   const ImGuiIO& io = ImGui::GetIO();
   const bool pen = mouse_is_pen(state);
   // The pen owns the plain buttons and the wheel; Alt (or Ctrl for the wheel) navigates.
   const bool navigating = !pen || io.KeyAlt;
   if (pen) mouse_pen_input(state, io.KeyAlt);
-  if (ImGui::IsItemActive() && navigating) {
-    const bool pan_drag = ImGui::IsMouseDragging(ImGuiMouseButton_Middle) ||
-                          (io.KeyShift && ImGui::IsMouseDragging(ImGuiMouseButton_Left));
-    if (pan_drag)
+  const bool dragging = ImGui::IsMouseDragging(ImGuiMouseButton_Middle) ||
+                        ImGui::IsMouseDragging(ImGuiMouseButton_Left);
+  if (ImGui::IsItemActive() && navigating && dragging) {
+    if (io.KeyShift)
       pan(state.camera, io.MouseDelta.x, io.MouseDelta.y, height);
-    else if (ImGui::IsMouseDragging(ImGuiMouseButton_Left))
+    else if (io.KeyCtrl)
+      zoom(state.camera, -io.MouseDelta.y * 0.05f);  // drag up: closer
+    else
       orbit(state.camera, io.MouseDelta.x, io.MouseDelta.y);
   }
   if (ImGui::IsItemHovered() && io.MouseWheel != 0 && (!pen || io.KeyAlt || io.KeyCtrl))
     zoom(state.camera, io.MouseWheel);
-  if (ImGui::IsWindowFocused() && ImGui::IsKeyPressed(GLFW_KEY_F)) state.frame_figure = true;
+  view_keys(state, figure);
   if (state.frame_figure && !figure.joints.empty()) {
     frame_points(state.camera,
                  figure.mesh ? posed_bounds(*figure.mesh, figure.world) : figure.joints);
@@ -160,8 +182,9 @@ void toolbar(EditorState& state) {
   ImGui::Checkbox("follow", &state.follow);
   name_item(state.widgets, "Viewport/follow");
   const char* hint = mouse_is_pen(state)
-                         ? "LMB move  RMB tilt  MMB press  wheel pressure  Alt: view"
-                         : "LMB orbit  MMB pan  wheel zoom  F frame";
+                         ? "mouse = pen: LMB move  RMB tilt  MMB press  wheel pressure  "
+                           "(Alt: view)"
+                         : "view: MMB orbit  Shift pan  Ctrl/wheel zoom  numpad 1 3 7  Home  F";
   // Beside the controls if it fits, else under them, where they start.
   ImGui::SameLine();
   if (ImGui::CalcTextSize(hint).x > ImGui::GetContentRegionAvail().x - 8) {

@@ -3,6 +3,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -36,6 +37,15 @@ void read_gamepad(PreviewState& p, double dt, double now) {
   p.fresh.push_back(p.gamepad.update(now, dt, in));
 }
 
+// How tall the figure stands now (its joints' height span), 1.8 m without one.
+float figure_height(const Figure* figure) {
+  if (!figure) return 1.8f;
+  float lo = 0, hi = 0;
+  for (const Eigen::Affine3f& w : figure->world_transforms())
+    lo = std::min(lo, w.translation().y()), hi = std::max(hi, w.translation().y());
+  return std::clamp(hi - lo, 0.3f, 20.0f);
+}
+
 }  // namespace
 
 void set_preview(EditorState& state, bool active) {
@@ -49,8 +59,10 @@ void set_preview(EditorState& state, bool active) {
   // Looking along +Z from behind: screen right is the tablet's +x (DESIGN §2).
   state.camera.yaw = float(M_PI);
   state.camera.pitch = 0.45f;  // high enough to see the arrows on the ground
-  state.camera.distance = 5;
-  state.camera.target = Eigen::Vector3f(0, 0.9f, 0);
+  // Framed by the character's height: a robot and a Bandai actor look alike.
+  const float height = figure_height(p.preview.figure());
+  state.camera.distance = 2.9f * height;
+  state.camera.target = Eigen::Vector3f(0, 0.5f * height, 0);
   state.follow = true;
   state.frame_figure = false;  // wide enough to see where the figure goes
 }

@@ -405,5 +405,76 @@ TEST_F(EditorClicks, TheSplittersResizeThePanelsAndSmallWindowsFit) {
   }
 }
 
+TEST_F(EditorClicks, TheViewportNavigatesAsInBlender) {
+  const json centre = {{"widget", "Viewport/view"}, {"at", {0.5, 0.5}}};
+  const auto view_at = [](double x, double y) {
+    return json{{"widget", "Viewport/view"}, {"at", {x, y}}};
+  };
+  click(3, "Viewport/Clips");
+  state(6, "start");
+  at(7, {{"drag", {centre, view_at(0.6, 0.5)}}, {"frames", 5}, {"button", "middle"}});
+  state(15, "orbited");
+  at(16, {{"key_down", "shift"}});
+  at(17, {{"drag", {centre, view_at(0.5, 0.6)}}, {"frames", 5}, {"button", "middle"}});
+  at(25, {{"key_up", "shift"}});
+  state(26, "panned");
+  at(27, {{"key_down", "ctrl"}});
+  at(28, {{"drag", {centre, view_at(0.5, 0.4)}}, {"frames", 5}, {"button", "middle"}});
+  at(36, {{"key_up", "ctrl"}});
+  state(37, "zoomed");
+  at(38, {{"move", centre}});
+  at(39, {{"wheel", 2}});
+  state(41, "wheeled");
+  at(42, {{"key", "kp_1"}});
+  state(44, "front");
+  at(45, {{"key", "kp_3"}});
+  state(47, "side");
+  at(48, {{"key", "kp_7"}});
+  state(50, "top");
+  at(51, {{"key", "home"}});
+  state(53, "home");
+  at(54, {{"wheel", 6}});
+  at(56, {{"key", "f"}});
+  state(58, "framed");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.at.size(), 10u) << r.output;
+  const auto camera = [&](const std::string& report, const char* field) {
+    return r.at.at(report)["camera"][field];
+  };
+  const double width =
+      widget(r.at.at("start"), "Viewport/view")[2] - widget(r.at.at("start"), "Viewport/view")[0];
+  // MMB: 10 % of the view's width to the right turns the view 0.01 rad a pixel.
+  EXPECT_NEAR(camera("orbited", "yaw").get<double>() - camera("start", "yaw").get<double>(),
+              -0.1 * width * 0.01, 0.02)
+      << "MMB orbits";
+  EXPECT_DOUBLE_EQ(camera("orbited", "distance"), camera("start", "distance"));
+  EXPECT_GT(std::abs(camera("panned", "target")[1].get<double>() -
+                     camera("orbited", "target")[1].get<double>()),
+            0.1)
+      << "Shift+MMB pans";
+  EXPECT_DOUBLE_EQ(camera("panned", "yaw"), camera("orbited", "yaw")) << "panning is no orbit";
+  EXPECT_LT(camera("zoomed", "distance").get<double>(),
+            0.8 * camera("panned", "distance").get<double>())
+      << "Ctrl+MMB up zooms in";
+  EXPECT_NEAR(camera("wheeled", "distance").get<double>(),
+              camera("zoomed", "distance").get<double>() * 0.85 * 0.85, 1e-3)
+      << "two wheel notches";
+  EXPECT_NEAR(camera("front", "yaw").get<double>(), 0, 1e-6) << "numpad 1: the front";
+  EXPECT_NEAR(camera("front", "pitch").get<double>(), 0, 1e-6);
+  EXPECT_NEAR(camera("side", "yaw").get<double>(), M_PI / 2, 1e-6) << "numpad 3: the right";
+  EXPECT_NEAR(camera("top", "pitch").get<double>(), 1.5, 1e-6) << "numpad 7: the top";
+  // Home frames the figure and the origin, F the figure: both show a standing
+  // actor whole (1.5 m at least in the frame) without being far off.
+  for (const char* report : {"home", "framed"}) {
+    const double d = camera(report, "distance");
+    EXPECT_GT(d, 1.5) << report;
+    EXPECT_LT(d, 8) << report;
+  }
+  EXPECT_GT(camera("framed", "distance").get<double>(),
+            1.5 * camera("wheeled", "distance").get<double>() * std::pow(0.85, 6))
+      << "F undid the zoom";
+}
+
 }  // namespace
 }  // namespace penmime

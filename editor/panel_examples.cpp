@@ -109,8 +109,9 @@ void example_details(EditorState& state, const ExampleRecord& e) {
     run_edit(state, set_range(e.name, range[0], range[1]));
   name_item(state.widgets, "Examples/range");
   // On a line of their own when the panel is narrow.
-  if (ImGui::GetContentRegionAvail().x > 2 * ImGui::CalcTextSize("first = here").x + 40)
-    ImGui::SameLine();
+  ImGui::SameLine();
+  if (ImGui::GetContentRegionAvail().x < 2 * ImGui::CalcTextSize("first = here").x + 40)
+    ImGui::NewLine();
   if (ImGui::SmallButton("first = here"))
     run_edit(state, set_range(e.name, int(std::round(state.frame)), e.last_frame));
   name_item(state.widgets, "Examples/first = here");

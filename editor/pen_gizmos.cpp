@@ -86,7 +86,8 @@ void module_text(ImDrawList* draw, const Figure& figure, const PenIntent& pen, I
                 figure.parameters()[int(Parameter::speed)],
                 pen.in_range ? "" : "\npen out of range");
   const ImVec2 extent = ImGui::CalcTextSize(text);
-  const ImVec2 at(corner.x + size.x - extent.x - 18, corner.y + 34);
+  // Below the toolbar's two lines (controls and the mouse hint), right-aligned.
+  const ImVec2 at(corner.x + size.x - extent.x - 18, corner.y + 58);
   draw->AddRectFilled(ImVec2(at.x - 8, at.y - 6), ImVec2(at.x + extent.x + 8, at.y + extent.y + 6),
                       kPanelBack, 4);
   draw->AddText(at, kText, text);

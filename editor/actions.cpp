@@ -14,45 +14,6 @@ ExampleRecord existing(MotionSetDb& set, const std::string& name) {
   return *e;
 }
 
-std::string range_text(int first, int last) {
-  return std::to_string(first) + ":" + std::to_string(last);
-}
-
-// The same rule as `penmime set add`: ranges of one clip within one module
-// may share a boundary frame but not overlap.
-void check_range(MotionSetDb& set, int64_t clip_id, ModuleKind module, int first, int last,
-                 int64_t except_example) {
-  if (first < 0 || last <= first)
-    throw SetEditError("range " + range_text(first, last) + ": the first frame must come first");
-  const std::vector<ClipRecord> clips = set.clips();
-  const auto clip = std::find_if(clips.begin(), clips.end(),
-                                 [&](const ClipRecord& c) { return c.id == clip_id; });
-  if (clip == clips.end()) throw SetEditError("no clip with id " + std::to_string(clip_id));
-  if (last >= clip->frame_count)
-    throw SetEditError("range " + range_text(first, last) + " is past the last frame of clip '" +
-                       clip->name + "' (" + std::to_string(clip->frame_count - 1) + ")");
-  for (const ExampleRecord& e : set.examples())
-    if (e.id != except_example && e.clip_id == clip_id && e.module == module &&
-        first < e.last_frame && e.first_frame < last)
-      throw SetEditError("range " + range_text(first, last) + " overlaps example '" + e.name + "'");
-}
-
-void store_computed_parameters(MotionSetDb& set, const ExampleRecord& e, const Clip& clip) {
-  for (const auto& [parameter, value] :
-       compute_parameters(clip, e.module, e.first_frame, e.last_frame))
-    set.set_parameter(e.id, parameter, value, false);
-}
-
-void update_example_row(MotionSetDb& set, const ExampleRecord& e) {
-  set.db()
-      .prepare("UPDATE example SET module_id = ?, first_frame = ?, last_frame = ? WHERE id = ?")
-      .bind(1, set.module_id(e.module))
-      .bind(2, static_cast<int64_t>(e.first_frame))
-      .bind(3, static_cast<int64_t>(e.last_frame))
-      .bind(4, e.id)
-      .run();
-}
-
 // Applies `change` to a copy of the example's keyframes and stores them through the pipeline.
 Edit keyframe_edit(std::string name, const std::string& example,
                    std::function<void(std::vector<ClipKeyframe>&)> change) {
@@ -72,74 +33,25 @@ void check_index(const std::vector<ClipKeyframe>& keyframes, int index) {
 
 Edit set_range(const std::string& example, int first_frame, int last_frame) {
   return {"range of " + example, false, [=](MotionSetDb& set) {
-            ExampleRecord e = existing(set, example);
-            check_range(set, e.clip_id, e.module, first_frame, last_frame, e.id);
-            const Clip clip = set.load_clip(e.clip_id);
-            // Keyframes the author placed stay where they are, unless the range no longer holds
-            // them.
-            std::vector<ClipKeyframe> keyframes = set.keyframes(e.id);
-            std::erase_if(keyframes, [&](const ClipKeyframe& k) {
-              return k.frame < first_frame || k.frame > last_frame;
-            });
-            e.first_frame = first_frame;
-            e.last_frame = last_frame;
-            Transaction transaction(set.db());
-            update_example_row(set, e);
-            set.replace_keyframes(e.id, keyframes);
-            store_computed_parameters(set, e, clip);
-            transaction.commit();
+            set_example_range(set, example, {first_frame, last_frame});
           }};
 }
 
 Edit set_module(const std::string& example, ModuleKind module) {
-  return {"module of " + example, false, [=](MotionSetDb& set) {
-            ExampleRecord e = existing(set, example);
-            check_range(set, e.clip_id, module, e.first_frame, e.last_frame, e.id);
-            const Clip clip = set.load_clip(e.clip_id);
-            e.module = module;
-            const std::vector<Parameter>& kept = module_parameters(module);
-            Transaction transaction(set.db());
-            update_example_row(set, e);
-            // Another module has other parameters and another keyframe sequence.
-            for (const ParameterRecord& p : set.parameters(e.id))
-              if (std::find(kept.begin(), kept.end(), p.name) == kept.end())
-                set.db()
-                    .prepare("DELETE FROM parameter WHERE example_id = ? AND name = ?")
-                    .bind(1, e.id)
-                    .bind(2, parameter_name(p.name))
-                    .run();
-            set.replace_keyframes(e.id, propose_keyframes(module, set.contacts(e.clip_id),
-                                                          e.first_frame, e.last_frame));
-            store_computed_parameters(set, e, clip);
-            transaction.commit();
-          }};
+  return {"module of " + example, false,
+          [=](MotionSetDb& set) { set_example_module(set, example, module); }};
 }
 
 Edit add_example(int64_t clip_id, ModuleKind module, int first_frame, int last_frame,
                  const std::string& name) {
   return {"add example " + name, false, [=](MotionSetDb& set) {
-            if (name.empty()) throw SetEditError("an example needs a name");
-            if (set.find_example(name))
-              throw SetEditError("an example named '" + name + "' already exists");
-            check_range(set, clip_id, module, first_frame, last_frame, 0);
-            const Clip clip = set.load_clip(clip_id);
-            Transaction transaction(set.db());
-            const int64_t id = set.insert_example(name, module, clip_id, first_frame, last_frame);
-            set.replace_keyframes(
-                id, propose_keyframes(module, set.contacts(clip_id), first_frame, last_frame));
-            store_computed_parameters(set, existing(set, name), clip);
-            transaction.commit();
+            penmime::add_example(set, name, module, clip_id, {first_frame, last_frame});
           }};
 }
 
 Edit delete_example(const std::string& example) {
-  return {"delete " + example, false, [=](MotionSetDb& set) {
-            const ExampleRecord e = existing(set, example);
-            Transaction transaction(set.db());
-            // Its keyframes and parameters go with it (ON DELETE CASCADE).
-            set.db().prepare("DELETE FROM example WHERE id = ?").bind(1, e.id).run();
-            transaction.commit();
-          }};
+  return {"delete " + example, false,
+          [=](MotionSetDb& set) { penmime::delete_example(set, example); }};
 }
 
 Edit move_keyframe(const std::string& example, int index, double frame) {

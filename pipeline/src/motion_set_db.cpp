@@ -313,6 +313,24 @@ std::optional<ExampleRecord> MotionSetDb::find_example(const std::string& name) 
   return example_record(s);
 }
 
+void MotionSetDb::update_example(const ExampleRecord& e) {
+  const int64_t module_row = module_id(e.module);
+  db_->prepare(
+         "UPDATE example SET module_id = ?, clip_id = ?, first_frame = ?, last_frame = ? WHERE "
+         "id = ?")
+      .bind(1, module_row)
+      .bind(2, e.clip_id)
+      .bind(3, int64_t{e.first_frame})
+      .bind(4, int64_t{e.last_frame})
+      .bind(5, e.id)
+      .run();
+}
+
+void MotionSetDb::delete_example(int64_t example_id) {
+  // Its keyframes and parameters go with it (ON DELETE CASCADE).
+  db_->prepare("DELETE FROM example WHERE id = ?").bind(1, example_id).run();
+}
+
 std::vector<ClipKeyframe> MotionSetDb::keyframes(int64_t example_id) {
   std::vector<ClipKeyframe> out;
   Statement s = db_->prepare("SELECT frame, kind FROM keyframe WHERE example_id = ? ORDER BY idx");
@@ -351,6 +369,13 @@ void MotionSetDb::set_parameter(int64_t example_id, Parameter name, double value
           : "INSERT INTO parameter(example_id, name, value, source) VALUES (?, ?, ?, 'computed') "
             "ON CONFLICT DO UPDATE SET value = excluded.value WHERE source = 'computed'";
   db_->prepare(sql).bind(1, example_id).bind(2, parameter_name(name)).bind(3, value).run();
+}
+
+void MotionSetDb::delete_parameter(int64_t example_id, Parameter name) {
+  db_->prepare("DELETE FROM parameter WHERE example_id = ? AND name = ?")
+      .bind(1, example_id)
+      .bind(2, std::string(parameter_name(name)))
+      .run();
 }
 
 std::vector<FootContact> MotionSetDb::contacts(int64_t clip_id) {

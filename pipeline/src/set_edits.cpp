@@ -139,7 +139,87 @@ ExampleRecord existing_example(MotionSetDb& set, const std::string& name) {
   return *e;
 }
 
+std::string range_text(int first, int last) {
+  return std::to_string(first) + ":" + std::to_string(last);
+}
+
+// The range rule of add_to_set, for an example `except` (0: a new one) that
+// would cover `first`..`last` of the clip in `module`.
+void check_example_range(MotionSetDb& set, int64_t clip_id, ModuleKind module, int first, int last,
+                         int64_t except) {
+  if (first < 0 || last <= first)
+    throw SetEditError("range " + range_text(first, last) + ": the first frame must come first");
+  const std::vector<ClipRecord> clips = set.clips();
+  const auto clip = std::find_if(clips.begin(), clips.end(),
+                                 [&](const ClipRecord& c) { return c.id == clip_id; });
+  if (clip == clips.end()) throw SetEditError("no clip with id " + std::to_string(clip_id));
+  if (last >= clip->frame_count)
+    throw SetEditError("range " + range_text(first, last) + " is past the last frame of clip '" +
+                       clip->name + "' (" + std::to_string(clip->frame_count - 1) + ")");
+  for (const ExampleRecord& e : set.examples())
+    if (e.id != except && e.clip_id == clip_id && e.module == module &&
+        overlaps(e.first_frame, e.last_frame, first, last))
+      throw SetEditError("range " + range_text(first, last) + " overlaps example '" + e.name +
+                         "' of module " + std::string(module_name(e.module)));
+}
+
 }  // namespace
+
+void add_example(MotionSetDb& set, const std::string& name, ModuleKind module, int64_t clip_id,
+                 const FrameRange& range) {
+  if (name.empty()) throw SetEditError("an example needs a name");
+  if (set.find_example(name)) throw SetEditError("an example named '" + name + "' already exists");
+  check_example_range(set, clip_id, module, range.first, range.last, 0);
+  const Clip clip = set.load_clip(clip_id);
+  Transaction transaction(set.db());
+  const int64_t id = set.insert_example(name, module, clip_id, range.first, range.last);
+  set.replace_keyframes(id,
+                        propose_keyframes(module, set.contacts(clip_id), range.first, range.last));
+  store_computed_parameters(set, id, clip, module, range.first, range.last);
+  transaction.commit();
+}
+
+void set_example_range(MotionSetDb& set, const std::string& example, const FrameRange& range) {
+  ExampleRecord e = existing_example(set, example);
+  check_example_range(set, e.clip_id, e.module, range.first, range.last, e.id);
+  const Clip clip = set.load_clip(e.clip_id);
+  // Keyframes the author placed stay where they are, unless the range no longer holds them.
+  std::vector<ClipKeyframe> keyframes = set.keyframes(e.id);
+  std::erase_if(keyframes, [&](const ClipKeyframe& k) {
+    return k.frame < range.first || k.frame > range.last;
+  });
+  e.first_frame = range.first, e.last_frame = range.last;
+  Transaction transaction(set.db());
+  set.update_example(e);
+  set.replace_keyframes(e.id, keyframes);
+  store_computed_parameters(set, e.id, clip, e.module, e.first_frame, e.last_frame);
+  transaction.commit();
+}
+
+void set_example_module(MotionSetDb& set, const std::string& example, ModuleKind module) {
+  ExampleRecord e = existing_example(set, example);
+  check_example_range(set, e.clip_id, module, e.first_frame, e.last_frame, e.id);
+  const Clip clip = set.load_clip(e.clip_id);
+  e.module = module;
+  const std::vector<Parameter>& kept = module_parameters(module);
+  Transaction transaction(set.db());
+  set.update_example(e);
+  // Another module has other parameters and another keyframe sequence.
+  for (const ParameterRecord& p : set.parameters(e.id))
+    if (std::find(kept.begin(), kept.end(), p.name) == kept.end())
+      set.delete_parameter(e.id, p.name);
+  set.replace_keyframes(
+      e.id, propose_keyframes(module, set.contacts(e.clip_id), e.first_frame, e.last_frame));
+  store_computed_parameters(set, e.id, clip, module, e.first_frame, e.last_frame);
+  transaction.commit();
+}
+
+void delete_example(MotionSetDb& set, const std::string& example) {
+  const ExampleRecord e = existing_example(set, example);
+  Transaction transaction(set.db());
+  set.delete_example(e.id);
+  transaction.commit();
+}
 
 FrameRange parse_frame_range(const std::string& text) {
   FrameRange r;

@@ -73,6 +73,10 @@ class MotionSetDb {
                          int first_frame, int last_frame);
   std::vector<ExampleRecord> examples();
   std::optional<ExampleRecord> find_example(const std::string& name);
+  // Writes the module, clip and range of the example `e.id`.
+  void update_example(const ExampleRecord& e);
+  // Deletes the example with its keyframes and parameters.
+  void delete_example(int64_t example_id);
 
   std::vector<ClipKeyframe> keyframes(int64_t example_id);
   void replace_keyframes(int64_t example_id, const std::vector<ClipKeyframe>& keyframes);
@@ -80,6 +84,7 @@ class MotionSetDb {
   std::vector<ParameterRecord> parameters(int64_t example_id);
   // A computed value never replaces a manual one.
   void set_parameter(int64_t example_id, Parameter name, double value, bool manual);
+  void delete_parameter(int64_t example_id, Parameter name);
 
   std::vector<FootContact> contacts(int64_t clip_id);
   void replace_contacts(int64_t clip_id, const std::vector<FootContact>& contacts);

@@ -46,6 +46,17 @@ struct AddReport {
 
 AddReport add_to_set(MotionSetDb& set, const AddRequest& request, const Progress& progress = {});
 
+// An example of `module` over frames `range` of the clip `clip_id`, with its
+// keyframes proposed from the clip's contacts and its parameters computed.
+// Ranges of one clip within one module may share a boundary frame, not overlap.
+void add_example(MotionSetDb& set, const std::string& name, ModuleKind module, int64_t clip_id,
+                 const FrameRange& range);
+// A new range for `example`: its keyframes inside it stay, its computed parameters follow.
+void set_example_range(MotionSetDb& set, const std::string& example, const FrameRange& range);
+// Another module for `example`: the module's parameters and keyframe sequence, proposed anew.
+void set_example_module(MotionSetDb& set, const std::string& example, ModuleKind module);
+void delete_example(MotionSetDb& set, const std::string& example);
+
 // Replaces the keyframes of `example` (all examples when empty) with those
 // proposed from its clip's contacts. Returns the examples marked.
 std::vector<std::string> mark_keyframes_from_contacts(MotionSetDb& set,

@@ -61,6 +61,15 @@ class EditorClicks : public ::testing::Test {
     at(frame, {{"click", target}, {"button", button}});
   }
   void state(int frame, const std::string& name) { at(frame, {{"state", name}}); }
+  // A drag inside one widget, between fractions of its rectangle.
+  void drag(int frame, const std::string& widget, std::array<double, 2> from,
+            std::array<double, 2> to, int frames, const char* button = "left") {
+    at(frame, {{"drag",
+                {{{"widget", widget}, {"at", {from[0], from[1]}}},
+                 {{"widget", widget}, {"at", {to[0], to[1]}}}}},
+               {"frames", frames},
+               {"button", button}});
+  }
   // Click a text field, select all it holds, type `text` and press Enter.
   void type_into(int frame, const std::string& widget, const std::string& text) {
     click(frame, widget);
@@ -288,10 +297,7 @@ TEST_F(EditorClicks, AMouseStrokeInTheViewportWalksTheFigureAndRecords) {
   const std::string motion = (dir_ / "stroke.bvh").string();
   state(3, "start");
   click(5, "Pen/Record");
-  at(10, {{"drag",
-           {{{"widget", "Viewport/view"}, {"at", {0.5, 0.8}}},
-            {{"widget", "Viewport/view"}, {"at", {0.5, 0.2}}}}},
-          {"frames", 100}});
+  drag(10, "Viewport/view", {0.5, 0.8}, {0.5, 0.2}, 100);
   state(60, "walking");
   state(111, "released");
   click(150, "Pen/Stop");
@@ -337,10 +343,7 @@ TEST_F(EditorClicks, DraggingTheParameterSpaceDrivesTheFigure) {
   click(4, "Parameter space/module");
   click(8, "Parameter space/module/locomotion");
   state(11, "chosen");
-  at(12, {{"drag",
-           {{{"widget", "Parameter space/plot"}, {"at", {0.7, 0.5}}},
-            {{"widget", "Parameter space/plot"}, {"at", {0.75, 0.5}}}}},
-          {"frames", 120}});
+  drag(12, "Parameter space/plot", {0.7, 0.5}, {0.75, 0.5}, 120);
   state(70, "driving");
   state(131, "driven");
   state(200, "released");
@@ -371,10 +374,7 @@ TEST_F(EditorClicks, TheSplittersResizeThePanelsAndSmallWindowsFit) {
   // The gutter left of the viewport, dragged 50 px right (the left column
   // grows from 380 to 430 px; it could to 436 before the right one gives way).
   state(3, "start");
-  at(4, {{"drag",
-          {{{"widget", "Viewport/view"}, {"at", {-0.005, 0.5}}},
-           {{"widget", "Viewport/view"}, {"at", {-0.005 + 50.0 / 568, 0.5}}}}},
-         {"frames", 10}});
+  drag(4, "Viewport/view", {-0.005, 0.5}, {-0.005 + 50.0 / 568, 0.5}, 10);
   state(18, "dragged");
   const EditorRun r = play();
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -407,19 +407,16 @@ TEST_F(EditorClicks, TheSplittersResizeThePanelsAndSmallWindowsFit) {
 
 TEST_F(EditorClicks, TheViewportNavigatesAsInBlender) {
   const json centre = {{"widget", "Viewport/view"}, {"at", {0.5, 0.5}}};
-  const auto view_at = [](double x, double y) {
-    return json{{"widget", "Viewport/view"}, {"at", {x, y}}};
-  };
   click(3, "Viewport/Clips");
   state(6, "start");
-  at(7, {{"drag", {centre, view_at(0.6, 0.5)}}, {"frames", 5}, {"button", "middle"}});
+  drag(7, "Viewport/view", {0.5, 0.5}, {0.6, 0.5}, 5, "middle");
   state(15, "orbited");
   at(16, {{"key_down", "shift"}});
-  at(17, {{"drag", {centre, view_at(0.5, 0.6)}}, {"frames", 5}, {"button", "middle"}});
+  drag(17, "Viewport/view", {0.5, 0.5}, {0.5, 0.6}, 5, "middle");
   at(25, {{"key_up", "shift"}});
   state(26, "panned");
   at(27, {{"key_down", "ctrl"}});
-  at(28, {{"drag", {centre, view_at(0.5, 0.4)}}, {"frames", 5}, {"button", "middle"}});
+  drag(28, "Viewport/view", {0.5, 0.5}, {0.5, 0.4}, 5, "middle");
   at(36, {{"key_up", "ctrl"}});
   state(37, "zoomed");
   at(38, {{"move", centre}});

@@ -19,6 +19,7 @@ add_library(penmime_pipeline
   src/blend_basis_fit.cpp
   src/leave_one_out.cpp
   src/motion_metrics.cpp src/motion_metrics_run.cpp src/motion_metrics_sweep.cpp src/motion_metrics_tracking.cpp
+  src/gesture_families.cpp src/gesture_checks.cpp
   src/package_writer.cpp
   src/sqlite.cpp
   src/motion_set_db.cpp
@@ -56,6 +57,7 @@ add_executable(penmime
   cli/run_command.cpp
   cli/tablet_command.cpp
   cli/metrics_command.cpp
+  cli/gestures_command.cpp
   cli/metrics_report.cpp
 )
 target_link_libraries(penmime PRIVATE penmime_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -47,5 +47,6 @@ void add_run_command(CLI::App& app, CommandBody& body);
 void add_synth_command(CLI::App& app, CommandBody& body);
 void add_tablet_command(CLI::App& app, CommandBody& body);
 void add_metrics_command(CLI::App& app, CommandBody& body);
+void add_gestures_command(CLI::App& app, CommandBody& body);
 
 }  // namespace penmime::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add_synth_command(app, body);
   add_tablet_command(app, body);
   add_metrics_command(app, body);
+  add_gestures_command(app, body);
   try {
     app.parse(argc, argv);
     return body();

@@ -1,0 +1,137 @@
+// `penmime gestures PKG [--json] [--family NAME] [--seed N] [--count N] [--failures DIR]`:
+// the success rate of each gesture family over generated, varied pen input
+// (DESIGN §10, issue 18); the failing instances written as pen traces.
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "penmime/package.h"
+#include "penmime/pen_trace.h"
+#include "penmime/pipeline/file_write.h"
+#include "penmime/pipeline/gesture_checks.h"
+#include "penmime/pipeline/import_error.h"
+
+namespace penmime::cli {
+namespace {
+
+struct GesturesArgs {
+  std::string package, family, failures;
+  bool json = false;
+  uint64_t seed = 1;
+  int count = 100;
+};
+
+struct Latency {
+  double median = NAN, max = NAN;
+};
+
+Latency latency_of(std::vector<double> v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.back()};
+}
+
+nlohmann::ordered_json report_json(const std::vector<gestures::FamilyReport>& reports,
+                                   const GesturesArgs& a) {
+  nlohmann::ordered_json families = nlohmann::ordered_json::object();
+  for (const gestures::FamilyReport& r : reports) {
+    const Latency l = latency_of(r.latencies);
+    nlohmann::ordered_json failed = nlohmann::ordered_json::array();
+    for (size_t k = 0; k < r.failed.size(); ++k)
+      failed.push_back({{"index", r.failed[k]}, {"why", r.failures[k]}});
+    families[std::string(gestures::family_name(r.family))] = {
+        {"count", r.count},
+        {"passed", r.passed},
+        {"success_rate", r.count ? double(r.passed) / r.count : 0.0},
+        {"latency_s",
+         {{"median", std::isnan(l.median) ? nullptr : nlohmann::json(l.median)},
+          {"max", std::isnan(l.max) ? nullptr : nlohmann::json(l.max)}}},
+        {"failed", failed}};
+  }
+  return {{"package", a.package}, {"seed", a.seed}, {"count", a.count}, {"families", families}};
+}
+
+void print_table(const std::vector<gestures::FamilyReport>& reports, const GesturesArgs& a) {
+  std::printf("%s: %d instances per family, seed %llu\n", a.package.c_str(), a.count,
+              static_cast<unsigned long long>(a.seed));
+  std::printf("  %-22s %7s %8s %10s %10s  %s\n", "family", "passed", "success", "latency", "max",
+              "first failure");
+  for (const gestures::FamilyReport& r : reports) {
+    const Latency l = latency_of(r.latencies);
+    std::printf("  %-22s %3d/%-3d %7.1f%% ", std::string(gestures::family_name(r.family)).c_str(),
+                r.passed, r.count, r.count ? 100.0 * r.passed / r.count : 0.0);
+    if (std::isnan(l.median))
+      std::printf("%10s %10s", "-", "-");
+    else
+      std::printf("%9.2fs %9.2fs", l.median, l.max);
+    if (!r.failed.empty()) std::printf("  #%d: %s", r.failed.front(), r.failures.front().c_str());
+    std::printf("\n");
+  }
+}
+
+// Each failing instance as DIR/FAMILY-SEED-INDEX.pen.csv, to replay with `penmime run`.
+void write_failures(const std::vector<gestures::FamilyReport>& reports, const GesturesArgs& a) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(a.failures, ec);
+  if (ec || !fs::is_directory(a.failures))
+    throw UsageError("--failures: cannot make the folder '" + a.failures + "'");
+  for (const gestures::FamilyReport& r : reports)
+    for (int index : r.failed) {
+      const gestures::GestureInstance g = gestures::make_gesture(r.family, a.seed, index);
+      const std::string name = std::string(gestures::family_name(r.family)) + "-" +
+                               std::to_string(a.seed) + "-" + std::to_string(index) + ".pen.csv";
+      write_file_atomically((fs::path(a.failures) / name).string(), format_pen_trace(g.samples));
+    }
+}
+
+int run(const GesturesArgs& a) {
+  std::vector<gestures::Family> families;
+  if (a.family.empty()) {
+    const auto all = gestures::all_families();
+    families.assign(all.begin(), all.end());
+  } else if (const auto f = gestures::parse_family(a.family)) {
+    families.push_back(*f);
+  } else {
+    std::string known;
+    for (gestures::Family f : gestures::all_families())
+      known += (known.empty() ? "" : ", ") + std::string(gestures::family_name(f));
+    throw UsageError("--family: unknown family '" + a.family + "' (one of " + known + ")");
+  }
+  PackageLoadResult package = load_package_file(a.package);
+  if (!package) throw ImportError(a.package + ": " + package.error);
+  std::vector<gestures::FamilyReport> reports;
+  try {
+    reports = gestures::run_families(*package.set, families, a.seed, a.count);
+  } catch (const std::invalid_argument& e) {
+    throw ImportError(a.package + ": " + e.what());  // a set the engine refuses
+  }
+  if (!a.failures.empty()) write_failures(reports, a);
+  if (a.json)
+    std::cout << report_json(reports, a).dump(2) << "\n";
+  else
+    print_table(reports, a);
+  return 0;
+}
+
+}  // namespace
+
+void add_gestures_command(CLI::App& app, CommandBody& body) {
+  auto a = std::make_shared<GesturesArgs>();
+  CLI::App* cmd =
+      app.add_subcommand("gestures", "success rate of each pen gesture family on generated input");
+  cmd->add_option("PKG", a->package, "a .pmpkg runtime package")->required();
+  cmd->add_flag("--json", a->json, "print JSON instead of a table");
+  cmd->add_option("--family", a->family, "run only this family");
+  cmd->add_option("--seed", a->seed, "seed of the generated instances");
+  cmd->add_option("--count", a->count, "instances per family")->check(CLI::Range(1, 100000));
+  cmd->add_option("--failures", a->failures, "write the failing instances as pen traces here");
+  cmd->callback([a, &body] { body = [a] { return run(*a); }; });
+}
+
+}  // namespace penmime::cli

@@ -1,0 +1,408 @@
+// The gesture families' success rules and reactions (gesture_checks.h).
+
+#include "penmime/pipeline/gesture_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <optional>
+
+#include "penmime/figure.h"
+
+namespace penmime::gestures {
+namespace {
+
+constexpr double kDegree = M_PI / 180;
+constexpr double kRest = 0.3;            // s: every trace hovers still until at least 0.5 s
+constexpr double kSettle = 0.5;          // s a held input is given before it must hold still
+constexpr double kHeldPelvis = 0.015;    // m: a held input's pelvis height range
+constexpr double kHeldLean = 3;          // degrees: a held input's trunk lean range
+constexpr double kFacing = 15;           // degrees: facing the way asked
+constexpr double kStill = 0.025;         // m of character-frame travel per kStillWindow: at rest
+constexpr double kStillWindow = 0.25;    // s
+constexpr double kTurnAroundTime = 1.5;  // s from the reversal to facing the new way
+constexpr double kWalkBackTime = 2.0;    // s from the reversal to walking the new way
+constexpr double kStopTime = 1.5;        // s from the pen at rest to the figure at rest
+
+double wrapped_degrees(double radians) {
+  return std::remainder(radians, 2 * M_PI) / kDegree;
+}
+double heading_of(const Eigen::Vector2f& direction) {
+  return std::atan2(direction.x(), direction.y());
+}
+bool is_turn(ModuleKind m) {
+  return m == ModuleKind::turn_left || m == ModuleKind::turn_right;
+}
+bool is_step(ModuleKind m) {
+  return m == ModuleKind::step_left || m == ModuleKind::step_right || m == ModuleKind::step_back;
+}
+
+struct Spread {
+  double range = 0, mean = NAN;
+};
+
+// The frames of a run, read by time.
+class Timeline {
+ public:
+  explicit Timeline(const GestureRun& run) : run_(run) {}
+
+  // The first frame at or after t (frames are kGestureFps apart from 1 / kGestureFps).
+  const FigureState& at(double t) const {
+    const auto& frames = run_.frames;
+    const int n = static_cast<int>(frames.size());
+    int k = std::clamp(static_cast<int>(std::ceil(t * kGestureFps - 1e-6)) - 1, 0, n - 1);
+    while (k + 1 < n && frames[k].t < t) ++k;
+    while (k > 0 && frames[k - 1].t >= t) --k;
+    return frames[k];
+  }
+  const FigureState& last() const { return run_.frames.back(); }
+  // The first frame at or after `from` where `holds` is true.
+  std::optional<double> first(double from,
+                              const std::function<bool(const FigureState&)>& holds) const {
+    for (const FigureState& f : run_.frames)
+      if (f.t >= from && holds(f)) return f.t;
+    return std::nullopt;
+  }
+  // Over [from, to]: the range of a value, its mean.
+  Spread spread(double from, double to,
+                const std::function<double(const FigureState&)>& value) const {
+    double low = INFINITY, high = -INFINITY, sum = 0;
+    int n = 0;
+    for (const FigureState& f : run_.frames)
+      if (f.t >= from && f.t <= to) {
+        const double v = value(f);
+        low = std::min(low, v);
+        high = std::max(high, v);
+        sum += v;
+        ++n;
+      }
+    return n ? Spread{high - low, sum / n} : Spread{0, NAN};
+  }
+  double highest_pelvis(double from, double to) const {
+    double top = -INFINITY;
+    for (const FigureState& f : run_.frames)
+      if (f.t >= from && f.t <= to) top = std::max(top, double(f.pelvis.y()));
+    return top;
+  }
+  bool entered(ModuleKind m, double from = -1) const {
+    return std::any_of(run_.events.begin(), run_.events.end(), [&](const MotionEvent& e) {
+      return e.kind == MotionEvent::Kind::transition && e.to == m && e.time >= from;
+    });
+  }
+  bool entered_any(const std::function<bool(ModuleKind)>& which) const {
+    return std::any_of(run_.events.begin(), run_.events.end(), [&](const MotionEvent& e) {
+      return e.kind == MotionEvent::Kind::transition && which(e.to);
+    });
+  }
+  std::vector<double> takeoffs(double from, double to) const {
+    std::vector<double> out;
+    for (const MotionEvent& e : run_.events)
+      if (e.kind == MotionEvent::Kind::takeoff && e.time >= from && e.time <= to)
+        out.push_back(e.time);
+    return out;
+  }
+  // Character-frame travel over the kStillWindow before t.
+  double recent_travel(double t) const {
+    return (at(t).ground - at(t - kStillWindow).ground).norm();
+  }
+  // When the figure first stood still after `from`: not walking or in
+  // flight, its character frame (nearly) still over the last kStillWindow.
+  std::optional<double> settled(double from) const {
+    return first(from, [&](const FigureState& f) {
+      return f.module != ModuleKind::locomotion && !is_jump(f.module) &&
+             recent_travel(f.t) <= kStill;
+    });
+  }
+
+ private:
+  const GestureRun& run_;
+};
+
+float facing_error(const FigureState& f, const Eigen::Vector2f& direction) {
+  return float(std::abs(wrapped_degrees(f.yaw - heading_of(direction))));
+}
+
+double along(const Eigen::Vector3f& from, const Eigen::Vector3f& to, const Eigen::Vector2f& d) {
+  return (to.x() - from.x()) * d.x() + (to.z() - from.z()) * d.y();
+}
+
+struct Judge {
+  const GestureInstance& g;
+  const Timeline& line;
+  GestureOutcome out;
+
+  void fail(std::string why) {
+    if (out.failure.empty()) out.failure = std::move(why);
+  }
+  void require(bool ok, const char* why) {
+    if (!ok) fail(why);
+  }
+  double rest_height() const { return line.at(kRest).pelvis.y(); }
+  // From the pen event to the pelvis 5 cm on along the pen's direction.
+  void time_departure() {
+    const Eigen::Vector3f start = line.at(g.event).pelvis;
+    if (auto t = line.first(g.event, [&](const FigureState& f) {
+          return along(start, f.pelvis, g.direction) >= 0.05;
+        }))
+      out.latency = *t - g.event;
+  }
+  void walked(double min_distance) {
+    const FigureState &a = line.at(g.event), &b = line.at(g.event_end);
+    const Eigen::Vector2f travel = b.ground - a.ground;
+    require(travel.dot(g.direction) >= min_distance, "did not walk along the pen");
+    if (travel.norm() > 0.1)
+      require(std::abs(wrapped_degrees(heading_of(travel) - heading_of(g.direction))) <= 25,
+              "walked off the pen's direction");
+  }
+  void held(const std::function<double(const FigureState&)>& lean, double min_lean,
+            const char* lean_name) {
+    const double from = g.event + kSettle, to = g.event_end;
+    const auto value = [&](auto member) {
+      return line.spread(from, to, [&](const FigureState& f) { return double(f.*member); }).range;
+    };
+    require(line.spread(from, to, [](const FigureState& f) { return f.pelvis.y(); }).range <=
+                kHeldPelvis,
+            "pelvis height not held");
+    require(value(&FigureState::lean_forward) <= kHeldLean &&
+                value(&FigureState::lean_right) <= kHeldLean,
+            "trunk lean not held");
+    require(line.spread(from, to, lean).mean >= min_lean, lean_name);
+  }
+
+  void judge() {
+    const FigureState& rest = line.at(kRest);
+    switch (g.family) {
+      case Family::start_walk:
+        time_departure();
+        require(line.entered(ModuleKind::locomotion), "never walked");
+        walked(0.5);
+        break;
+      case Family::stop:
+        if (auto t = line.settled(g.event)) out.latency = *t - g.event;
+        require(out.latency <= kStopTime, "did not come to rest");
+        require(line.last().module == ModuleKind::standing, "not standing at the end");
+        break;
+      case Family::run: {
+        const double t1 = g.event_end - 0.25, t0 = t1 - 1.0;
+        const double speed = (line.at(t1).ground - line.at(t0).ground).norm() / (t1 - t0);
+        require(speed >= 2.0, "did not run (under 2 m/s)");
+        break;
+      }
+      case Family::curve_left:
+      case Family::curve_right: {
+        const double turned =
+            wrapped_degrees(line.at(g.event_end + 0.5).yaw - line.at(g.event).yaw);
+        require((g.family == Family::curve_left ? turned : -turned) >= 45,
+                "did not curve the pen's way");
+        require(!line.entered_any([](ModuleKind m) { return is_turn(m) || is_step(m); }),
+                "turned or stepped instead of curving");
+        break;
+      }
+      case Family::turn_around: {
+        if (auto t = line.first(g.event, [&](const FigureState& f) {
+              return facing_error(f, g.direction) <= kFacing;
+            }))
+          out.latency = *t - g.event;
+        require(out.latency <= kTurnAroundTime, "not facing the new way within 1.5 s");
+        const auto walking = line.first(g.event, [&](const FigureState& f) {
+          return f.module == ModuleKind::locomotion &&
+                 (f.ground - line.at(f.t - 0.2).ground).dot(g.direction) / 0.2 >= 0.3;
+        });
+        require(walking && *walking - g.event <= kWalkBackTime,
+                "not walking the new way within 2 s");
+        require(facing_error(line.at(g.event_end), g.direction) <= kFacing,
+                "not facing the new way at the stroke's end");
+        break;
+      }
+      case Family::turn_in_place_left:
+      case Family::turn_in_place_right: {
+        const ModuleKind turn =
+            g.family == Family::turn_in_place_left ? ModuleKind::turn_left : ModuleKind::turn_right;
+        if (auto t = line.first(g.event, [&](const FigureState& f) {
+              return facing_error(f, g.direction) <= kFacing;
+            }))
+          out.latency = *t - g.event;
+        require(line.entered(turn), "did not turn in place");
+        require(facing_error(line.last(), g.direction) <= kFacing, "does not face the pen's way");
+        const double away =
+            line.spread(0, line.last().t,
+                        [&](const FigureState& f) { return (f.ground - rest.ground).norm(); })
+                .mean;
+        require(away <= 0.3 && (line.last().ground - rest.ground).norm() <= 0.6,
+                "walked away instead of turning in place");
+        break;
+      }
+      case Family::forward_stroke:
+        require(!line.entered_any([](ModuleKind m) { return is_turn(m) || is_step(m); }),
+                "turned or stepped on a forward stroke");
+        walked(0.3);
+        break;
+      case Family::step_left:
+      case Family::step_right:
+      case Family::step_back: {
+        const ModuleKind step = g.family == Family::step_left    ? ModuleKind::step_left
+                                : g.family == Family::step_right ? ModuleKind::step_right
+                                                                 : ModuleKind::step_back;
+        time_departure();
+        require(line.entered(step), "did not step");
+        require(!line.entered_any(is_turn), "turned instead of stepping");
+        const double yaw_range =
+            line.spread(0, line.last().t,
+                        [&](const FigureState& f) { return wrapped_degrees(f.yaw - rest.yaw); })
+                .range;
+        require(yaw_range < 15, "did not keep its facing");
+        require((line.last().ground - rest.ground).dot(g.direction) >= 0.1,
+                "did not move the pen's way");
+        break;
+      }
+      case Family::standing_jump: {
+        const double base = rest_height();
+        if (auto t = line.first(g.event,
+                                [&](const FigureState& f) { return f.pelvis.y() >= base + 0.03; }))
+          out.latency = *t - g.event;
+        require(line.takeoffs(g.event, g.event + 1.5).size() == 1, "did not jump once");
+        require(line.entered(ModuleKind::standing_jump), "no standing jump");
+        out.height = line.highest_pelvis(g.event, g.event + 2.0) - base;
+        require(out.height >= 0.05, "the pelvis did not rise 5 cm");
+        break;
+      }
+      case Family::walking_jump: {
+        const auto takeoffs = line.takeoffs(g.event, g.event + 2.0);
+        if (!takeoffs.empty()) out.latency = takeoffs.front() - g.event;
+        require(takeoffs.size() == 1, "did not jump once");
+        require(line.entered(ModuleKind::jump), "no walking jump");
+        require(line.at(g.event_end - 0.4).module == ModuleKind::locomotion,
+                "did not walk on after it");
+        break;
+      }
+      case Family::slow_press: {
+        require(line.takeoffs(0, line.last().t + 1).empty() &&
+                    !line.entered_any([](ModuleKind m) { return is_jump(m); }),
+                "jumped on a slow press");
+        const double low = line.spread(g.event_end - 0.2, g.event_end,
+                                       [](const FigureState& f) { return f.pelvis.y(); })
+                               .mean;
+        require(low <= rest_height() - 0.04, "did not duck");
+        break;
+      }
+      case Family::held_duck:
+        held([&](const FigureState& f) { return rest_height() - f.pelvis.y(); }, 0.03,
+             "did not duck 3 cm");
+        break;
+      case Family::held_tilt_left:
+        held([&](const FigureState& f) { return rest.lean_right - f.lean_right; }, 4,
+             "did not lean left 4 degrees");
+        break;
+      case Family::held_tilt_right:
+        held([&](const FigureState& f) { return f.lean_right - rest.lean_right; }, 4,
+             "did not lean right 4 degrees");
+        break;
+      case Family::held_bend:
+        held([&](const FigureState& f) { return f.lean_forward - rest.lean_forward; }, 4,
+             "did not bend 4 degrees");
+        break;
+      case Family::held_stretch:
+        held([&](const FigureState& f) { return rest.lean_forward - f.lean_forward; }, 3,
+             "did not stretch 3 degrees");
+        break;
+      case Family::lean_walk: {
+        const double side = g.tilt > 0 ? 1 : -1;
+        const double from = g.event + 1.0, to = g.event_end;
+        require(line.at(from).module == ModuleKind::locomotion, "not walking");
+        const double lean = line.spread(from, to,
+                                        [&](const FigureState& f) {
+                                          return side * (f.lean_right - rest.lean_right);
+                                        })
+                                .mean;
+        require(lean >= 3, "did not lean while walking");
+        break;
+      }
+      case Family::leave_range:
+        if (auto t = line.settled(g.event)) out.latency = *t - g.event;
+        require(out.latency <= 2.0, "did not come to rest after the pen left");
+        break;
+    }
+    out.success = out.failure.empty();
+  }
+};
+
+// The figure's highest joint at rest: the top of the trunk for the lean.
+int top_joint(std::span<const Eigen::Affine3f> world) {
+  int top = 0;
+  for (int j = 1; j < int(world.size()); ++j)
+    if (world[j].translation().y() > world[top].translation().y()) top = j;
+  return top;
+}
+
+FigureState state_of(const Figure& figure, int top) {
+  FigureState s;
+  s.t = figure.time();
+  s.module = figure.module();
+  const auto world = figure.world_transforms();
+  s.pelvis = world[figure.motion_set().pelvis].translation();
+  const CharacterFrame frame = figure.character_frame();
+  s.ground = frame.ground_position;
+  s.yaw = frame.yaw;
+  const Eigen::Vector3f trunk = world[top].translation() - s.pelvis;
+  const Eigen::Vector3f facing = frame.facing();
+  const Eigen::Vector3f right(-std::cos(frame.yaw), 0, std::sin(frame.yaw));
+  s.lean_forward = float(std::atan2(trunk.dot(facing), trunk.y()) / kDegree);
+  s.lean_right = float(std::atan2(trunk.dot(right), trunk.y()) / kDegree);
+  return s;
+}
+
+}  // namespace
+
+GestureRun run_gesture(const MotionSet& set, std::span<const PenSample> samples, double settle) {
+  Figure figure(set);
+  const int top = top_joint(figure.world_transforms());
+  const double dt = 1 / kGestureFps;
+  const double end = samples.empty() ? 0 : samples.back().t;
+  const int frames = int(std::ceil((end + settle) * kGestureFps));
+  GestureRun run;
+  run.frames.reserve(frames);
+  size_t next = 0;
+  for (int k = 0; k < frames; ++k) {
+    const double now = (k + 1) * dt;
+    const size_t first = next;
+    while (next < samples.size() && samples[next].t <= now) ++next;
+    figure.update(dt, samples.subspan(first, next - first));
+    run.events.insert(run.events.end(), figure.events().begin(), figure.events().end());
+    run.frames.push_back(state_of(figure, top));
+  }
+  return run;
+}
+
+GestureOutcome judge_gesture(const GestureInstance& gesture, const GestureRun& run) {
+  if (run.frames.empty()) return {false, "no frames", NAN};
+  const Timeline line(run);
+  Judge j{gesture, line, {}};
+  j.judge();
+  return j.out;
+}
+
+std::vector<FamilyReport> run_families(const MotionSet& set, std::span<const Family> families,
+                                       uint64_t seed, int count) {
+  std::vector<FamilyReport> out;
+  for (Family family : families) {
+    FamilyReport r;
+    r.family = family;
+    for (int i = 0; i < count; ++i) {
+      const GestureInstance g = make_gesture(family, seed, i);
+      const GestureOutcome o = judge_gesture(g, run_gesture(set, g.samples));
+      ++r.count;
+      if (std::isfinite(o.latency)) r.latencies.push_back(o.latency);
+      if (std::isfinite(o.height)) r.jump_heights.push_back({g.peak_pressure, o.height});
+      if (o.success) {
+        ++r.passed;
+      } else {
+        r.failed.push_back(i);
+        r.failures.push_back(o.failure);
+      }
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace penmime::gestures

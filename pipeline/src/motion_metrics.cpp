@@ -56,9 +56,11 @@ struct Shadows {
   explicit Shadows(const MotionSet& set)
       : loose(set, loose_options()), unfaded(set, unfaded_options()) {}
 
-  void advance(ModuleKind wanted, const ParameterValues& parameters, float dt) {
+  void advance(ModuleKind wanted, const ParameterValues& parameters, float dt,
+               const PenIntent* pen = nullptr) {
     for (MotionEngine* e : {&loose, &unfaded}) {
       e->request(wanted);
+      if (pen && pen->jump) e->request_jump(pen->jump_height);
       e->set_parameters(parameters);
       e->advance(dt);
     }
@@ -116,7 +118,7 @@ RunMeasures measure_pen_trace(const MotionSet& set, std::span<const PenSample> t
     figure.update(dt, trace.subspan(first, next - first));
     // The shadows take what the figure's pen interface asked of its engine.
     const PenIntent& intent = figure.pen();
-    shadows.advance(intent.module, intent.parameters, static_cast<float>(dt));
+    shadows.advance(intent.module, intent.parameters, static_cast<float>(dt), &intent);
     recorder.frame(intent.module, before, request_time, shown_frame(figure), shadows.loose,
                    shadows.unfaded);
   }

@@ -23,6 +23,7 @@ void Figure::update(double dt, std::span<const PenSample> samples) {
   // The engine starts a change at the module's next exit keyframe; a request
   // each frame keeps the latest wish queued (the current module cancels one).
   engine_.request(intent.module);
+  if (intent.jump) engine_.request_jump(intent.jump_height);
   engine_.set_parameters(intent.parameters);
   engine_.advance(static_cast<float>(dt));
 }

@@ -29,6 +29,18 @@ constexpr int kMaxPieces = 64;
 constexpr float kDropWeight = 0.002f, kFullWeight = 0.01f;
 constexpr std::array<Parameter, 3> kPosture = {Parameter::tilt, Parameter::bend_stretch,
                                                Parameter::duck};
+constexpr float kJumpWait = 1.5f;     // s a queued jump waits for a boundary
+constexpr float kTurnReached = 1.0f;  // degrees short of its target at which a turn is done
+
+bool is_turn(ModuleKind kind) {
+  return kind == ModuleKind::turn_left || kind == ModuleKind::turn_right;
+}
+// A step, once begun, is finished: cut at its first foot-down, the figure
+// would not have moved (the weight follows the lead foot later).
+bool is_step(ModuleKind kind) {
+  return kind == ModuleKind::step_left || kind == ModuleKind::step_right ||
+         kind == ModuleKind::step_back;
+}
 
 float smoothstep(float x) {
   x = std::clamp(x, 0.0f, 1.0f);
@@ -57,10 +69,18 @@ bool has_blend_tracks(const Module& m, int joints) {
   return true;
 }
 
+// Standing holds a lean or a duck for as long as the pen does (DESIGN §7):
+// its examples lean in and out again within their loop, so the posture
+// layer does its posture over the upright blend.
+bool layer_holds_posture(const Module& m) {
+  return m.kind == ModuleKind::standing;
+}
+
 // 1 where the posture layer does a dimension for this module: its examples
 // do not vary in it (scale 0), or it is not one of the module's parameters.
 std::array<float, 3> layer_coverage(const Module& m) {
   std::array<float, 3> out{1, 1, 1};
+  if (layer_holds_posture(m)) return out;
   for (size_t k = 0; k < m.parameters.size(); ++k)
     for (size_t d = 0; d < kPosture.size(); ++d)
       if (m.parameters[k] == kPosture[d] && k < m.basis.scale.size() && m.basis.scale[k] != 0)
@@ -111,13 +131,17 @@ struct MotionEngine::State {
   ModuleKind return_to = ModuleKind::standing;
   bool pending_set = false;
   ModuleKind pending = ModuleKind::standing;
-  ParameterValues params{};      // as set
-  ParameterValues smoothed{};    // what the posture layer uses
-  ParameterValues frozen{};      // a jump's parameters, from its start
-  std::vector<float> target;     // the basis's weights at the parameters
-  std::vector<float> weights;    // filtered toward target: what the module blends with
-  bool weights_settled = false;  // false: jump straight to the target (a module's start)
-  std::vector<int> active;       // examples blended this frame
+  ParameterValues params{};    // as set
+  ParameterValues smoothed{};  // what the posture layer uses
+  ParameterValues frozen{};    // a jump's or a turn's parameters, from its start
+  bool jump_queued = false;    // request_jump's, until a boundary takes it
+  float jump_height = 0, jump_queued_at = 0;
+  float taken_jump_height = NAN;  // the queued jump's height, from next_module to start
+  float turn_target = 0;          // a turn's: the yaw it ends at, radians
+  std::vector<float> target;      // the basis's weights at the parameters
+  std::vector<float> weights;     // filtered toward target: what the module blends with
+  bool weights_settled = false;   // false: jump straight to the target (a module's start)
+  std::vector<int> active;        // examples blended this frame
   std::vector<float> active_weight;
   // Where the active examples' clips are at generic time sampled_g (the end
   // of the last root step), for blend_pose; stale once `active` changes.
@@ -157,9 +181,18 @@ struct MotionEngine::State {
   float select_active(float drop, float full);
   float transition_share(float at) const;
   void step_time(float dt);
-  void integrate_root(double g0, double g1, float seconds, float held_share);
+  void integrate_root(double g0, double g1, float seconds, float scale, float held_share);
   void reach_knot(int knot, float at);
   void start(ModuleKind next, int exit_keyframe, float at);
+  bool has_request() const { return pending_set || jump_queued; }
+  ModuleKind next_module();
+  int entry_knot(const Module& to, int exit_keyframe) const;
+  double takeoff_lead_in() const;
+  float time_scale() const;
+  bool turn_done() const;
+  ModuleKind after_turn() const {
+    return pending_set && pending != module->kind ? pending : ModuleKind::standing;
+  }
   void emit(const MotionEvent& e);
   void blend_pose();
   PelvisBlend blend_last_examples(Pose& out);
@@ -254,7 +287,33 @@ float MotionEngine::State::smoothing_step(float dt) const {
 }
 
 const ParameterValues& MotionEngine::State::blend_parameters() const {
-  return is_jump(module->kind) ? frozen : params;
+  return is_jump(module->kind) || is_turn(module->kind) ? frozen : params;
+}
+
+// Seconds of the examples' time per second shown.
+float MotionEngine::State::time_scale() const {
+  return is_turn(module->kind) && options.turn_time_scale > 0 ? options.turn_time_scale : 1.0f;
+}
+
+bool MotionEngine::State::turn_done() const {
+  const float angle = frozen[static_cast<int>(Parameter::angle)];
+  const float left = std::remainder(turn_target - frame.yaw, 2 * std::numbers::pi_v<float>);
+  return (angle >= 0 ? left : -left) <= kTurnReached * std::numbers::pi_v<float> / 180;
+}
+
+// What a boundary starts: a queued jump first, of the kind the figure's
+// motion asks for; else the queued module.
+ModuleKind MotionEngine::State::next_module() {
+  if (jump_queued) {
+    jump_queued = false;
+    taken_jump_height = jump_height;
+    const bool walking = module->kind == ModuleKind::locomotion ||
+                         (pending_set && pending == ModuleKind::locomotion);
+    const ModuleKind jump =
+        walking && set->find(ModuleKind::jump) ? ModuleKind::jump : ModuleKind::standing_jump;
+    if (set->find(jump)) return jump;
+  }
+  return pending_set ? pending : module->kind;
 }
 
 // The module's weights at this frame's parameters, filtered (a convex mix of
@@ -262,8 +321,12 @@ const ParameterValues& MotionEngine::State::blend_parameters() const {
 void MotionEngine::State::update_weights(float dt) {
   const ParameterValues& p = blend_parameters();
   float q[kMaxBlendDims];
-  for (size_t k = 0; k < module->parameters.size(); ++k)
-    q[k] = p[static_cast<int>(module->parameters[k])];
+  const bool upright = layer_holds_posture(*module);
+  for (size_t k = 0; k < module->parameters.size(); ++k) {
+    const Parameter d = module->parameters[k];
+    const bool posture = std::find(kPosture.begin(), kPosture.end(), d) != kPosture.end();
+    q[k] = upright && posture ? 0.0f : p[static_cast<int>(d)];
+  }
   blend_weights(module->basis, q, target.data());
   const int n = static_cast<int>(module->examples.size());
   const float a = weights_settled ? smoothing_step(dt) : 1.0f;
@@ -303,12 +366,13 @@ float MotionEngine::State::transition_share(float at) const {
 }
 
 void MotionEngine::State::step_time(float dt) {
-  if (pending_set && module->keyframe_sequence.empty()) start(pending, -1, time);
+  if (has_request() && module->keyframe_sequence.empty()) start(next_module(), -1, time);
+  const float scale = time_scale();
   float remaining = dt, consumed = 0;
   for (int piece = 0; remaining > 0 && piece < kMaxPieces; ++piece) {
     const int segments = segment_count(*module);
     const int s = std::min(static_cast<int>(g), segments - 1);
-    const float duration = knots.weighted_segment_duration(s, weights.data());
+    const float duration = scale * knots.weighted_segment_duration(s, weights.data());
     const double end = s + 1;
     float seconds = 0;
     double g1 = end;
@@ -320,7 +384,7 @@ void MotionEngine::State::step_time(float dt) {
       } else {
         seconds = static_cast<float>((end - g) * duration);
       }
-      integrate_root(g, g1, seconds, transition_share(time + consumed));
+      integrate_root(g, g1, seconds, scale, transition_share(time + consumed));
     }
     g = g1;
     remaining -= seconds;
@@ -329,7 +393,9 @@ void MotionEngine::State::step_time(float dt) {
   }
 }
 
-void MotionEngine::State::integrate_root(double g0, double g1, float seconds, float held_share) {
+// `scale`: seconds shown per second of the examples (time_scale).
+void MotionEngine::State::integrate_root(double g0, double g1, float seconds, float scale,
+                                         float held_share) {
   Eigen::Vector2f velocity = Eigen::Vector2f::Zero();
   float yaw_rate = 0;
   const KnotTable::Position from = knots.position(g0), to = knots.position(g1);
@@ -343,8 +409,8 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
     if (!(t1 - t0 > 1e-7f)) continue;
     const RootStep step = root_step_between(clip, module->blend_tracks.frames[i],
                                             locate_frame(clip, t0), active_at[k]);
-    velocity += active_weight[k] / (t1 - t0) * step.offset;
-    yaw_rate += active_weight[k] / (t1 - t0) * step.yaw;
+    velocity += active_weight[k] / (scale * (t1 - t0)) * step.offset;
+    yaw_rate += active_weight[k] / (scale * (t1 - t0)) * step.yaw;
   }
   velocity = (1 - held_share) * velocity + held_share * held.velocity;
   yaw_rate = (1 - held_share) * yaw_rate + held_share * held.yaw_rate;
@@ -374,13 +440,16 @@ void MotionEngine::State::reach_knot(int knot, float at) {
     emit({MotionEvent::Kind::landing, at, m.kind, m.kind});
 
   const bool cycle_end = knot >= segments;
-  const bool exit = (is_keyframe && std::find(m.exit_keyframes.begin(), m.exit_keyframes.end(),
-                                              keyframe) != m.exit_keyframes.end()) ||
-                    (cycle_end && m.exit_keyframes.empty());
-  if (pending_set && exit) {
-    start(pending, is_keyframe ? keyframe : -1, at);
+  const bool exit = (is_keyframe && !is_step(m.kind) &&
+                     std::find(m.exit_keyframes.begin(), m.exit_keyframes.end(), keyframe) !=
+                         m.exit_keyframes.end()) ||
+                    (cycle_end && (m.exit_keyframes.empty() || is_step(m.kind)));
+  if (has_request() && exit && !is_turn(m.kind)) {
+    start(next_module(), is_keyframe ? keyframe : -1, at);
   } else if (cycle_end && is_jump(m.kind)) {
     start(pending_set ? pending : return_to, -1, at);  // a jump is one cycle
+  } else if (cycle_end && is_turn(m.kind)) {
+    start(after_turn(), -1, at);  // so is a turn
   } else if (cycle_end) {
     g = 0;  // the next cycle, at this frame's parameters
   }
@@ -389,28 +458,64 @@ void MotionEngine::State::reach_knot(int knot, float at) {
 void MotionEngine::State::start(ModuleKind next, int exit_keyframe, float at) {
   const Module* to = set->find(next);
   pending_set = false;
-  if (!to || to == module) return;
+  if (!to || to == module) {
+    taken_jump_height = NAN;
+    return;
+  }
   emit({MotionEvent::Kind::transition, at, module->kind, next});
   hold_last_posture();
   held = current;
+  if (is_jump(next) || is_turn(next)) frozen = params;
   if (is_jump(next)) {
-    frozen = params;
+    if (std::isfinite(taken_jump_height))
+      frozen[static_cast<int>(Parameter::height)] = taken_jump_height;
     if (!is_jump(module->kind)) return_to = module->kind;
   }
-  // Start at the keyframe of the kind the previous motion left at (the same
-  // foot just landed), else at the beginning of the cycle.
-  double knot = 0;
-  if (exit_keyframe >= 0) {
-    const KeyframeKind kind = module->keyframe_sequence[exit_keyframe];
-    const auto& seq = to->keyframe_sequence;
-    if (const auto it = std::find(seq.begin(), seq.end(), kind); it != seq.end())
-      knot = static_cast<double>(it - seq.begin()) + 1;
-  }
+  taken_jump_height = NAN;
+  if (is_turn(next))
+    turn_target =
+        frame.yaw + frozen[static_cast<int>(Parameter::angle)] * std::numbers::pi_v<float> / 180;
+  const int knot = entry_knot(*to, exit_keyframe);
   enter(*to, knot);
   transition = true;
   transition_start = at;
   weights_settled = false;  // the transition blends from the held posture instead
   update_weights(0);
+  if (is_jump(next) && knot == 0) g = takeoff_lead_in();
+}
+
+// Where the next module starts: at the keyframe of the kind the previous
+// motion left at (the same foot just landed) — for a jump the last one before
+// its take-off, so it leaves at once — else at the beginning of the cycle. A
+// turn starts at its beginning: its first steps are part of the turn.
+int MotionEngine::State::entry_knot(const Module& to, int exit_keyframe) const {
+  if (exit_keyframe < 0 || is_turn(to.kind)) return 0;
+  const KeyframeKind kind = module->keyframe_sequence[exit_keyframe];
+  const auto& seq = to.keyframe_sequence;
+  const auto end =
+      is_jump(to.kind) ? std::find(seq.begin(), seq.end(), KeyframeKind::takeoff) : seq.end();
+  const auto first = std::find(seq.begin(), end, kind);
+  if (first == end) return 0;
+  auto it = first;
+  if (is_jump(to.kind))
+    for (auto k = first; k != end; ++k)
+      if (*k == kind) it = k;
+  return static_cast<int>(it - seq.begin()) + 1;
+}
+
+// The generic time from which the module's first take-off is
+// EngineOptions::jump_lead seconds away, or 0 when it is nearer.
+double MotionEngine::State::takeoff_lead_in() const {
+  const auto& seq = module->keyframe_sequence;
+  const auto it = std::find(seq.begin(), seq.end(), KeyframeKind::takeoff);
+  if (it == seq.end()) return 0;
+  double remaining = options.jump_lead;
+  for (int s = static_cast<int>(it - seq.begin()); s >= 0; --s) {
+    const float d = knots.weighted_segment_duration(s, weights.data());
+    if (d > remaining) return s + 1 - remaining / d;
+    remaining -= d;
+  }
+  return 0;
 }
 
 void MotionEngine::State::emit(const MotionEvent& e) {
@@ -567,6 +672,14 @@ void MotionEngine::set_parameters(const ParameterValues& values) {
   if (s.time == 0) s.weights_settled = false;
 }
 
+void MotionEngine::request_jump(float height) {
+  State& s = *state_;
+  if (is_jump(s.module->kind) || !std::isfinite(height)) return;
+  s.jump_queued = true;
+  s.jump_height = height;
+  s.jump_queued_at = s.time;
+}
+
 void MotionEngine::request(ModuleKind next) {
   State& s = *state_;
   if (!s.set->find(next)) return;
@@ -596,9 +709,12 @@ PENMIME_CPU_CLONES void MotionEngine::advance(float dt) {
   for (int k = 0; k < kParameterCount; ++k) s.smoothed[k] += a * (s.params[k] - s.smoothed[k]);
   // Standing has no step to finish: it hands over at once, the transition
   // window blending from the held posture.
-  if (s.pending_set && s.module->kind == ModuleKind::standing) s.start(s.pending, -1, s.time);
+  if (s.jump_queued && s.time - s.jump_queued_at > kJumpWait) s.jump_queued = false;
+  if (s.has_request() && s.module->kind == ModuleKind::standing)
+    s.start(s.next_module(), -1, s.time);
   s.update_weights(dt);
   s.step_time(dt);
+  if (is_turn(s.module->kind) && s.turn_done()) s.start(s.after_turn(), -1, s.time);
   s.time += dt;
   s.blend_pose();
   s.compose_output(dt);

@@ -10,10 +10,15 @@ constexpr double kTick = 1.0 / kPenTickRate;
 constexpr double kInputTimeout = 0.25;   // no sample for this long: the pen has stopped
 constexpr float kTouching = 0.02f;       // pressure above which the pen is down
 constexpr float kMaxCoordinate = 10000;  // mm: no tablet is 10 m wide
-constexpr float kSlightForward = 0.3f;   // x move_threshold: slow enough to be "slight"
-constexpr double kTurnWindow = 0.6;      // s after a slight forward motion a sideways one turns
+constexpr float kFlickSpeed = 0.3f;      // x move_threshold: the pen moves (a flick's tail counts)
+constexpr float kFlickMinimum = 2;       // mm: less forward than this is no flick (tremor, drift)
 constexpr float kMaxTurnRate = 180;      // deg/s
-constexpr double kJumpWait = 1.5;        // s a jump request is held for the engine to take off
+constexpr float kSideways = 45;          // degrees from the facing: beyond, sideways
+constexpr float kBackward = 135;         // degrees from the facing: beyond, backward
+
+bool is_turn(ModuleKind m) {
+  return m == ModuleKind::turn_left || m == ModuleKind::turn_right;
+}
 
 float wrapped_degrees(float radians) {
   float d = radians * 180.0f / float(M_PI);
@@ -90,6 +95,7 @@ PenSample PenInterface::pen_at(double t) const {
 
 const PenIntent& PenInterface::update(double now, const CharacterFrame& figure,
                                       ModuleKind current) {
+  intent_.jump = false;  // one request per release
   if (count_ == 0) {
     intent_.module = is_jump(current) ? current : ModuleKind::standing;
     intent_.parameters[int(Parameter::speed)] = 0;
@@ -118,13 +124,10 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
     x_.step(pen.x);
     y_.step(pen.y);
   }
-  // The high-pass (responsive minus non-responsive) as the pen is lifted is the jump.
-  const float jump_signal = pressure_fast_.value() - pressure_slow_.value();
   const float pressure = pen.in_range ? pen.pressure : 0.0f;
-  const bool released = previous_pressure_ > kTouching && pressure <= kTouching;
-  previous_pressure_ = pressure;
   pressure_slow_.step(pressure);
   pressure_fast_.step(pressure);
+  out.jump = released_jump(pressure) || out.jump;
 
   // Tablet +x is world -X, tablet +y (toward the user) is world -Z (DESIGN §2).
   const Eigen::Vector2f velocity(-x_.last_step() * float(kPenTickRate),
@@ -149,50 +152,100 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
   p[int(Parameter::duck)] = config_.duck_gain * std::max(0.0f, out.pressure_slow);
   p[int(Parameter::speed)] = config_.speed_gain * out.pen_speed;
 
-  const bool jump = released && jump_signal > config_.jump_threshold;
-  if (jump) p[int(Parameter::height)] = config_.jump_gain * jump_signal;
-  out.module = choose_module(angle, jump, current);
+  if (out.jump) p[int(Parameter::height)] = out.jump_height;
+  track_flick(angle, current);
+  out.module = choose_module(angle, current);
   const bool locomotion = out.module == ModuleKind::locomotion;
   // Step_back measures its direction in [0, 360), as its examples do (example_parameters.h).
   const bool back = out.module == ModuleKind::step_back;
   p[int(Parameter::angle)] =
-      locomotion ? std::clamp(config_.turn_gain * angle, -kMaxTurnRate, kMaxTurnRate)
-                 : (back && angle < 0 ? angle + 360 : angle);
+      locomotion            ? std::clamp(config_.turn_gain * angle, -kMaxTurnRate, kMaxTurnRate)
+      : is_turn(out.module) ? turn_angle(out.module, figure)
+      : back && angle < 0   ? angle + 360
+                            : angle;
   if (out.module == ModuleKind::standing) p[int(Parameter::speed)] = 0;
 }
 
+// Whether the pen was just lifted off a quick press: the high-pass's peak over
+// the press (not its value at the release, which a slow release has already
+// lowered) above the threshold, within jump_max_press. The height grows with
+// the press's peak pressure.
+bool PenInterface::released_jump(float pressure) {
+  const bool down = pressure > kTouching, was_down = previous_pressure_ > kTouching;
+  previous_pressure_ = pressure;
+  if (down && !was_down) {
+    press_start_ = clock_;
+    press_peak_ = press_high_pass_ = 0;
+  }
+  if (!down && !was_down) return false;
+  press_peak_ = std::max(press_peak_, pressure);
+  press_high_pass_ = std::max(press_high_pass_, pressure_fast_.value() - pressure_slow_.value());
+  if (down) return false;
+  const bool quick = clock_ - press_start_ <= config_.jump_max_press;
+  if (!quick || press_high_pass_ <= config_.jump_threshold) return false;
+  intent_.jump_height = config_.jump_gain * press_peak_;
+  return true;
+}
+
+// "Slight forward" is a distance (DESIGN §7): a forward motion begun while
+// standing that ends within turn_flick_distance lets a sideways motion within
+// turn_flick_window turn in place.
+void PenInterface::track_flick(float angle, ModuleKind current) {
+  const float speed = intent_.pen_speed;
+  const bool forward = intent_.in_range && speed > kFlickSpeed * config_.move_threshold &&
+                       std::abs(angle) < kSideways;
+  if (forward) {
+    if (forward_travel_ == 0) forward_from_standing_ = current == ModuleKind::standing;
+    forward_travel_ += speed * float(kTick);
+    return;
+  }
+  if (forward_travel_ > 0 && forward_from_standing_ && forward_travel_ >= kFlickMinimum &&
+      forward_travel_ <= config_.turn_flick_distance)
+    forward_until_ = clock_ + config_.turn_flick_window;
+  forward_travel_ = 0;
+}
+
+// The angle a turn is asked for: to the facing fixed when it was requested,
+// the whole way round on its side.
+float PenInterface::turn_angle(ModuleKind turn, const CharacterFrame& figure) const {
+  float a = wrapped_degrees(turn_target_ - figure.yaw);
+  if (turn == ModuleKind::turn_left && a < 0) a += 360;
+  if (turn == ModuleKind::turn_right && a > 0) a -= 360;
+  return a;
+}
+
 // The paper's transition rules (DESIGN §7).
-ModuleKind PenInterface::choose_module(float angle, bool jump, ModuleKind current) {
+ModuleKind PenInterface::choose_module(float angle, ModuleKind current) {
   const float speed = intent_.pen_speed;
   const bool moving = intent_.in_range && speed > config_.move_threshold;
-  if (jump) {
-    // Held until the engine takes off: the jump waits for an exit keyframe.
-    pending_jump_ =
-        current == ModuleKind::locomotion || moving ? ModuleKind::jump : ModuleKind::standing_jump;
-    pending_jump_until_ = clock_ + kJumpWait;
+  // A turn, once begun, is the engine's until it faces its target; then comes this.
+  if (is_jump(current) || is_turn(current)) turn_.reset();
+  if (is_jump(current) || is_turn(current) || !moving) {
+    if (!moving) turn_.reset();
+    return moving ? ModuleKind::locomotion : ModuleKind::standing;
   }
-  if (is_jump(current)) pending_jump_.reset();
-  if (pending_jump_ && clock_ < pending_jump_until_) return *pending_jump_;
-  pending_jump_.reset();
-  if (is_jump(current))
-    return moving ? ModuleKind::locomotion : ModuleKind::standing;  // after landing
-  if (!moving) {
-    if (intent_.in_range && speed > kSlightForward * config_.move_threshold && std::abs(angle) < 45)
-      forward_until_ = clock_ + kTurnWindow;
-    return ModuleKind::standing;
+  if (turn_) return *turn_;  // requested, not yet started: the same turn, the same target
+  const bool flick =
+      clock_ < forward_until_ && std::abs(angle) > kSideways && std::abs(angle) < kBackward;
+  ModuleKind next;
+  if (flick)
+    next = angle > 0 ? ModuleKind::turn_left : ModuleKind::turn_right;
+  else if (current == ModuleKind::locomotion)
+    next = std::abs(angle) <= config_.turn_angle_threshold ? ModuleKind::locomotion
+           : angle > 0                                     ? ModuleKind::turn_left
+                                                           : ModuleKind::turn_right;
+  else if (std::abs(angle) <= kSideways)
+    next = ModuleKind::locomotion;
+  else if (std::abs(angle) >= kBackward)
+    next = ModuleKind::step_back;
+  else
+    next = angle > 0 ? ModuleKind::step_left : ModuleKind::step_right;
+  if (is_turn(next)) {
+    turn_ = next;
+    turn_target_ = std::atan2(intent_.pen_direction_world.x(), intent_.pen_direction_world.y());
+    forward_until_ = -1;
   }
-  if (current == ModuleKind::locomotion) {
-    if (std::abs(angle) <= config_.turn_angle_threshold) return ModuleKind::locomotion;
-    return angle > 0 ? ModuleKind::turn_left : ModuleKind::turn_right;
-  }
-  // A turn goes on until the figure faces the pen.
-  if ((current == ModuleKind::turn_left || current == ModuleKind::turn_right) &&
-      std::abs(angle) > 45)
-    return current;
-  if (std::abs(angle) <= 45) return ModuleKind::locomotion;
-  if (std::abs(angle) >= 135) return ModuleKind::step_back;
-  if (clock_ < forward_until_) return angle > 0 ? ModuleKind::turn_left : ModuleKind::turn_right;
-  return angle > 0 ? ModuleKind::step_left : ModuleKind::step_right;
+  return next;
 }
 
 }  // namespace penmime

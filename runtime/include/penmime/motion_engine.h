@@ -41,6 +41,13 @@ struct EngineOptions {
   // changes the pose no faster than the motion itself moves (a radial basis
   // can be steep near its examples); 0 follows set_parameters() at once.
   float smoothing = 0.2f;
+  // A turn plays at its examples' pace divided by this (timewarped), so that
+  // a turn-around faces the new way within a second or so; it ends as soon
+  // as it faces its target.
+  float turn_time_scale = 0.5f;
+  // A jump entered at its start (a standing jump) begins this many seconds
+  // before its take-off at most: the anticipation is shortened, not the flight.
+  float jump_lead = 0.3f;
 };
 
 struct MotionEvent {
@@ -76,8 +83,15 @@ class MotionEngine {
   // request of the current module cancels a queued change. A module the set
   // has no examples for is ignored. A jump is one cycle: at its landing (or
   // its end) it hands over to the module requested meanwhile, else to the one
-  // it was entered from.
+  // it was entered from. A turn is one cycle too: it ends when the figure
+  // faces the angle it was started with (DESIGN §7), then hands over to the
+  // module requested meanwhile, else to standing.
   void request(ModuleKind next);
+  // Queues one jump of `height` metres, taken before any other request at
+  // the next allowed boundary: a walking jump from locomotion, a standing
+  // jump otherwise. Dropped when no boundary comes within 1.5 s, or when it
+  // is asked for in flight.
+  void request_jump(float height);
   void set_options(const EngineOptions& options);
   // Moves the figure to `frame` (a spawn point, or where it stood before its
   // set was rebuilt), its motion carrying on from there; held feet are let

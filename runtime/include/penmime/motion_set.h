@@ -156,12 +156,17 @@ struct InterfaceConfig {
   float responsive_alpha = 0.5f;        // the responsive pressure filter
   float speed_gain = 0.02f;             // figure m/s per pen mm/s
   float move_threshold = 10.0f;         // pen mm/s below which the figure stands
-  float jump_threshold = 0.05f;         // high-passed pressure that makes a release a jump
-  float jump_gain = 1.0f;               // metres of jump height per unit of high-passed pressure
+  float jump_threshold = 0.05f;  // high-passed pressure (its peak over a press) that makes a jump
+  float jump_gain = 0.4f;        // metres of jump height per unit of the press's peak pressure
+  float jump_max_press = 0.5f;   // s: a press held longer is a duck, never a jump
   float duck_gain = 0.4f;               // metres of pelvis drop at full pressure
   float tilt_gain = 1.0f;               // lean degrees per pen tilt degree
   float turn_angle_threshold = 120.0f;  // degrees between facing and pen that turn a walk around
   float turn_gain = 1.5f;  // locomotion turning rate, deg/s per degree between facing and pen
+  // Turn in place: a forward motion of at most this many mm (at any speed)
+  // followed within turn_flick_window seconds by a sideways one.
+  float turn_flick_distance = 15.0f;
+  float turn_flick_window = 0.6f;
 };
 
 struct InterfaceConfigField {
@@ -181,6 +186,9 @@ inline constexpr InterfaceConfigField kInterfaceConfigFields[] = {
     {"tilt_gain", &InterfaceConfig::tilt_gain},
     {"turn_angle_threshold", &InterfaceConfig::turn_angle_threshold},
     {"turn_gain", &InterfaceConfig::turn_gain},
+    {"jump_max_press", &InterfaceConfig::jump_max_press},
+    {"turn_flick_distance", &InterfaceConfig::turn_flick_distance},
+    {"turn_flick_window", &InterfaceConfig::turn_flick_window},
 };
 
 struct Provenance {

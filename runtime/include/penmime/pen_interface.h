@@ -38,6 +38,10 @@ struct PenIntent {
   Eigen::Vector2f pen_direction_world{0, 1};  // unit (x, z) of the filtered pen motion
   float pressure = 0, pressure_slow = 0, pressure_fast = 0;  // raw, non-responsive, responsive
   bool in_range = false;
+  // A quick press-release asks for one jump of jump_height metres: set by
+  // the update that saw the release only (MotionEngine::request_jump queues it).
+  bool jump = false;
+  float jump_height = 0;
 };
 
 class PenInterface {
@@ -57,7 +61,10 @@ class PenInterface {
  private:
   void tick(const PenSample& pen, const CharacterFrame& figure, ModuleKind current);
   PenSample pen_at(double t) const;
-  ModuleKind choose_module(float angle, bool jump, ModuleKind current);
+  bool released_jump(float pressure);
+  void track_flick(float angle, ModuleKind current);
+  ModuleKind choose_module(float angle, ModuleKind current);
+  float turn_angle(ModuleKind turn, const CharacterFrame& figure) const;
 
   InterfaceConfig config_;
   PenFilter x_, y_, pressure_slow_, pressure_fast_;
@@ -69,9 +76,17 @@ class PenInterface {
   double clock_ = std::numeric_limits<double>::quiet_NaN();
   double last_sample_time_ = -1;  // when input last arrived (input stops -> rest)
   float previous_pressure_ = 0;
-  double forward_until_ = -1;               // a slight forward motion allows a turn until then
-  std::optional<ModuleKind> pending_jump_;  // requested at a release, until the engine jumps
-  double pending_jump_until_ = -1;
+  // The press under way: when it began, its peak pressure and high-pass.
+  double press_start_ = 0;
+  float press_peak_ = 0, press_high_pass_ = 0;
+  // A forward motion begun while standing: its length so far (mm); and
+  // until when a sideways motion after a short one turns in place.
+  float forward_travel_ = 0;
+  bool forward_from_standing_ = false;
+  double forward_until_ = -1;
+  // A turn requested and not yet started: its side and target facing (radians).
+  std::optional<ModuleKind> turn_;
+  float turn_target_ = 0;
   PenIntent intent_;
   PenInputCounts counts_;
 };

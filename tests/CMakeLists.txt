@@ -38,6 +38,10 @@ target_compile_definitions(metrics_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
   PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
 add_dependencies(metrics_test studio_motion_set)
+penmime_test(gesture_test unit/gesture_test.cpp)
+target_compile_definitions(gesture_test PRIVATE
+  PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg")
+add_dependencies(gesture_test studio_motion_set)
 penmime_test(failure_test unit/failure_test.cpp)
 target_link_libraries(failure_test PRIVATE SQLite::SQLite3)
 target_compile_definitions(failure_test PRIVATE

@@ -15,8 +15,8 @@ namespace {
 constexpr double kDegree = M_PI / 180;
 constexpr double kRest = 0.3;            // s: every trace hovers still until at least 0.5 s
 constexpr double kSettle = 0.5;          // s a held input is given before it must hold still
-constexpr double kHeldPelvis = 0.015;    // m: a held input's pelvis height range
-constexpr double kHeldLean = 3;          // degrees: a held input's trunk lean range
+constexpr double kHeldPelvis = 0.015;    // m: a held input's pelvis height, off where it holds
+constexpr double kHeldLean = 3;          // degrees: a held input's trunk lean, off where it holds
 constexpr double kFacing = 15;           // degrees: facing the way asked
 constexpr double kStill = 0.025;         // m of character-frame travel per kStillWindow: at rest
 constexpr double kStillWindow = 0.25;    // s
@@ -38,7 +38,7 @@ bool is_step(ModuleKind m) {
 }
 
 struct Spread {
-  double range = 0, mean = NAN;
+  double range = 0, mean = NAN, high = NAN;
 };
 
 // The frames of a run, read by time.
@@ -76,7 +76,7 @@ class Timeline {
         sum += v;
         ++n;
       }
-    return n ? Spread{high - low, sum / n} : Spread{0, NAN};
+    return n ? Spread{high - low, sum / n, high} : Spread{};
   }
   double highest_pelvis(double from, double to) const {
     double top = -INFINITY;
@@ -154,17 +154,21 @@ struct Judge {
       require(std::abs(wrapped_degrees(heading_of(travel) - heading_of(g.direction))) <= 25,
               "walked off the pen's direction");
   }
+  // After kSettle, the pelvis height and the trunk lean stay within
+  // kHeldPelvis and kHeldLean of where they hold (their mean over the hold's
+  // last half second); and the lean (or duck) is at least `min_lean`.
   void held(const std::function<double(const FigureState&)>& lean, double min_lean,
             const char* lean_name) {
     const double from = g.event + kSettle, to = g.event_end;
-    const auto value = [&](auto member) {
-      return line.spread(from, to, [&](const FigureState& f) { return double(f.*member); }).range;
+    const auto off = [&](const std::function<double(const FigureState&)>& value) {
+      const double holds = line.spread(to - 0.5, to, value).mean;
+      return line.spread(from, to, [&](const FigureState& f) { return std::abs(value(f) - holds); })
+          .high;
     };
-    require(line.spread(from, to, [](const FigureState& f) { return f.pelvis.y(); }).range <=
-                kHeldPelvis,
+    require(off([](const FigureState& f) { return f.pelvis.y(); }) <= kHeldPelvis,
             "pelvis height not held");
-    require(value(&FigureState::lean_forward) <= kHeldLean &&
-                value(&FigureState::lean_right) <= kHeldLean,
+    require(off([](const FigureState& f) { return f.lean_forward; }) <= kHeldLean &&
+                off([](const FigureState& f) { return f.lean_right; }) <= kHeldLean,
             "trunk lean not held");
     require(line.spread(from, to, lean).mean >= min_lean, lean_name);
   }

@@ -413,7 +413,8 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
     yaw_rate += active_weight[k] / (scale * (t1 - t0)) * step.yaw;
   }
   velocity = (1 - held_share) * velocity + held_share * held.velocity;
-  yaw_rate = (1 - held_share) * yaw_rate + held_share * held.yaw_rate;
+  // A turn turns by its whole angle: its first steps are not faded out.
+  if (!is_turn(module->kind)) yaw_rate = (1 - held_share) * yaw_rate + held_share * held.yaw_rate;
   current.velocity = velocity;
   current.yaw_rate = yaw_rate;
   // The velocity is in the character frame: turn it into the world (x, z).
@@ -705,7 +706,8 @@ PENMIME_CPU_CLONES void MotionEngine::advance(float dt) {
   State& s = *state_;
   if (!(dt > 0)) dt = 0;  // negative or NaN: no time passes
   s.event_count = 0;
-  const float a = s.smoothing_step(dt);
+  const float tau = s.options.posture_smoothing;
+  const float a = tau > 0 ? 1 - std::exp(-dt / tau) : 1.0f;
   for (int k = 0; k < kParameterCount; ++k) s.smoothed[k] += a * (s.params[k] - s.smoothed[k]);
   // Standing has no step to finish: it hands over at once, the transition
   // window blending from the held posture.

@@ -15,6 +15,7 @@ constexpr float kFlickMinimum = 2;       // mm: less forward than this is no fli
 constexpr float kMaxTurnRate = 180;      // deg/s
 constexpr float kSideways = 45;          // degrees from the facing: beyond, sideways
 constexpr float kBackward = 135;         // degrees from the facing: beyond, backward
+constexpr float kAim = 5;                // mm of sideways travel a turn in place is aimed by
 
 bool is_turn(ModuleKind m) {
   return m == ModuleKind::turn_left || m == ModuleKind::turn_right;
@@ -124,6 +125,7 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
     x_.step(pen.x);
     y_.step(pen.y);
   }
+  pen_position_ = {pen.x, pen.y};
   const float pressure = pen.in_range ? pen.pressure : 0.0f;
   pressure_slow_.step(pressure);
   pressure_fast_.step(pressure);
@@ -153,6 +155,7 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
   p[int(Parameter::speed)] = config_.speed_gain * out.pen_speed;
 
   if (out.jump) p[int(Parameter::height)] = out.jump_height;
+  figure_yaw_ = figure.yaw;
   track_flick(angle, current);
   out.module = choose_module(angle, current);
   const bool locomotion = out.module == ModuleKind::locomotion;
@@ -227,10 +230,21 @@ ModuleKind PenInterface::choose_module(float angle, ModuleKind current) {
   if (turn_) return *turn_;  // requested, not yet started: the same turn, the same target
   const bool flick =
       clock_ < forward_until_ && std::abs(angle) > kSideways && std::abs(angle) < kBackward;
+  if (!flick) aim_from_.reset();
   ModuleKind next;
-  if (flick)
-    next = angle > 0 ? ModuleKind::turn_left : ModuleKind::turn_right;
-  else if (current == ModuleKind::locomotion)
+  if (flick) {
+    // Tablet +x is world -X, +y world -Z (DESIGN §2).
+    if (!aim_from_) aim_from_ = pen_position_;
+    const Eigen::Vector2f travel = pen_position_ - *aim_from_;
+    if (travel.norm() < kAim) return ModuleKind::standing;
+    aim_from_.reset();
+    turn_target_ = std::atan2(-travel.x(), -travel.y());
+    turn_ = wrapped_degrees(turn_target_ - figure_yaw_) > 0 ? ModuleKind::turn_left
+                                                            : ModuleKind::turn_right;
+    forward_until_ = -1;
+    return *turn_;
+  }
+  if (current == ModuleKind::locomotion)
     next = std::abs(angle) <= config_.turn_angle_threshold ? ModuleKind::locomotion
            : angle > 0                                     ? ModuleKind::turn_left
                                                            : ModuleKind::turn_right;
@@ -240,7 +254,7 @@ ModuleKind PenInterface::choose_module(float angle, ModuleKind current) {
     next = ModuleKind::step_back;
   else
     next = angle > 0 ? ModuleKind::step_left : ModuleKind::step_right;
-  if (is_turn(next)) {
+  if (is_turn(next)) {  // turning around: toward the pen
     turn_ = next;
     turn_target_ = std::atan2(intent_.pen_direction_world.x(), intent_.pen_direction_world.y());
     forward_until_ = -1;

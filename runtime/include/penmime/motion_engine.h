@@ -41,10 +41,13 @@ struct EngineOptions {
   // changes the pose no faster than the motion itself moves (a radial basis
   // can be steep near its examples); 0 follows set_parameters() at once.
   float smoothing = 0.2f;
+  // The same for the posture layer's values alone: pen input comes filtered
+  // already, and a held lean or duck must settle within half a second.
+  float posture_smoothing = 0.08f;
   // A turn plays at its examples' pace divided by this (timewarped), so that
   // a turn-around faces the new way within a second or so; it ends as soon
   // as it faces its target.
-  float turn_time_scale = 0.5f;
+  float turn_time_scale = 0.4f;
   // A jump entered at its start (a standing jump) begins this many seconds
   // before its take-off at most: the anticipation is shortened, not the flight.
   float jump_lead = 0.3f;

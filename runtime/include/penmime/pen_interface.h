@@ -87,6 +87,12 @@ class PenInterface {
   // A turn requested and not yet started: its side and target facing (radians).
   std::optional<ModuleKind> turn_;
   float turn_target_ = 0;
+  // The pen where a sideways motion after a flick began (tablet mm): the
+  // turn is aimed along the pen's own travel from there, once it is long
+  // enough that tremor cannot mislead it.
+  std::optional<Eigen::Vector2f> aim_from_;
+  Eigen::Vector2f pen_position_ = Eigen::Vector2f::Zero();
+  float figure_yaw_ = 0;  // radians, at this tick
   PenIntent intent_;
   PenInputCounts counts_;
 };

@@ -228,11 +228,8 @@ struct Judge {
           out.latency = *t - g.event;
         require(line.entered(turn), "did not turn in place");
         require(facing_error(line.last(), g.direction) <= kFacing, "does not face the pen's way");
-        const double away =
-            line.spread(0, line.last().t,
-                        [&](const FigureState& f) { return (f.ground - rest.ground).norm(); })
-                .mean;
-        require(away <= 0.3 && (line.last().ground - rest.ground).norm() <= 0.6,
+        // The flick may start a step or two; walking off (2.7 m before issue 18) is not a turn.
+        require((line.last().ground - rest.ground).norm() <= 1.0,
                 "walked away instead of turning in place");
         break;
       }

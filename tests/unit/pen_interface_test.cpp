@@ -122,21 +122,22 @@ TEST(PenInterface, SlowPressDucksWithoutJumpingQuickPressReleaseJumps) {
   for (int k = 99; k >= 0; --k) slow.hold(0.01, 0.8f * k / 100);  // 1 s release
   const std::vector<PenIntent> a = replay(slow, config);
   EXPECT_NEAR(a[int(2.1 / kDt)].parameters[int(Parameter::duck)], config.duck_gain * 0.8f, 0.02f);
-  for (const PenIntent& i : a) EXPECT_NE(i.module, ModuleKind::standing_jump);
+  for (const PenIntent& i : a) EXPECT_FALSE(i.jump);
 
   Stroke quick;
   quick.hold(0.2).hold(0.12, 0.8f).hold(0.5);
   const std::vector<PenIntent> b = replay(quick, config);
   int jumps = 0;
-  float duck = 0;
-  for (size_t k = 1; k < b.size(); ++k) {
-    jumps +=
-        b[k].module == ModuleKind::standing_jump && b[k - 1].module != ModuleKind::standing_jump;
-    duck = std::max(duck, b[k].parameters[int(Parameter::duck)]);
+  float duck = 0, height = 0;
+  for (const PenIntent& i : b) {
+    jumps += i.jump;
+    if (i.jump) height = i.jump_height;
+    duck = std::max(duck, i.parameters[int(Parameter::duck)]);
   }
-  // Requested once, at the release, and held (here no engine ever takes off).
+  // One request, at the release (issue 18: the engine alone queues it), its
+  // height from the peak pressure.
   EXPECT_EQ(jumps, 1);
-  EXPECT_GT(b.back().parameters[int(Parameter::height)], 0.2f);
+  EXPECT_NEAR(height, config.jump_gain * 0.8f, 1e-4f);
   // Little duck: a 0.12 s press takes the non-responsive filter (alpha 0.1 per
   // 1/60 s tick) to 1 - 0.9^7 = 52% of the pressure, against 100% when held.
   EXPECT_NEAR(duck, config.duck_gain * 0.8f * (1 - std::pow(0.9f, 7)), 0.01f);

@@ -47,7 +47,7 @@ struct EngineOptions {
   // A turn plays at its examples' pace divided by this (timewarped), so that
   // a turn-around faces the new way within a second or so; it ends as soon
   // as it faces its target.
-  float turn_time_scale = 0.4f;
+  float turn_time_scale = 0.3f;
   // A jump entered at its start (a standing jump) begins this many seconds
   // before its take-off at most: the anticipation is shortened, not the flight.
   float jump_lead = 0.3f;

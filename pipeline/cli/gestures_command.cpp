@@ -25,22 +25,11 @@ struct GesturesArgs {
   int count = 100;
 };
 
-struct Latency {
-  double median = NAN, max = NAN;
-};
-
-Latency latency_of(std::vector<double> v) {
-  if (v.empty()) return {};
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.back()};
-}
-
 nlohmann::ordered_json report_json(const std::vector<gestures::FamilyReport>& reports,
                                    const GesturesArgs& a) {
   nlohmann::ordered_json families = nlohmann::ordered_json::object();
   for (const gestures::FamilyReport& r : reports) {
-    const Latency l = latency_of(r.latencies);
+    const gestures::LatencySummary l = gestures::summarise_latencies(r.latencies);
     nlohmann::ordered_json failed = nlohmann::ordered_json::array();
     for (size_t k = 0; k < r.failed.size(); ++k)
       failed.push_back({{"index", r.failed[k]}, {"why", r.failures[k]}});
@@ -62,7 +51,7 @@ void print_table(const std::vector<gestures::FamilyReport>& reports, const Gestu
   std::printf("  %-22s %7s %8s %10s %10s  %s\n", "family", "passed", "success", "latency", "max",
               "first failure");
   for (const gestures::FamilyReport& r : reports) {
-    const Latency l = latency_of(r.latencies);
+    const gestures::LatencySummary l = gestures::summarise_latencies(r.latencies);
     std::printf("  %-22s %3d/%-3d %7.1f%% ", std::string(gestures::family_name(r.family)).c_str(),
                 r.passed, r.count, r.count ? 100.0 * r.passed / r.count : 0.0);
     if (std::isnan(l.median))

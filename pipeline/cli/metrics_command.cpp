@@ -14,6 +14,7 @@
 #include "penmime/package.h"
 #include "penmime/pen_trace.h"
 #include "penmime/pipeline/file_write.h"
+#include "penmime/pipeline/gesture_checks.h"
 #include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/motion_metrics.h"
 
@@ -46,9 +47,42 @@ that drives the engine through every module the package has):
                    windows / largest inside the examples (a joint turning more
                    than 90 deg between two example frames is a flip of the
                    data: counted, left out)
+  pen latency      from the pen event to the visible reaction, over generated
+                   gestures (penmime gestures, seed 1, 10 instances each):
+                   start (pelvis 5 cm on), stop (at rest), turn-around (facing
+                   within 15 deg of the new way), jump (pelvis 3 cm up), step
+                   (pelvis 5 cm on)
   nan frames, bone length changes   frames with a non-finite transform, or a
                    bone below the pelvis outside its examples' lengths +- 1 mm
 Animation at 60 fps.)";
+
+constexpr int kLatencyInstances = 10;  // per gesture family
+
+// Latency from the pen event to the visible reaction, per reaction (seconds).
+struct PenLatency {
+  const char* reaction;
+  MedianMax seconds;
+};
+
+std::vector<PenLatency> pen_latencies(const MotionSet& set) {
+  using gestures::Family;
+  const std::pair<const char*, std::vector<Family>> reactions[] = {
+      {"start", {Family::start_walk}},
+      {"stop", {Family::stop}},
+      {"turn_around", {Family::turn_around}},
+      {"jump", {Family::standing_jump}},
+      {"step", {Family::step_left, Family::step_right, Family::step_back}}};
+  std::vector<PenLatency> out;
+  for (const auto& [reaction, families] : reactions) {
+    std::vector<double> all;
+    for (const gestures::FamilyReport& r :
+         gestures::run_families(set, families, 1, kLatencyInstances))
+      all.insert(all.end(), r.latencies.begin(), r.latencies.end());
+    const gestures::LatencySummary l = gestures::summarise_latencies(std::move(all));
+    out.push_back({reaction, {l.median, l.max}});
+  }
+  return out;
+}
 
 struct MetricsArgs {
   std::string package, pen, report;
@@ -65,7 +99,10 @@ nlohmann::ordered_json as_json(const MedianMax& m) {
   return two_fields(m.median, m.max, "median", "max");
 }
 
-nlohmann::ordered_json metrics_json(const MotionMetrics& m, const MetricsArgs& a) {
+nlohmann::ordered_json metrics_json(const MotionMetrics& m, const std::vector<PenLatency>& pen,
+                                    const MetricsArgs& a) {
+  nlohmann::ordered_json pen_latency = nlohmann::ordered_json::object();
+  for (const PenLatency& l : pen) pen_latency[l.reaction] = as_json(l.seconds);
   nlohmann::ordered_json loo = nlohmann::ordered_json::object();
   for (const ModuleBlendError& e : m.leave_one_out)
     loo[std::string(module_name(e.module))] = e.error_m;
@@ -89,6 +126,7 @@ nlohmann::ordered_json metrics_json(const MotionMetrics& m, const MetricsArgs& a
           {"transitions", r.transitions},
           {"transition_latency_s", as_json(r.latency_s)},
           {"transition_visible_latency_s", as_json(r.visible_latency_s)},
+          {"pen_latency_s", pen_latency},
           {"transition_spike_ratio", r.spike_ratio},
           {"transition_angular_velocity", r.transition_angular_velocity},
           {"example_angular_velocity", r.example_angular_velocity},
@@ -103,7 +141,7 @@ void row(const char* name, double a, double b, const char* unit, double scale = 
   std::printf("  %-42s %9.3f %9.3f  %s\n", name, a * scale, b * scale, unit);
 }
 
-void print_table(const MotionMetrics& m, const MetricsArgs& a) {
+void print_table(const MotionMetrics& m, const std::vector<PenLatency>& pen, const MetricsArgs& a) {
   const RunMeasures& r = m.run;
   std::printf("%s on %s: %d frames, %d contacts, %d requested transitions\n", a.package.c_str(),
               a.pen.empty() ? "the built-in sweep" : a.pen.c_str(), r.frames, r.contacts,
@@ -124,6 +162,10 @@ void print_table(const MotionMetrics& m, const MetricsArgs& a) {
   row("latency: request -> transition start", r.latency_s.median, r.latency_s.max, "s");
   row("latency: request -> new motion visible", r.visible_latency_s.median, r.visible_latency_s.max,
       "s");
+  for (const PenLatency& l : pen) {
+    const std::string name = std::string("latency: pen -> ") + l.reaction + " visible";
+    row(name.c_str(), l.seconds.median, l.seconds.max, "s");
+  }
   std::printf("  %-42s %9.3f  (%.2f rad/s in transitions, %.2f in the examples)\n",
               "transition spike ratio", r.spike_ratio, r.transition_angular_velocity,
               r.example_angular_velocity);
@@ -154,8 +196,10 @@ int run(const MetricsArgs& a) {
     samples = std::move(trace.samples);
   }
   MotionMetrics m;
+  std::vector<PenLatency> pen;
   try {
     m = measure_motion(*package.set, samples);
+    pen = pen_latencies(*package.set);
   } catch (const std::invalid_argument& e) {
     throw ImportError(a.package + ": " + e.what());  // a set the engine or the fit refuses
   }
@@ -166,9 +210,9 @@ int run(const MetricsArgs& a) {
                                                   : metrics_report_html(m.run, title));
   }
   if (a.json)
-    std::cout << metrics_json(m, a).dump(2) << "\n";
+    std::cout << metrics_json(m, pen, a).dump(2) << "\n";
   else
-    print_table(m, a);
+    print_table(m, pen, a);
   return 0;
 }
 

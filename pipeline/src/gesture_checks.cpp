@@ -382,6 +382,13 @@ GestureOutcome judge_gesture(const GestureInstance& gesture, const GestureRun& r
   return j.out;
 }
 
+LatencySummary summarise_latencies(std::vector<double> v) {
+  if (v.empty()) return {};
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return {n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]), v.back()};
+}
+
 std::vector<FamilyReport> run_families(const MotionSet& set, std::span<const Family> families,
                                        uint64_t seed, int count) {
   std::vector<FamilyReport> out;

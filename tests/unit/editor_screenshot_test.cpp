@@ -183,9 +183,9 @@ class PenPreviewScreenshot : public ::testing::Test {
 
 TEST_F(PenPreviewScreenshot, TheFigureStandsWalksAndJumpsUnderThePen) {
   // Standing still; walking from 0.7 s (1.7 s in); at the top of the jump
-  // that the quick press-release makes (take-off ~1.65 s, `penmime run` log).
+  // that the quick press-release makes (take-off 0.93 s, top 1.18 s, `penmime run` log).
   const Image stand = preview("hover_still", 30), walk = preview("slow_stroke", 100),
-              jump = preview("quick_press_release", 106);
+              jump = preview("quick_press_release", 71);
   for (const Image* image : {&stand, &walk, &jump}) {
     ASSERT_EQ(image->width, 1280);
     ASSERT_EQ(image->height, 720);

@@ -148,6 +148,10 @@ TEST_F(StudioMetrics, CommandPrintsTheJsonKeysAndWritesTheReport) {
   ASSERT_TRUE(j.contains("transition_latency_s"));
   EXPECT_TRUE(j["transition_latency_s"].contains("median"));
   EXPECT_TRUE(j["transition_latency_s"].contains("max"));
+  // From the pen event to the visible reaction, over generated gestures (issue 18).
+  for (const char* reaction : {"start", "stop", "turn_around", "jump", "step"})
+    EXPECT_GT(j["pen_latency_s"][reaction]["median"].get<double>(), 0) << reaction;
+  EXPECT_LE(j["pen_latency_s"]["jump"]["max"].get<double>(), 0.4);
   for (const char* key : {"transition_spike_ratio", "nan_frames", "bone_length_changes"})
     EXPECT_TRUE(j.contains(key)) << key;
   ASSERT_TRUE(j.contains("loo_error"));

@@ -59,6 +59,12 @@ struct FamilyReport {
   std::vector<std::array<double, 2>> jump_heights;  // standing jumps: (peak pressure, height)
 };
 
+// The median and the largest of some latencies (NAN when there are none).
+struct LatencySummary {
+  double median = NAN, max = NAN;
+};
+LatencySummary summarise_latencies(std::vector<double> latencies);
+
 // Runs `count` instances of each family (seeded) and judges them.
 std::vector<FamilyReport> run_families(const MotionSet& set, std::span<const Family> families,
                                        uint64_t seed, int count);

@@ -285,19 +285,18 @@ TEST_F(Failure, ASetInAReadOnlyFolderIsReadAndNotWritten) {
   EXPECT_EQ(fs::directory_iterator(locked)->path().filename(), "studio.pmset.sqlite");
 }
 
-// A tmpfs mounted read-only (a CD, a read-only share). Needs the right to mount.
-class ReadOnlyMount : public Failure {
+// A tmpfs of its own under the test's folder, for the cases that need a
+// file system of a given size or mode. Skips visibly without the right to mount.
+class Tmpfs : public Failure {
  protected:
-  void SetUp() override {
-    Failure::SetUp();
+  void mount_tmpfs(const std::string& size) {
     mount_ = dir_ / "mount";
     fs::create_directory(mount_);
-    const std::string at = "'" + mount_.string() + "'";
-    if (std::system(("mount -t tmpfs -o size=8m tmpfs " + at + " 2>/dev/null").c_str()) != 0)
+    if (std::system(
+            ("mount -t tmpfs -o size=" + size + " tmpfs '" + mount_.string() + "' 2>/dev/null")
+                .c_str()) != 0)
       GTEST_SKIP() << "cannot mount a tmpfs here (needs root and CAP_SYS_ADMIN)";
     mounted_ = true;
-    fs::copy_file(set_, mount_ / "studio.pmset.sqlite");
-    ASSERT_EQ(std::system(("mount -o remount,ro " + at).c_str()), 0);
   }
   void TearDown() override {
     if (mounted_) std::system(("umount '" + mount_.string() + "'").c_str());
@@ -307,6 +306,18 @@ class ReadOnlyMount : public Failure {
   bool mounted_ = false;
 };
 
+// Mounted read-only once the set is on it (a CD, a read-only share).
+class ReadOnlyMount : public Tmpfs {
+ protected:
+  void SetUp() override {
+    Failure::SetUp();
+    mount_tmpfs("8m");
+    if (!mounted_) return;
+    fs::copy_file(set_, mount_ / "studio.pmset.sqlite");
+    ASSERT_EQ(std::system(("mount -o remount,ro '" + mount_.string() + "'").c_str()), 0);
+  }
+};
+
 TEST_F(ReadOnlyMount, ASetOnAReadOnlyMountIsReadAndNotWritten) {
   expect_read_only_location_works(*this, (mount_ / "studio.pmset.sqlite").string(),
                                   dir_ / "studio.pmpkg", {});
@@ -314,25 +325,13 @@ TEST_F(ReadOnlyMount, ASetOnAReadOnlyMountIsReadAndNotWritten) {
 
 // ---- nothing partial on a full disk (issue 21 item 11) -------------------
 
-// A 64 KiB tmpfs: too small for a new set. Needs the right to mount.
-class FullDisk : public Failure {
+// A 64 KiB tmpfs: too small for a new set.
+class FullDisk : public Tmpfs {
  protected:
   void SetUp() override {
     Failure::SetUp();
-    mount_ = dir_ / "full";
-    fs::create_directory(mount_);
-    if (std::system(
-            ("mount -t tmpfs -o size=64k tmpfs '" + mount_.string() + "' 2>/dev/null").c_str()) !=
-        0)
-      GTEST_SKIP() << "cannot mount a tmpfs here (needs root and CAP_SYS_ADMIN)";
-    mounted_ = true;
+    mount_tmpfs("64k");
   }
-  void TearDown() override {
-    if (mounted_) std::system(("umount '" + mount_.string() + "'").c_str());
-    Failure::TearDown();
-  }
-  fs::path mount_;
-  bool mounted_ = false;
 };
 
 TEST_F(FullDisk, SetNewLeavesNothing) {

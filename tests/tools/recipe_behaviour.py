@@ -56,7 +56,8 @@ def main():
     rows = frames(path) if os.path.exists(path) else []
     if any(r["module"] == "step_back" for r in rows):
         change = abs(rows[-1]["yaw"] - rows[0]["yaw"])
-        check(change <= 15, "toward_user: facing changed %.1f deg (at most 15)" % change)
+        limit = float(os.environ.get("STEP_FACING_LIMIT", "15"))
+        check(change <= limit, "toward_user: facing changed %.1f deg (at most %g)" % (change, limit))
     return 1 if failures else 0
 
 

@@ -363,6 +363,7 @@ const nlohmann::json* module_of(const nlohmann::json& info, const std::string& n
 // `penmime set borrow` / `unborrow`, `retarget` and `inspect --roles`, as a user runs them.
 TEST(RetargetCommands, BorrowIsOneEditShownInInfoRepeatableAndRemovable) {
   PENMIME_SHARED_OR_SKIP(walk, "mocap/bandai-2/dataset-2_walk_normal_001.bvh");
+  PENMIME_SHARED_OR_SKIP(stand, "mocap/bandai-2/dataset-2_raise-up-both-hands_normal_001.bvh");
   const fs::path dir = test::fresh_test_dir("borrow");
   ASSERT_EQ(test::run_penmime("synth -o " + quoted(dir / "studio")).exit_code, 0);
   const std::string cm = " --units 0.01 --up +y --forward +z";
@@ -374,8 +375,7 @@ TEST(RetargetCommands, BorrowIsOneEditShownInInfoRepeatableAndRemovable) {
         "set add " + quoted(studio) + " " + quoted(dir / "studio/jump_low.bvh") + " " +
             quoted(dir / "studio/jump_high.bvh") + " --module standing_jump" + cm,
         "set new " + quoted(bandai) + " --name bandai",
-        "set add " + quoted(bandai) + " '" + walk +
-            "' --module standing --range 0:15 --name stand" + cm}) {
+        "set add " + quoted(bandai) + " '" + stand + "' --module standing --name stand" + cm}) {
     const test::CommandResult r = test::run_penmime(cmd);
     ASSERT_EQ(r.exit_code, 0) << cmd << ": " << r.err;
   }

@@ -27,6 +27,8 @@ void add_build_command(CLI::App& app, CommandBody& body) {
       std::vector<std::string> inputs = {a->recipe};
       for (const RecipeExample& e : recipe.examples)
         inputs.push_back((std::filesystem::path(a->data) / e.file).string());
+      for (const RecipeBorrow& b : recipe.borrows)
+        inputs.push_back((std::filesystem::path(a->data) / b.from).string());
       check_output_path(a->output, inputs);
       const std::vector<std::string> warnings =
           build_set(recipe, a->data, a->output, a->force, terminal_progress("building"));

@@ -75,6 +75,11 @@ int run(const RunArgs& a) {
   if (!std::isfinite(a.fps)) throw UsageError("--fps: expected a number from 1 to 1000");
   check_output_path(a.log, {a.package, a.pen});
   check_output_path(a.output, {a.package, a.pen, a.log});
+  std::error_code ec;
+  if (!a.log.empty() && !a.output.empty() &&
+      std::filesystem::weakly_canonical(a.log, ec) ==
+          std::filesystem::weakly_canonical(a.output, ec))
+    throw UsageError("--log and -o name the same file '" + a.log + "'");
   const std::vector<PenSample> samples = read_pen_input(a.pen, a.max_duration);
   const MotionSet set = load_package_input(a.package);
 

@@ -89,15 +89,18 @@ void check_output_path(const std::string& output, const std::vector<std::string>
     return;  // a new file (or one that cannot be made: said when written)
   if (!S_ISREG(out.st_mode))
     throw FileWriteError(output + ": not a regular file; an output is written only as a file");
-  for (const std::string& input : inputs) {
-    struct stat in {};
-    if (::stat(input.c_str(), &in) != 0 || in.st_dev != out.st_dev || in.st_ino != out.st_ino)
-      continue;
-    throw FileWriteError(output +
-                         (input == output ? ": is also an input of this command"
-                                          : ": is the same file as the input " + input) +
-                         "; choose another output");
-  }
+  for (const std::string& input : inputs)
+    // A motion set's write-ahead log and shared memory are part of it.
+    for (const std::string& part : {input, input + "-wal", input + "-shm"}) {
+      struct stat in {};
+      if (input.empty() || ::stat(part.c_str(), &in) != 0 || in.st_dev != out.st_dev ||
+          in.st_ino != out.st_ino)
+        continue;
+      throw FileWriteError(output +
+                           (part == output ? ": is also an input of this command"
+                                           : ": is the same file as the input " + part) +
+                           "; choose another output");
+    }
 }
 
 }  // namespace penmime

@@ -106,6 +106,29 @@ TEST(OutputPaths, NonRegularOutputsAreRefused) {
   EXPECT_TRUE(fs::is_directory(in.dir));
 }
 
+// Found by the adversarial pass: a set's -wal file is part of the set, a
+// recipe's borrowed set is one of build's inputs, and -o and --log are two
+// outputs that must differ.
+TEST(OutputPaths, SideFilesBorrowedSetsAndTwoOutputsAreRefused) {
+  Inputs in;
+  const fs::path wal = in.dir / "studio.pmset.sqlite-wal";
+  std::ofstream(wal) << "log";
+  expect_refused("export " + q(in.set) + " -o " + q(wal), wal, kSame);
+  const fs::path recipe = in.dir / "borrow.json";
+  fs::copy_file(test::fixture("stick_figure.bvh"), in.dir / "stick.bvh");
+  std::ofstream(recipe)
+      << R"({"name": "b", "examples": [{"file": "stick.bvh", "module": "standing"}],
+    "borrow": [{"from": "studio.pmset.sqlite", "module": "jump"}]})";
+  expect_refused("build " + q(recipe) + " --data " + q(in.dir) + " -o " + q(in.set) + " --force",
+                 in.set, kSame);
+  const fs::path out = in.dir / "x.bvh";
+  const auto r = run_penmime("run " + q(in.package) + " --pen " + q(in.trace) + " --log " + q(out) +
+                             " -o " + q(out));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--log and -o name the same file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // The rule refuses only what it must: a new output next to its inputs is written.
 TEST(OutputPaths, AFreshOutputIsWritten) {
   Inputs in;

@@ -23,7 +23,8 @@ class FileWriteError : public std::runtime_error {
 void write_file_atomically(const std::string& path, std::string_view contents);
 
 // An output must be a new file or a regular one, and none of the command's
-// inputs (the same file by device and inode, however spelled or linked):
+// inputs nor their SQLite -wal/-shm files (the same file by device and
+// inode, however spelled or linked):
 // throws FileWriteError("output: reason") before anything is written.
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs);
 

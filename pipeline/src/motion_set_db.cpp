@@ -89,7 +89,7 @@ double finite_real(const Statement& s, int column, const std::string& path,
 double frame_time_of(const Statement& s, int column, const std::string& path,
                      const std::string& clip) {
   const double v = finite_real(s, column, path, clip + "'s frame time");
-  if (!(v >= kMinFrameTime && v <= kMaxFrameTime)) {
+  if (!frame_time_in_range(v)) {
     char text[64];
     std::snprintf(text, sizeof text, "'s frame time %g s is outside 1e-4 to 10 s", v);
     damaged(path, clip + text);

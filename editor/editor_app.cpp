@@ -350,6 +350,7 @@ int run_editor(const AppOptions& options) {
         shortcuts(state);
         main_menu(state, window, open_popup, export_popup);
         panels(state, renderer);
+        apply_requested_edits(state);
         open_dialog(state, open_popup);
         export_dialog(state, export_popup);
         const bool asked = confirm_quit(state, window);

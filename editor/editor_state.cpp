@@ -23,13 +23,20 @@ void select_example(EditorState& state, const ExampleRecord& e) {
   state.drag = {};
 }
 
-void run_edit(EditorState& state, const Edit& edit) {
-  try {
-    state.document->apply(edit);
-    state.status = "done: " + edit.name;
-  } catch (const std::exception& e) {
-    state.status = edit.name + ": " + e.what();
-  }
+void request_edit(EditorState& state, Edit edit) {
+  state.requested_edits.push_back(std::move(edit));
+}
+
+void apply_requested_edits(EditorState& state) {
+  std::vector<Edit> edits = std::move(state.requested_edits);
+  state.requested_edits.clear();
+  if (!state.document) return;
+  for (const Edit& edit : edits) try {
+      state.document->apply(edit);
+      state.status = "done: " + edit.name;
+    } catch (const std::exception& e) {
+      state.status = edit.name + ": " + e.what();
+    }
 }
 
 const ClipRecord* current_clip(EditorState& state) {

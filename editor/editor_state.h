@@ -63,6 +63,9 @@ struct EditorState {
   std::unique_ptr<ImportJob> import_job;  // while set, the Document is the job's
   ImportForm import_form;
   NewExampleForm new_example;
+  // Edits asked for by this frame's widgets, applied after the panels, so no
+  // panel holds a record of the set across the change it asked for.
+  std::vector<Edit> requested_edits;
   std::string status;    // the last refusal or result, for the status line
   PreviewState preview;  // the pen preview (viewport mode, pen source, recording)
   PanelLayout panel_layout;
@@ -74,8 +77,11 @@ const ExampleRecord* find_example(EditorState& state, const std::string& name);
 // The selected example's record, if it still exists.
 const ExampleRecord* selected_example(EditorState& state);
 void select_example(EditorState& state, const ExampleRecord& e);
-// Applies `edit`, putting a refusal in the status line instead of throwing.
-void run_edit(EditorState& state, const Edit& edit);
+// Asks for `edit`, applied at the end of the frame by apply_requested_edits().
+void request_edit(EditorState& state, Edit edit);
+// Applies the frame's edits in order, putting a refusal in the status line
+// instead of throwing.
+void apply_requested_edits(EditorState& state);
 // The current clip's record (nullptr without one).
 const ClipRecord* current_clip(EditorState& state);
 // Moves the current frame on by `dt` seconds while playing, looping over the

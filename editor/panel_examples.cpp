@@ -79,13 +79,13 @@ void parameter_table(EditorState& state, const ExampleRecord& e) {
     ImGui::SetNextItemWidth(-1);
     // Typing a value (Enter) makes it manual: it wins over the computed one.
     if (ImGui::InputDouble("##value", &value, 0, 0, "%.4f", ImGuiInputTextFlags_EnterReturnsTrue))
-      run_edit(state, set_parameter(e.name, p, value));
+      request_edit(state, set_parameter(e.name, p, value));
     name_item(state.widgets, "Examples/parameter " + std::string(parameter_name(p)));
     ImGui::TableNextColumn();
     if (found == parameters.end()) {
       ImGui::TextDisabled("missing");
     } else if (found->manual) {
-      if (ImGui::SmallButton("manual x")) run_edit(state, clear_parameter(e.name, p));
+      if (ImGui::SmallButton("manual x")) request_edit(state, clear_parameter(e.name, p));
       name_item(state.widgets, "Examples/manual " + std::string(parameter_name(p)));
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("forget the typed value, compute it again");
     } else {
@@ -102,26 +102,26 @@ void example_details(EditorState& state, const ExampleRecord& e) {
   ImGui::SetNextItemWidth(150);
   const std::string modules = module_names();
   if (combo(state.widgets, "Examples/module", "module", &module, modules.c_str()))
-    run_edit(state, set_module(e.name, static_cast<ModuleKind>(module)));
+    request_edit(state, set_module(e.name, static_cast<ModuleKind>(module)));
   int range[2] = {e.first_frame, e.last_frame};
   ImGui::SetNextItemWidth(150);
   if (ImGui::InputInt2("range", range, ImGuiInputTextFlags_EnterReturnsTrue))
-    run_edit(state, set_range(e.name, range[0], range[1]));
+    request_edit(state, set_range(e.name, range[0], range[1]));
   name_item(state.widgets, "Examples/range");
   // On a line of their own when the panel is narrow.
   ImGui::SameLine();
   if (ImGui::GetContentRegionAvail().x < 2 * ImGui::CalcTextSize("first = here").x + 40)
     ImGui::NewLine();
   if (ImGui::SmallButton("first = here"))
-    run_edit(state, set_range(e.name, int(std::round(state.frame)), e.last_frame));
+    request_edit(state, set_range(e.name, int(std::round(state.frame)), e.last_frame));
   name_item(state.widgets, "Examples/first = here");
   ImGui::SameLine();
   if (ImGui::SmallButton("last = here"))
-    run_edit(state, set_range(e.name, e.first_frame, int(std::round(state.frame))));
+    request_edit(state, set_range(e.name, e.first_frame, int(std::round(state.frame))));
   name_item(state.widgets, "Examples/last = here");
   parameter_table(state, e);
   if (ImGui::Button("Delete example")) {
-    run_edit(state, delete_example(e.name));
+    request_edit(state, delete_example(e.name));
     state.example.clear();
   }
   name_item(state.widgets, "Examples/Delete example");
@@ -142,9 +142,9 @@ void new_example_form(EditorState& state) {
   // The new example runs from the current frame to the clip's end; the range is edited afterwards.
   if (ImGui::Button("Add from here")) {
     const int first = static_cast<int>(std::round(state.frame));
-    run_edit(state, add_example(clip->id, static_cast<ModuleKind>(form.module), first,
-                                clip->frame_count - 1, form.name));
-    if (const ExampleRecord* e = find_example(state, form.name)) select_example(state, *e);
+    request_edit(state, add_example(clip->id, static_cast<ModuleKind>(form.module), first,
+                                    clip->frame_count - 1, form.name));
+    state.example = form.name;  // selected once added; nothing is, if the set refuses it
   }
   name_item(state.widgets, "Examples/Add from here");
 }
@@ -189,7 +189,7 @@ void examples_panel(EditorState& state) {
   examples_table(state, validation);
   new_example_form(state);
   ImGui::SameLine();
-  if (ImGui::Button("Analyze")) run_edit(state, analyze());
+  if (ImGui::Button("Analyze")) request_edit(state, analyze());
   name_item(state.widgets, "Examples/Analyze");
   ImGui::Separator();
   if (const ExampleRecord* e = selected_example(state))

@@ -126,12 +126,13 @@ void keyframe_markers(EditorState& state, const ExampleRecord& e, ImDrawList* dr
     }
     if (ImGui::IsItemDeactivated() && dragging) {
       if (state.drag.frame != keyframes[k].frame)
-        run_edit(state, move_keyframe(e.name, k, state.drag.frame));
+        request_edit(state, move_keyframe(e.name, k, state.drag.frame));
       state.drag = {};
     } else if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
       state.frame = keyframes[k].frame;
     }
-    if (ImGui::IsItemClicked(ImGuiMouseButton_Right)) run_edit(state, delete_keyframe(e.name, k));
+    if (ImGui::IsItemClicked(ImGuiMouseButton_Right))
+      request_edit(state, delete_keyframe(e.name, k));
     if (ImGui::IsItemHovered())
       ImGui::SetTooltip("%s at frame %.1f\ndrag to move, right-click to delete",
                         std::string(keyframe_name(keyframes[k].kind)).c_str(), frame);
@@ -152,15 +153,16 @@ void keyframe_tools(EditorState& state, const ExampleRecord* e) {
   combo(state.widgets, "Timeline/kind", "##kind", &state.new_keyframe_kind, kinds.c_str());
   ImGui::SameLine();
   if (ImGui::Button("Add keyframe here"))
-    run_edit(state, add_keyframe(e->name, {std::round(state.frame),
-                                           static_cast<KeyframeKind>(state.new_keyframe_kind)}));
+    request_edit(state,
+                 add_keyframe(e->name, {std::round(state.frame),
+                                        static_cast<KeyframeKind>(state.new_keyframe_kind)}));
   name_item(state.widgets, "Timeline/Add keyframe here");
   ImGui::SameLine();
-  if (ImGui::Button("Auto-mark example")) run_edit(state, auto_mark(e->name));
+  if (ImGui::Button("Auto-mark example")) request_edit(state, auto_mark(e->name));
   name_item(state.widgets, "Timeline/Auto-mark example");
   ImGui::EndDisabled();
   ImGui::SameLine();
-  if (ImGui::Button("Auto-mark all")) run_edit(state, auto_mark(std::nullopt));
+  if (ImGui::Button("Auto-mark all")) request_edit(state, auto_mark(std::nullopt));
   name_item(state.widgets, "Timeline/Auto-mark all");
   ImGui::SameLine();
   ImGui::TextDisabled(e ? "keyframes of %s" : "select an example to edit its keyframes",

@@ -32,6 +32,8 @@ add_library(penmime_pipeline
   src/skinned_mesh.cpp
   src/set_edits.cpp
   src/set_assembly.cpp
+  src/name_rules.cpp
+  src/set_integrity.cpp
   src/set_validation.cpp
   src/example_checks.cpp
   src/recipe.cpp

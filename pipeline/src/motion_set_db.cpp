@@ -11,6 +11,8 @@
 
 #include "penmime/input_limits.h"
 #include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/name_rules.h"
+#include "penmime/pipeline/set_integrity.h"
 #include "schema_sql.h"  // generated from pipeline/sql/schema.sql: kSchemaSql
 
 namespace penmime {
@@ -57,6 +59,11 @@ bool read_array(const std::vector<uint8_t>& bytes, size_t count, std::vector<T>&
 template <typename T>
 void bind_array(Statement& s, int index, const std::vector<T>& values) {
   s.bind_blob(index, values.data(), values.size() * sizeof(T));
+}
+
+// Finite and no larger than `limit` in any coordinate.
+bool within(const Eigen::Vector3f& v, double limit) {
+  return (v.array().abs() <= float(limit)).all();  // false for NaN
 }
 
 const char* foot_name(Foot f) {
@@ -124,7 +131,12 @@ void check_writable_location(const std::string& path) {
 }
 
 MotionSetDb MotionSetDb::create(const std::string& path, const std::string& name) {
-  if (std::filesystem::exists(path)) throw ImportError(path + ": already exists");
+  if (path.empty()) throw ImportError("the motion set's path is empty");
+  // A link (dangling or not) is never replaced by the new set.
+  if (std::filesystem::exists(std::filesystem::symlink_status(path)))
+    throw ImportError(path + ": already exists");
+  if (const std::string problem = name_problem(name); !problem.empty())
+    throw ImportError(path + ": the set's name " + problem);
   check_writable_location(path);
   // Built under a temporary name and renamed, so a crash leaves no half-made set
   // and a failure (a full disk) nothing at all.
@@ -152,9 +164,14 @@ MotionSetDb MotionSetDb::create(const std::string& path, const std::string& name
     remove_temporaries();
     throw;
   }
-  std::filesystem::rename(temp, path);
+  std::error_code error;
+  std::filesystem::rename(temp, path, error);
   std::filesystem::remove(temp + "-wal");
   std::filesystem::remove(temp + "-shm");
+  if (error) {
+    remove_temporaries();
+    throw DatabaseError(path + ": cannot create the set: " + error.message());
+  }
   return open(path, true);
 }
 
@@ -166,6 +183,7 @@ MotionSetDb MotionSetDb::open(const std::string& path, bool writable) {
   MotionSetDb set(std::make_unique<Database>(
       path, writable ? Database::Mode::read_write : Database::Mode::read_only));
   set.check_schema(writable);
+  check_set_integrity(set);
   return set;
 }
 
@@ -213,6 +231,8 @@ Skeleton MotionSetDb::skeleton() {
     sk.rest_offsets.emplace_back(finite_real(s, 2, path(), what + "'s offset"),
                                  finite_real(s, 3, path(), what + "'s offset"),
                                  finite_real(s, 4, path(), what + "'s offset"));
+    if (!within(sk.rest_offsets.back(), kMaxDistance))
+      damaged(path(), what + "'s offset is beyond ±10000 m");
   }
   return sk;
 }
@@ -338,18 +358,15 @@ Clip MotionSetDb::load_clip(int64_t clip_id) {
     const float* v = &packed[k * kFloatsPerJointFrame];
     clip.rotations[k] = Eigen::Quaternionf(v[0], v[1], v[2], v[3]);
     clip.translations[k] = Eigen::Vector3f(v[4], v[5], v[6]);
-    if (!clip.translations[k].allFinite() || !clip.rotations[k].coeffs().allFinite() ||
-        clip.rotations[k].squaredNorm() < 1e-6f)
-      damaged(path(), what + " has a non-finite value or a zero rotation in its frames");
   }
   if (clip.has_scales()) {
     const std::vector<uint8_t> bytes = s.blob(4);
     if (bytes.size() != clip.scales.size() * sizeof(Eigen::Vector3f))
       damaged(path(), what + " has a scales BLOB of a wrong size");
     std::memcpy(clip.scales.data(), bytes.data(), bytes.size());
-    for (const Eigen::Vector3f& scale : clip.scales)
-      if (!scale.allFinite()) damaged(path(), what + " has a non-finite scale");
   }
+  if (const std::string problem = clip_values_problem(clip); !problem.empty())
+    damaged(path(), what + " has " + problem);
   return clip;
 }
 
@@ -467,9 +484,13 @@ std::vector<ParameterRecord> MotionSetDb::parameters(int64_t example_id) {
       db_->prepare("SELECT name, value, source FROM parameter WHERE example_id = ? ORDER BY name");
   s.bind(1, example_id);
   const std::string what = "a parameter of example " + std::to_string(example_id);
-  while (s.step())
-    out.push_back({named(parse_parameter(s.text(0)), s.text(0), path(), what),
-                   finite_real(s, 1, path(), what + "'s value"), s.text(2) == "manual"});
+  while (s.step()) {
+    const double value = finite_real(s, 1, path(), what + "'s value");
+    if (const std::string problem = parameter_value_problem(value); !problem.empty())
+      damaged(path(), what + ": " + problem);
+    out.push_back(
+        {named(parse_parameter(s.text(0)), s.text(0), path(), what), value, s.text(2) == "manual"});
+  }
   return out;
 }
 
@@ -499,7 +520,9 @@ std::vector<FootContact> MotionSetDb::contacts(int64_t clip_id) {
   const std::string what = "a contact of clip " + std::to_string(clip_id);
   while (s.step()) {
     const int first = bounded_int(s, 1, 0, kMaxFrames, path(), what + "'s first frame");
-    out.push_back({s.text(0) == "left" ? Foot::left : Foot::right, first,
+    const std::string foot = s.text(0);
+    if (foot != "left" && foot != "right") damaged(path(), what + " is of foot '" + foot + "'");
+    out.push_back({foot == "left" ? Foot::left : Foot::right, first,
                    bounded_int(s, 2, first, kMaxFrames, path(), what + "'s last frame")});
   }
   return out;

@@ -15,12 +15,10 @@
 namespace penmime {
 namespace {
 
-// Sane magnitudes: a package beyond them is corrupt, and within them the
-// engine's products of positions and scales stay finite.
-constexpr float kMaxDistance = 1e4f;  // metres, for positions and offsets
-constexpr float kMaxScale = 100;      // joint scale factors
-// Parameters, basis coefficients and radii: fitted ones stay far below, and
-// sums of a hundred products of them stay finite.
+// Sane magnitudes (kMaxDistance and kMaxScale of input_limits.h for positions
+// and scales): a package beyond them is corrupt, and within them the engine's
+// products of positions and scales stay finite. Parameters, basis coefficients and radii: fitted
+// ones stay far below, and sums of a hundred products of them stay finite.
 constexpr float kMaxCoefficient = 1e6f;
 
 // Thrown inside the reader only; load_package turns it into the result's error.

@@ -161,26 +161,27 @@ TEST_F(Durability, KilledAddLeavesTheSetBeforeOrAfter) {
 
 TEST_F(Durability, KilledAnalyzeLeavesTheSetBeforeOrAfter) {
   ASSERT_EQ(run(add_args(base_), -1), 0);
-  // Analysis after a manual edit of the contacts restores them: "after" is
-  // when the edit is gone.
+  // Analysis after a manual edit of the contacts (each cut to one frame)
+  // restores them: "after" is when the edit is gone.
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(base_.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "UPDATE contact SET last_frame = last_frame + 1000", nullptr, nullptr,
+  ASSERT_EQ(query(db, "SELECT count(*) FROM contact WHERE last_frame = first_frame"), "0");
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE contact SET last_frame = first_frame", nullptr, nullptr,
                          nullptr),
             SQLITE_OK);
+  const std::string all = query(db, "SELECT count(*) FROM contact");
   sqlite3_close(db);
   const auto [before, after] = kill_repeatedly(
       [](const std::string& set) {
         return std::vector<std::string>{"set", "analyze", set};
       },
       "4", "4",
-      [](sqlite3* db) {
+      [&all](sqlite3* db) {
         const std::string edited =
-            query(db, "SELECT count(*) FROM contact WHERE last_frame >= 1000");
-        const std::string all = query(db, "SELECT count(*) FROM contact");
+            query(db, "SELECT count(*) FROM contact WHERE last_frame = first_frame");
         EXPECT_TRUE(edited == "0" || edited == all)
             << edited << " of " << all << " contacts edited";
-        return edited == "0";
+        return edited == all;
       });
   EXPECT_GT(before, 0);
   EXPECT_GT(after, 0);

@@ -8,6 +8,8 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::run_penmime;
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
 
 class HostileSet : public ::testing::Test {
  protected:
@@ -43,9 +50,9 @@ class HostileSet : public ::testing::Test {
     sqlite3_close(db);
   }
 
-  // The first frames float of the first clip becomes `bits` (written through
+  // Float `index` of the first clip's frames becomes `bits` (written through
   // the C API: SQL's || would turn the BLOB into text).
-  void corrupt_first_float(uint32_t bits) {
+  void corrupt_first_float(uint32_t bits, size_t index = 0) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(set_.c_str(), &db), SQLITE_OK);
     sqlite3_stmt* s = nullptr;
@@ -55,7 +62,7 @@ class HostileSet : public ::testing::Test {
     std::string frames(static_cast<const char*>(sqlite3_column_blob(s, 1)),
                        sqlite3_column_bytes(s, 1));
     sqlite3_finalize(s);
-    std::memcpy(frames.data(), &bits, sizeof bits);
+    std::memcpy(frames.data() + index * sizeof bits, &bits, sizeof bits);
     sqlite3_prepare_v2(db, "UPDATE clip SET frames = ? WHERE id = ?", -1, &s, nullptr);
     sqlite3_bind_blob(s, 1, frames.data(), int(frames.size()), SQLITE_TRANSIENT);
     sqlite3_bind_int64(s, 2, id);
@@ -64,13 +71,24 @@ class HostileSet : public ::testing::Test {
     sqlite3_close(db);
   }
 
-  // Every command that reads the set refuses it with one line about it
-  // (`set info --json` and `export` read everything, `set validate` the clips).
-  void expect_every_read_refused(const std::string& part, bool validate_reads_it = true) {
+  // Every command that reads or edits the set refuses it with one line about
+  // it, and leaves the file as it was: the rows are checked when it is opened.
+  void expect_every_read_refused(const std::string& part) {
     const std::string set = "'" + set_ + "'";
     const std::string package = "'" + (dir_ / "out.pmpkg").string() + "'";
-    std::vector<std::string> commands{"set info --json " + set, "export " + set + " -o " + package};
-    if (validate_reads_it) commands.push_back("set validate " + set);
+    const std::string before = read_bytes(set_);
+    const std::vector<std::string> commands{
+        "set info --json " + set,
+        "export " + set + " -o " + package,
+        "set validate " + set,
+        "set config " + set + " speed_gain 0.5",
+        "set param " + set + " walk speed 1",
+        "set param " + set + " walk speed --clear",
+        "set mark " + set + " --auto",
+        "set mark " + set + " --auto --example walk",
+        "set analyze " + set,
+        "set unborrow " + set,
+        "set add " + set + " '" + test::fixture("stick_figure.bvh") + "' --units 0.01"};
     for (const std::string& command : commands) {
       const test::CommandResult r = run_penmime(command);
       EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
@@ -80,6 +98,7 @@ class HostileSet : public ::testing::Test {
       EXPECT_NE(r.err.find(part), std::string::npos) << command << ": " << r.err;
     }
     EXPECT_FALSE(fs::exists(dir_ / "out.pmpkg"));
+    EXPECT_TRUE(read_bytes(set_) == before) << "the set changed";
   }
 
   fs::path dir_;
@@ -129,7 +148,7 @@ TEST_F(HostileSet, AFramesBlobOfTheWrongSize) {
 
 TEST_F(HostileSet, NonFiniteFramesAndValues) {
   corrupt_first_float(0x7fc00000);  // NaN
-  expect_every_read_refused("a non-finite value or a zero rotation");
+  expect_every_read_refused("a rotation that is not a unit quaternion");
 }
 
 TEST_F(HostileSet, AJointWhoseParentComesAfterIt) {
@@ -147,10 +166,64 @@ TEST_F(HostileSet, UnknownKeyframeKindsAndParameterNames) {
 
 TEST_F(HostileSet, ConfigAndParameterValuesOutOfBounds) {
   corrupt("INSERT OR REPLACE INTO config(key, value) VALUES ('speed_gain', 1e308)");
-  expect_every_read_refused("config: speed_gain: 1e+308 is outside 0 to 1", false);
+  expect_every_read_refused("config: speed_gain: 1e+308 is outside 0 to 1");
   SetUp();
   corrupt("UPDATE parameter SET value = 1e999");  // +infinity
   expect_every_read_refused("'s value is not a finite number");
+}
+
+// Rows the schema's CHECKs, its foreign keys or the package's limits forbid,
+// found by the adversarial pass: each was exported (or edited) before.
+TEST_F(HostileSet, RowsTheSchemaOrTheLimitsForbid) {
+  const struct {
+    const char* sql;
+    const char* part;
+  } cases[] = {
+      {"UPDATE parameter SET value = 10001", "a parameter value must be a number from -10000"},
+      {"UPDATE parameter SET source = 'magic'", "of an unknown source"},
+      {"UPDATE example SET mirrored = 5", "has a bad mirrored flag"},
+      {"UPDATE example SET module_id = 999 WHERE name = 'walk'", "a missing module or clip"},
+      {"UPDATE example SET clip_id = 999 WHERE name = 'walk'", "a missing module or clip"},
+      {"DELETE FROM module WHERE kind = 'jump'", "a missing module or clip"},
+      {"UPDATE example SET name = '' WHERE name = 'walk'", "'s name is empty"},
+      {"UPDATE example SET name = 'wa' || char(27) || 'lk' WHERE name = 'walk'",
+       "has a control character"},
+      {"UPDATE example SET name = CAST(x'77ff6c6b' AS TEXT) WHERE name = 'walk'",
+       "is not valid UTF-8"},
+      {"UPDATE clip SET name = 'c' || char(7)", "'s name has a control character"},
+      {"INSERT INTO config(key, value) VALUES ('speed' || char(7), 1)",
+       "config key with a control character"},
+      {"UPDATE keyframe SET idx = -1 WHERE idx = 0", "keyframe indices with gaps"},
+      {"UPDATE keyframe SET frame = 1e308 WHERE idx = 1", "out of order or outside its clip"},
+      {"UPDATE keyframe SET frame = -50 WHERE idx = 0", "out of order or outside its clip"},
+      {"UPDATE keyframe SET frame = (SELECT k.frame - 0.5 FROM keyframe k WHERE k.example_id = "
+       "keyframe.example_id AND k.idx = 0) WHERE idx = 1",
+       "out of order or outside its clip"},
+      {"UPDATE contact SET foot = 'middle' WHERE rowid = (SELECT MIN(rowid) FROM contact)",
+       "is of foot 'middle'"},
+      {"UPDATE contact SET last_frame = 100000", "a foot contact outside its clip"},
+      {"UPDATE joint SET idx = 100 WHERE idx = (SELECT MAX(idx) FROM joint)",
+       "the joints' indices are not 0 to"},
+      {"UPDATE joint SET offset_y = 1e308 WHERE idx = 2", "joint 2's offset is beyond ±10000 m"},
+      {"UPDATE clip SET world_frame = '{'", "'s world_frame is not JSON"},
+      {"UPDATE meta SET value = 'set' || char(27) WHERE key = 'name'",
+       "the set's name has a control character"},
+  };
+  for (const auto& [sql, part] : cases) {
+    SCOPED_TRACE(sql);
+    SetUp();
+    corrupt(sql);
+    expect_every_read_refused(part);
+    TearDown();
+  }
+}
+
+TEST_F(HostileSet, TranslationsBeyondThePackagesBoundsAndNonUnitRotations) {
+  corrupt_first_float(0x4f000000);  // w = 2^31: not a unit quaternion
+  expect_every_read_refused("a rotation that is not a unit quaternion");
+  SetUp();
+  corrupt_first_float(0x7f7fffff, 4);  // translation x = 3.4e38 m
+  expect_every_read_refused("a translation of 3.40282e+38 m, beyond ±10000 m, at frame 0");
 }
 
 // `set param` and `set config` refuse the values a recipe may not hold either.
@@ -165,7 +238,10 @@ TEST_F(HostileSet, SetParamAndSetConfigRefuseValuesOutOfBounds) {
   for (const char* value : {"1e308", "nan", "-1", "inf"}) {
     const test::CommandResult config = run_penmime("set config " + set + " speed_gain " + value);
     EXPECT_EQ(config.exit_code, 2) << value << ": " << config.err;
-    EXPECT_NE(config.err.find("config speed_gain: " + std::string(value == std::string("1e308") ? "1e+308" : value) + " is outside 0 to 1"), std::string::npos)
+    EXPECT_NE(config.err.find("config speed_gain: " +
+                              std::string(value == std::string("1e308") ? "1e+308" : value) +
+                              " is outside 0 to 1"),
+              std::string::npos)
         << value << ": " << config.err;
     EXPECT_EQ(config.err.find("constraint"), std::string::npos) << config.err;
   }

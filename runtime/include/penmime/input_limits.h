@@ -24,9 +24,15 @@ inline constexpr size_t kMaxInputBytes = size_t{1} << 30;  // any file read whol
 inline constexpr double kMinFrameTime = 1e-4;
 inline constexpr double kMaxFrameTime = 10;
 inline constexpr const char* kFrameTimeRange = "0.0001 to 10 s (10,000 to 0.1 frames per second)";
-inline bool frame_time_in_range(double t) { return t >= kMinFrameTime && t <= kMaxFrameTime; }
+inline bool frame_time_in_range(double t) {
+  return t >= kMinFrameTime && t <= kMaxFrameTime;
+}
 inline constexpr double kMinMetresPerUnit = 1e-6;  // --units and a recipe's "units"
 inline constexpr double kMaxMetresPerUnit = 1e3;
+// Magnitudes a package may hold (the loader's bounds): metres for positions,
+// offsets and translations; factors for joint scales.
+inline constexpr double kMaxDistance = 1e4;
+inline constexpr double kMaxScale = 100;
 // |value| of an example parameter: m/s, degrees (per second), metres.
 inline constexpr double kMaxParameterMagnitude = 1e4;
 inline constexpr double kMaxRunSeconds = 3600;  // `penmime run --max-duration` default

@@ -14,6 +14,7 @@
 #include "penmime/input_limits.h"
 #include "penmime/pipeline/bvh.h"
 #include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/name_rules.h"
 
 namespace penmime {
 namespace {
@@ -205,6 +206,8 @@ std::string parse_joint_name(Tokenizer& tok, std::string_view keyword) {
   if (tok.at_end() || tok.line() != line) tok.fail_at(line, missing);
   const std::string_view name = tok.next();
   if (name == "{" || name == "}") tok.fail(missing);
+  if (const std::string problem = name_problem(name); !problem.empty())
+    tok.fail(std::string(keyword) + "'s name " + problem);
   return std::string(name);
 }
 
@@ -390,6 +393,11 @@ int frames_to_allocate(int header_frames, std::string_view frame_text) {
 
 Asset parse_bvh(std::string_view file_text, const std::string& path) {
   const std::string_view text = without_bom(file_text);
+  // BVH is text: a NUL byte (a binary or padded file) is refused before
+  // parsing, which would spend memory on it.
+  if (const size_t nul = text.find('\0'); nul != std::string_view::npos)
+    throw_import_error(path, int(std::count(text.begin(), text.begin() + nul, '\n')) + 1,
+                       "a NUL byte: this is not a BVH text file");
   Tokenizer tok(text, path);
   const std::vector<BvhJoint> joints = parse_hierarchy(tok);
   const MotionHeader header = parse_motion_header(tok);

@@ -10,9 +10,12 @@
 #include "penmime/input_limits.h"
 #include "penmime/pipeline/example_parameters.h"
 #include "penmime/pipeline/foot_contacts.h"
+#include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/import.h"
 #include "penmime/pipeline/keyframes.h"
 #include "penmime/pipeline/leg_joints.h"
+#include "penmime/pipeline/name_rules.h"
+#include "penmime/pipeline/set_integrity.h"
 #include "penmime/pipeline/skinned_mesh.h"
 
 namespace penmime {
@@ -163,7 +166,13 @@ std::string example_name(const AddRequest& request, const std::string& clip, con
 
 void store_computed_parameters(MotionSetDb& set, int64_t example_id, const Clip& clip,
                                ModuleKind module, int first, int last) {
-  for (const auto& [parameter, value] : compute_parameters(clip, module, first, last))
+  std::vector<std::pair<Parameter, double>> values;
+  try {
+    values = compute_parameters(clip, module, first, last);
+  } catch (const std::runtime_error& e) {  // a skeleton without legs, say: the input's fault
+    throw SetEditError("clip '" + clip.name + "': " + e.what());
+  }
+  for (const auto& [parameter, value] : values)
     set.set_parameter(example_id, parameter, value, false);
 }
 
@@ -207,7 +216,8 @@ void check_example_range(MotionSetDb& set, int64_t clip_id, ModuleKind module, i
 
 void add_example(MotionSetDb& set, const std::string& name, ModuleKind module, int64_t clip_id,
                  const FrameRange& range) {
-  if (name.empty()) throw SetEditError("an example needs a name");
+  if (const std::string problem = name_problem(name); !problem.empty())
+    throw SetEditError("an example's name " + problem);
   if (set.find_example(name)) throw SetEditError("an example named '" + name + "' already exists");
   check_example_range(set, clip_id, module, range.first, range.last, 0);
   const Clip clip = set.load_clip(clip_id);
@@ -303,6 +313,10 @@ AddReport add_to_set(MotionSetDb& set, const AddRequest& request, const Progress
     if (!difference.empty())
       throw SetEditError(c.source_path + ": clip '" + c.clip.name +
                          "' has another skeleton than the set: " + difference);
+    if (const std::string problem = clip_values_problem(c.clip); !problem.empty())
+      throw ImportError(c.source_path + ": clip '" + c.clip.name + "' has " + problem);
+    if (const std::string problem = name_problem(c.clip.name); !problem.empty())
+      throw ImportError(c.source_path + ": the clip's name " + problem);
     if (const std::optional<ClipRecord> r = set.find_clip(c.content_hash, c.clip.name))
       c.id = r->id;
     if (legs) contacts[i] = c.id ? set.contacts(*c.id) : detect_foot_contacts(c.clip, *legs);
@@ -313,6 +327,8 @@ AddReport add_to_set(MotionSetDb& set, const AddRequest& request, const Progress
       const FrameRange& r = ranges[k];
       const bool whole = r.first == 0 && r.last == c.clip.frame_count - 1;
       const std::string name = example_name(request, c.clip.name, r, k, ranges.size(), whole);
+      if (const std::string problem = name_problem(name); !problem.empty())
+        throw SetEditError("an example's name " + problem);
       for (const ExampleRecord& e : examples) {
         if (e.name == name) throw SetEditError("an example named '" + name + "' already exists");
         if (c.id && e.clip_id == *c.id && e.module == *request.module &&

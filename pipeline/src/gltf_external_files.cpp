@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -21,7 +22,18 @@ namespace fs = std::filesystem;
 // A URI quoted in a message: the file's own text, so it is cut short.
 std::string quoted_uri(std::string_view uri) {
   constexpr size_t kMaxQuoted = 80;
-  return "'" + std::string(uri.substr(0, kMaxQuoted)) + (uri.size() > kMaxQuoted ? "...'" : "'");
+  // Control characters escaped: a NUL would end the message there.
+  std::string shown;
+  for (const char c : uri.substr(0, kMaxQuoted)) {
+    if (static_cast<unsigned char>(c) >= 0x20) {
+      shown += c;
+    } else {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", static_cast<unsigned char>(c));
+      shown += escaped;
+    }
+  }
+  return "'" + shown + (uri.size() > kMaxQuoted ? "...'" : "'");
 }
 
 // tinygltf 2.7 decodes a file URI this way (its dlib::urldecode, '+' included)
@@ -103,10 +115,21 @@ void check_json_depth(std::string_view json) {
   }
 }
 
-ExternalFiles::ExternalFiles(std::string_view json, const std::string& gltf_path) {
-  // A file tinygltf cannot parse either reads nothing: every path stays refused.
-  const nlohmann::json doc = nlohmann::json::parse(json, nullptr, false);
-  if (!doc.is_object() || !doc.contains("buffers") || !doc["buffers"].is_array()) return;
+nlohmann::json parse_json_document(std::string_view json) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(json);
+  } catch (const nlohmann::json::exception& e) {
+    // Its own words without its "[json.exception.parse_error.101] " tag.
+    const std::string_view what = e.what();
+    refuse("the JSON is malformed: " + std::string(what.substr(what.find("] ") + 2)));
+  }
+  if (!doc.is_object()) refuse("the JSON is not an object: this is no glTF");
+  return doc;
+}
+
+ExternalFiles::ExternalFiles(const nlohmann::json& doc, const std::string& gltf_path) {
+  if (!doc.contains("buffers") || !doc["buffers"].is_array()) return;
   const fs::path folder = canonical_or_empty(fs::path(gltf_path).parent_path().empty()
                                                  ? fs::path(".")
                                                  : fs::path(gltf_path).parent_path());
@@ -120,6 +143,8 @@ ExternalFiles::ExternalFiles(std::string_view json, const std::string& gltf_path
     if (has_scheme(uri))
       refuse(where + " names another scheme; a glTF reads only files inside its own folder");
     const std::string decoded = url_decoded(uri);
+    // A NUL would end the path early for the file system: a name that is not what it says.
+    if (decoded.find('\0') != std::string::npos) refuse(where + " holds a NUL character");
     if (decoded.empty() || decoded.front() == '/' || decoded.front() == '\\')
       refuse(where + " is an absolute path; a glTF reads only files inside its own folder");
     const fs::path target = canonical_or_empty(folder / decoded);

@@ -6,6 +6,8 @@
 
 #include <tiny_gltf.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -25,13 +27,17 @@ std::string_view json_text(std::span<const unsigned char> bytes, bool glb);
 // Throws std::invalid_argument when arrays and objects nest deeper than kMaxJsonDepth.
 void check_json_depth(std::string_view json);
 
+// The JSON document of `json` (checked by check_json_depth); throws
+// std::invalid_argument saying where it is malformed, or that it is no object.
+nlohmann::json parse_json_document(std::string_view json);
+
 // The buffer files the glTF at `gltf_path` names. Throws std::invalid_argument
 // for a URI of another scheme, an absolute path, or a path that resolves
 // (after percent-decoding, `..` and links) outside the model's folder; the
 // message names the URI only, never anything found at its path.
 class ExternalFiles {
  public:
-  ExternalFiles(std::string_view json, const std::string& gltf_path);
+  ExternalFiles(const nlohmann::json& doc, const std::string& gltf_path);
   ExternalFiles(const ExternalFiles&) = delete;
   ExternalFiles& operator=(const ExternalFiles&) = delete;
 

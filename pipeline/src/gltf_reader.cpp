@@ -136,7 +136,9 @@ tinygltf::Model parse_model(std::span<const unsigned char> bytes, const std::str
   try {
     const std::string_view json = gltf::json_text(bytes, glb);
     gltf::check_json_depth(json);
-    files.emplace(json, path);
+    const nlohmann::json doc = gltf::parse_json_document(json);
+    if (const std::string problem = gltf_json_problem(doc); !problem.empty()) fail(problem);
+    files.emplace(doc, path);
   } catch (const std::invalid_argument& e) {
     fail(e.what());
   }
@@ -1109,9 +1111,6 @@ Asset read_gltf(const std::string& path) {
 Asset parse_gltf(std::span<const unsigned char> bytes, const std::string& path) {
   try {
     const tinygltf::Model model = parse_model(bytes, path);
-    if (const std::string problem = gltf_json_problem(bytes, has_glb_extension(path));
-        !problem.empty())
-      fail(problem);
     return build_asset(model, path, content_hash(bytes.data(), bytes.size()));
   } catch (const Invalid& e) {
     throw_import_error(path, 0, one_line(e.what()));

@@ -116,6 +116,15 @@ TEST(GltfFileAccess, RefusesAbsolutePathsAndOtherSchemes) {
   }
 }
 
+// A NUL would cut "data.bin%00.evil" to data.bin for the file system (G2).
+TEST(GltfFileAccess, RefusesAUriHoldingANul) {
+  Layout l;
+  for (const std::string uri : {"data.bin%00.evil", "data.bin\\u0000.evil"}) {
+    const std::string message = refusal(l.gltf(uri));
+    EXPECT_TRUE(message.ends_with(" holds a NUL character")) << message;
+  }
+}
+
 TEST(GltfFileAccess, RefusesALinkThatLeadsOutOfTheFolder) {
   Layout l;
   fs::create_symlink(l.secret, l.model / "link.bin");

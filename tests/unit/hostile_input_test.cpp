@@ -8,9 +8,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "penmime/figure.h"
 #include "penmime/input_limits.h"
@@ -178,8 +180,9 @@ TEST_F(GltfJson, TheFixtureImportsUnchanged) {
 TEST_F(GltfJson, ANegativeByteOffsetIsRefused) {
   const std::string why =
       import_changed([](nlohmann::json& d) { d["bufferViews"][0]["byteOffset"] = -4; });
-  EXPECT_NE(why.find("bufferViews[0].byteOffset: expected a non-negative integer, found -4"),
-            std::string::npos)
+  EXPECT_NE(
+      why.find("bufferViews[0].byteOffset: expected an integer from 0 to 2147483647, found -4"),
+      std::string::npos)
       << why;
   const std::string fraction =
       import_changed([](nlohmann::json& d) { d["accessors"][1]["byteOffset"] = 2.5; });
@@ -189,7 +192,7 @@ TEST_F(GltfJson, ANegativeByteOffsetIsRefused) {
 TEST_F(GltfJson, AChannelTargetingNodeMinusOneIsRefused) {
   const std::string why = import_changed(
       [](nlohmann::json& d) { d["animations"][0]["channels"][1]["target"]["node"] = -1; });
-  EXPECT_NE(why.find("animations[0].channels[1].target.node: expected a non-negative integer"),
+  EXPECT_NE(why.find("animations[0].channels[1].target.node: expected an integer from 0 to"),
             std::string::npos)
       << why;
 }
@@ -200,6 +203,88 @@ TEST_F(GltfJson, AnUnknownChannelPathIsRefused) {
   EXPECT_NE(why.find("animations[0].channels[0].target.path: unknown path \"foo\""),
             std::string::npos)
       << why;
+}
+
+// tinygltf keeps indices in int: 2^32 + 5 read as node 5 (the adversarial pass, G1).
+TEST_F(GltfJson, IndicesBeyondInt32OrBeyondTheirArrayAreRefused) {
+  using Json = nlohmann::json;
+  const std::vector<std::pair<std::string, std::function<Json&(Json&)>>> places = {
+      {"animations[0].channels[0].target.node",
+       [](Json& d) -> Json& { return d["animations"][0]["channels"][0]["target"]["node"]; }},
+      {"animations[0].channels[0].sampler",
+       [](Json& d) -> Json& { return d["animations"][0]["channels"][0]["sampler"]; }},
+      {"animations[0].samplers[0].input",
+       [](Json& d) -> Json& { return d["animations"][0]["samplers"][0]["input"]; }},
+      {"animations[0].samplers[0].output",
+       [](Json& d) -> Json& { return d["animations"][0]["samplers"][0]["output"]; }},
+      {"accessors[0].bufferView", [](Json& d) -> Json& { return d["accessors"][0]["bufferView"]; }},
+      {"bufferViews[0].buffer", [](Json& d) -> Json& { return d["bufferViews"][0]["buffer"]; }},
+      {"skins[0].joints[0]", [](Json& d) -> Json& { return d["skins"][0]["joints"][0]; }},
+      {"nodes[0].children[0]", [](Json& d) -> Json& { return d["nodes"][0]["children"][0]; }},
+      {"scenes[0].nodes[0]", [](Json& d) -> Json& { return d["scenes"][0]["nodes"][0]; }},
+  };
+  const std::vector<Json> values = {
+      Json(4294967301ull), Json(2147483648ull), Json(18446744073709551615ull),
+      Json(-4294967291ll), Json(3.5),           Json(9999)};
+  int refused = 0;
+  for (const auto& [where, at] : places)
+    for (const Json& value : values) {
+      const std::string why = import_changed([&](Json& d) { at(d) = value; });
+      EXPECT_NE(why.find(where + ": "), std::string::npos)
+          << where << " = " << value << ": " << why;
+      refused += why.find(where + ": ") != std::string::npos;
+    }
+  EXPECT_EQ(refused, int(places.size() * values.size()));
+}
+
+TEST_F(GltfJson, BadTransformsVersionsAndRequiredExtensionsAreRefused) {
+  EXPECT_NE(import_changed([](nlohmann::json& d) {
+              d["nodes"][2]["translation"] = {"x", 0, 0};
+            }).find("nodes[2].translation: expected 3 numbers"),
+            std::string::npos);
+  EXPECT_NE(import_changed([](nlohmann::json& d) {
+              d["nodes"][0]["rotation"] = {0, 0, 1};
+            }).find("nodes[0].rotation: expected 4 numbers"),
+            std::string::npos);
+  EXPECT_NE(import_changed([](nlohmann::json& d) {
+              d["asset"]["version"] = "3.0";
+            }).find("asset.version \"3.0\": this importer reads glTF 2.x"),
+            std::string::npos);
+  for (const char* extension : {"EXT_meshopt_compression", "XYZ_bogus"}) {
+    const std::string why =
+        import_changed([&](nlohmann::json& d) { d["extensionsRequired"] = {extension}; });
+    EXPECT_NE(why.find("requires the extension \"" + std::string(extension) + "\""),
+              std::string::npos)
+        << why;
+  }
+  // A required material extension changes nothing the importer reads.
+  EXPECT_EQ(import_changed([](nlohmann::json& d) {
+              d["extensionsRequired"] = {"KHR_materials_unlit"};
+              d["extensionsUsed"] = {"KHR_materials_unlit"};
+            }),
+            "");
+}
+
+TEST_F(GltfJson, DracoCompressedMeshesAreNamedAsTheReason) {
+  const std::string path = test::shared_data("gltf/CesiumMan-draco/CesiumMan.gltf");
+  if (!fs::exists(path)) GTEST_SKIP() << path;
+  expect_refused(run_penmime("inspect " + in_quotes(path)),
+                 "requires the extension \"KHR_draco_mesh_compression\"");
+}
+
+// nlohmann-json's exception text never reaches the user (M1).
+TEST_F(GltfJson, MalformedJsonSaysWhereItBreaks) {
+  const std::string good = file_text(test::fixture("cubic_rotation.gltf"));
+  const std::vector<std::string> bad = {good + "garbage", good.substr(0, good.size() / 2),
+                                        "[1, 2, 3]",      "{\"asset\": {\"version\": \"\\ud800\"}}",
+                                        "{\"a\": 1e400}", std::string("{\"a\x01\": 1}")};
+  for (size_t k = 0; k < bad.size(); ++k) {
+    write_text(dir_ / "bad.gltf", bad[k]);
+    const test::CommandResult r = run_penmime("inspect " + in_quotes(dir_ / "bad.gltf"));
+    EXPECT_EQ(r.exit_code, 2) << k << ": " << r.err;
+    EXPECT_EQ(r.err.find("json.exception"), std::string::npos) << k << ": " << r.err;
+    EXPECT_NE(r.err.find("bad.gltf: the JSON "), std::string::npos) << k << ": " << r.err;
+  }
 }
 
 TEST_F(GltfJson, MoreNodesThanTheJointLimitAreRefused) {
@@ -269,7 +354,8 @@ TEST(HostileRecipe, ParameterAndConfigValuesOutOfBoundsAreRefused) {
       << param;
   EXPECT_NE(param.find("1e+308"), std::string::npos) << param;
   const std::string config = recipe_error(recipe_with("", R"("config": {"speed_gain": 1e308}, )"));
-  EXPECT_NE(config.find("hostile.json: config.speed_gain: speed_gain: 1e+308 is outside 0 to 1"), std::string::npos)
+  EXPECT_NE(config.find("hostile.json: config.speed_gain: speed_gain: 1e+308 is outside 0 to 1"),
+            std::string::npos)
       << config;
   const std::string alpha = recipe_error(recipe_with("", R"("config": {"filter_alpha": 2}, )"));
   EXPECT_NE(alpha.find("filter_alpha: 2 is outside 0.001 to 1"), std::string::npos) << alpha;
@@ -292,8 +378,9 @@ TEST_F(HostileInput, ALinkInTheDataFolderToAFileOutsideIsRefused) {
   fs::copy_file(test::fixture("stick_figure.bvh"), dir_ / "outside.bvh");
   fs::create_symlink(dir_ / "outside.bvh", dir_ / "data" / "walk.bvh");
   write_text(dir_ / "recipe.json", R"({"examples": [{"file": "walk.bvh", "module": "standing"}]})");
-  const auto r = run_penmime("build " + in_quotes(dir_ / "recipe.json") + " --data " +
-                             in_quotes(dir_ / "data") + " -o " + in_quotes(dir_ / "out.pmset.sqlite"));
+  const auto r =
+      run_penmime("build " + in_quotes(dir_ / "recipe.json") + " --data " +
+                  in_quotes(dir_ / "data") + " -o " + in_quotes(dir_ / "out.pmset.sqlite"));
   expect_refused(r, "leads outside --data");
   EXPECT_FALSE(fs::exists(dir_ / "out.pmset.sqlite"));
 }

@@ -54,11 +54,13 @@ target_compile_definitions(failure_test PRIVATE
   PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
   PENMIME_STUDIO_CLIPS="${CMAKE_BINARY_DIR}/motionsets/studio-clips")
 add_dependencies(failure_test studio_motion_set)
-penmime_test(hostile_input_test unit/hostile_input_test.cpp unit/hostile_set_test.cpp)
+penmime_test(hostile_input_test unit/hostile_input_test.cpp unit/hostile_set_test.cpp
+  unit/hostile_arguments_test.cpp)
 target_link_libraries(hostile_input_test PRIVATE SQLite::SQLite3)
 target_compile_definitions(hostile_input_test PRIVATE
   PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
-  PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg")
+  PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
+  PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
 add_dependencies(hostile_input_test studio_motion_set)
 penmime_test(robustness_test unit/robustness_test.cpp)
 target_compile_definitions(robustness_test PRIVATE

@@ -19,7 +19,9 @@ void add_build_command(CLI::App& app, CommandBody& body) {
   CLI::App* cmd = app.add_subcommand("build", "build a motion set from a recipe (JSON)");
   cmd->add_option("RECIPE", a->recipe, "the recipe .json")->required();
   cmd->add_option("--data", a->data, "the folder the recipe's files are relative to")->required();
-  cmd->add_option("-o,--output", a->output, "the .pmset.sqlite to write")->required();
+  cmd->add_option("-o,--output", a->output, "the .pmset.sqlite to write")
+      ->required()
+      ->check(kOutputPath);
   cmd->add_flag("--force", a->force, "replace an existing output");
   cmd->callback([a, &body] {
     body = [a] {

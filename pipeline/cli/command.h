@@ -3,7 +3,9 @@
 // how it reads a motion file into the DESIGN §2 world frame.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -17,6 +19,31 @@ namespace penmime::cli {
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// The check of every option that names a file to write: an empty name is
+// refused with the option's name, before anything runs.
+inline const CLI::Validator kOutputPath(
+    [](const std::string& path) { return path.empty() ? std::string("an empty path") : ""; },
+    "PATH");
+
+// CLI::Range for a number that must also be finite (CLI::Range lets NaN through).
+inline CLI::Validator finite_range(double low, double high) {
+  return CLI::Validator(
+      [=](const std::string& text) {
+        double v = 0;
+        if (CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v >= low && v <= high)
+          return std::string();
+        return "expected a number from " + CLI::detail::to_string(low) + " to " +
+               CLI::detail::to_string(high) + ", found '" + text + "'";
+      },
+      "NUMBER");
+}
+
+// `j` as text; a name that is not UTF-8 (a file's name, say) is shown with
+// U+FFFD where its bad bytes were, instead of failing the command.
+inline std::string json_text(const nlohmann::json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 // --units / --up / --forward, shared by every command that imports a file.
 struct ImportOptions {

@@ -36,7 +36,9 @@ void add_export_command(CLI::App& app, CommandBody& body) {
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("export", "write the runtime package of a motion set");
   cmd->add_option("SET", a->set, "a .pmset.sqlite file")->required();
-  cmd->add_option("-o,--output", a->output, "the .pmpkg file to write")->required();
+  cmd->add_option("-o,--output", a->output, "the .pmpkg file to write")
+      ->required()
+      ->check(kOutputPath);
   cmd->callback([a, &body] {
     body = [a] {
       check_output_path(a->output, {a->set});

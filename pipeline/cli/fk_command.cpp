@@ -70,7 +70,7 @@ int run_fk(const FkArgs& args) {
   // as it is added, quadratic in joints (20 s a frame for 10^5 joints).
   std::vector<std::string> keys;
   for (const std::string& name : clip.skeleton.names)
-    keys.push_back(nlohmann::json(name).dump() + ":");
+    keys.push_back(json_text(nlohmann::json(name)) + ":");
   for (int f = first; f <= last; ++f) {
     frame_pose(clip, f, pose);
     forward_kinematics(clip.skeleton, pose, clip.root_parent, world);

@@ -119,7 +119,8 @@ void add_gestures_command(CLI::App& app, CommandBody& body) {
   cmd->add_option("--family", a->family, "run only this family");
   cmd->add_option("--seed", a->seed, "seed of the generated instances");
   cmd->add_option("--count", a->count, "instances per family")->check(CLI::Range(1, 100000));
-  cmd->add_option("--failures", a->failures, "write the failing instances as pen traces here");
+  cmd->add_option("--failures", a->failures, "write the failing instances as pen traces here")
+      ->check(kOutputPath);
   cmd->callback([a, &body] { body = [a] { return run(*a); }; });
 }
 

@@ -10,6 +10,7 @@
 #include "command.h"
 #include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/package_writer.h"
 #include "penmime/pipeline/set_edits.h"
 #include "penmime/pipeline/sqlite.h"
 
@@ -77,6 +78,9 @@ int main(int argc, char** argv) {
     print_error(e.what());
     return 2;
   } catch (const penmime::FileWriteError& e) {  // an output that cannot be written
+    print_error(std::string("penmime: ") + e.what());
+    return 2;
+  } catch (const penmime::ExportError& e) {
     print_error(std::string("penmime: ") + e.what());
     return 2;
   } catch (const penmime::DatabaseError& e) {  // a set that cannot be read, or written (disk full)

@@ -189,7 +189,7 @@ int run(const MetricsArgs& a) {
   const std::string ext = std::filesystem::path(a.report).extension().string();
   if (!a.report.empty() && ext != ".svg" && ext != ".html")
     throw UsageError("--report: expected a .svg or .html file, got '" + a.report + "'");
-  check_output_path(a.report, {a.package, a.pen});
+  if (!a.report.empty()) check_output_path(a.report, {a.package, a.pen});
   const MotionSet set = load_package_input(a.package);
   const std::vector<PenSample> samples =
       a.pen.empty() ? std::vector<PenSample>() : read_pen_input(a.pen, kMaxRunSeconds);
@@ -223,7 +223,8 @@ void add_metrics_command(CLI::App& app, CommandBody& body) {
   cmd->add_option("PKG", a->package, "a .pmpkg runtime package")->required();
   cmd->add_option("--pen", a->pen, "replay this .pen.csv trace instead of the built-in sweep");
   cmd->add_flag("--json", a->json, "print JSON instead of a table");
-  cmd->add_option("--report", a->report, "write plots of the run as .svg or .html");
+  cmd->add_option("--report", a->report, "write plots of the run as .svg or .html")
+      ->check(kOutputPath);
   cmd->footer(kDefinitions);
   cmd->callback([a, &body] { body = [a] { return run(*a); }; });
 }

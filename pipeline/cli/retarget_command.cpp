@@ -52,7 +52,9 @@ void add_retarget_command(CLI::App& app, CommandBody& body) {
   cmd->add_option("IN", a->input, "a .bvh, .gltf or .glb file")->required();
   cmd->add_option("--to", a->target, "the skeleton: a .bvh, .gltf, .glb or .pmset.sqlite file")
       ->required();
-  cmd->add_option("-o,--output", a->output, "the .bvh or .glb file to write")->required();
+  cmd->add_option("-o,--output", a->output, "the .bvh or .glb file to write")
+      ->required()
+      ->check(kOutputPath);
   cmd->add_option("--map", a->map, "joint-map override: {\"source\": {...}, \"target\": {...}}");
   cmd->add_option("--clip", a->clip, "the clip of IN to retarget (default: the first)");
   a->import.add_to(*cmd);

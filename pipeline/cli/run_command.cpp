@@ -72,9 +72,8 @@ int run(const RunArgs& a) {
   const std::string ext = std::filesystem::path(a.output).extension().string();
   if (!a.output.empty() && ext != ".bvh" && ext != ".glb")
     throw UsageError("-o: expected a .bvh or .glb file, got '" + a.output + "'");
-  if (!std::isfinite(a.fps)) throw UsageError("--fps: expected a number from 1 to 1000");
-  check_output_path(a.log, {a.package, a.pen});
-  check_output_path(a.output, {a.package, a.pen, a.log});
+  if (!a.log.empty()) check_output_path(a.log, {a.package, a.pen});
+  if (!a.output.empty()) check_output_path(a.output, {a.package, a.pen, a.log});
   std::error_code ec;
   if (!a.log.empty() && !a.output.empty() &&
       std::filesystem::weakly_canonical(a.log, ec) ==
@@ -122,12 +121,12 @@ void add_run_command(CLI::App& app, CommandBody& body) {
   CLI::App* cmd = app.add_subcommand("run", "replay a pen trace through a figure");
   cmd->add_option("PKG", a->package, "a .pmpkg runtime package")->required();
   cmd->add_option("--pen", a->pen, "the .pen.csv trace")->required();
-  cmd->add_option("--fps", a->fps, "animation frames per second")->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--fps", a->fps, "animation frames per second")->check(finite_range(1, 1000));
   cmd->add_option("--max-duration", a->max_duration,
                   "refuse a trace longer than this, in seconds (default 3600)")
-      ->check(CLI::Range(0.0, 1e6));
-  cmd->add_option("--log", a->log, "write one JSON line per frame (DESIGN §8)");
-  cmd->add_option("-o,--output", a->output, "write the motion as .bvh or .glb");
+      ->check(finite_range(0, 1e6));
+  cmd->add_option("--log", a->log, "write one JSON line per frame (DESIGN §8)")->check(kOutputPath);
+  cmd->add_option("-o,--output", a->output, "write the motion as .bvh or .glb")->check(kOutputPath);
   cmd->callback([a, &body] { body = [a] { return run(*a); }; });
 }
 

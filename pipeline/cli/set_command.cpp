@@ -217,7 +217,7 @@ struct SetArgs {
 void add_new(CLI::App& set_cmd, CommandBody& body) {
   auto a = std::make_shared<SetArgs>();
   CLI::App* cmd = set_cmd.add_subcommand("new", "create an empty motion set");
-  cmd->add_option("SET", a->set, "the new .pmset.sqlite file")->required();
+  cmd->add_option("SET", a->set, "the new .pmset.sqlite file")->required()->check(kOutputPath);
   cmd->add_option("--name", a->name, "the set's name")->required();
   cmd->callback([a, &body] {
     body = [a] {

@@ -55,7 +55,9 @@ void add_synth_command(CLI::App& app, CommandBody& body) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("synth", "write the studio set's example clips as BVH");
-  cmd->add_option("-o,--output", a->output, "the folder to write the .bvh files to")->required();
+  cmd->add_option("-o,--output", a->output, "the folder to write the .bvh files to")
+      ->required()
+      ->check(kOutputPath);
   cmd->add_flag("--json", a->json, "list the examples as JSON");
   cmd->callback([a, &body] {
     body = [a] {

@@ -361,6 +361,13 @@ int run_decode(const DecodeArgs& a) {
     const std::vector<uint8_t> report = parse_hex(a.report);
     switch (decode_pen_report(pen, report, state, &reason)) {
       case ReportStatus::pen:
+        // The decoder ignores trailing bytes (hidapi pads reports to the longest
+        // on some systems); a report typed here is the one report it names.
+        for (const PenLayout& l : pen.layouts)
+          if (l.report_id == state.report_id && report.size() > l.report_bytes)
+            throw UsageError("--report: report " + std::to_string(l.report_id) + ": " +
+                             std::to_string(report.size()) + " bytes, expected " +
+                             std::to_string(l.report_bytes));
         j["report"] = state_json(state);
         break;
       case ReportStatus::other:
@@ -398,7 +405,9 @@ void add_tablet_command(CLI::App& app, CommandBody& body) {
 
   auto record = std::make_shared<RecordArgs>();
   CLI::App* rec = tablet->add_subcommand("record", "write a pen trace (DESIGN §2) from a tablet");
-  rec->add_option("-o,--output", record->output, "the .pen.csv file to write")->required();
+  rec->add_option("-o,--output", record->output, "the .pen.csv file to write")
+      ->required()
+      ->check(kOutputPath);
   rec->add_option("--seconds", record->seconds, "stop after this long (default: at Ctrl-C)")
       ->check(CLI::PositiveNumber);
   rec->add_option("--device", record->device, "which usable tablet, as `tablet list` orders them");

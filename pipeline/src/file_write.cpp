@@ -84,6 +84,7 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
 }
 
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs) {
+  if (output.empty()) throw FileWriteError("an output path is empty; name a file");
   struct stat out {};
   if (::stat(output.c_str(), &out) != 0)
     return;  // a new file (or one that cannot be made: said when written)

@@ -237,7 +237,9 @@ void save_package(const MotionSet& set, const std::string& path) {
   try {
     bytes = write_package(set);
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    std::string_view why = e.what();
+    if (why.starts_with("write_package: ")) why.remove_prefix(15);
+    throw ExportError(path + ": cannot export: " + std::string(why));
   }
   write_file_atomically(
       path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));

@@ -13,6 +13,7 @@ namespace {
 
 constexpr std::string_view kHeader = "t,x,y,pressure,tilt_x,tilt_y,buttons,in_range";
 constexpr int kColumns = 8;
+constexpr const char* kVersionLine = "# penmime pen trace ";  // then the format's version
 
 std::string_view trimmed(std::string_view s) {
   while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\t'))
@@ -76,6 +77,8 @@ PenTraceResult parse_pen_trace(std::string_view text, const std::string& name) {
     const std::string_view line = trimmed(text.substr(0, newline));
     text.remove_prefix(newline == std::string_view::npos ? text.size() : newline + 1);
     ++line_number;
+    if (line.starts_with(kVersionLine) && line != std::string(kVersionLine) + "1")
+      return fail("'" + std::string(line.substr(2)) + "': this penmime reads version 1 only");
     if (line.empty() || line.front() == '#') continue;
     if (!header_seen) {
       if (line != kHeader) return fail("expected the header '" + std::string(kHeader) + "'");
@@ -106,7 +109,7 @@ PenTraceResult read_pen_trace(const std::string& path) {
 }
 
 std::string format_pen_trace(const std::vector<PenSample>& samples) {
-  std::string out = "# penmime pen trace 1\n" + std::string(kHeader) + "\n";
+  std::string out = kVersionLine + std::string("1\n") + std::string(kHeader) + "\n";
   char line[160];
   for (const PenSample& s : samples) {
     std::snprintf(line, sizeof line, "%.6f,%.3f,%.3f,%.4f,%.2f,%.2f,%u,%d\n", s.t, s.x, s.y,

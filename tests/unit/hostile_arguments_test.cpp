@@ -1,0 +1,216 @@
+// The causes the second adversarial pass of issue 21 found after the first
+// round of fixes: empty output paths, links, NaN options, a pen trace of
+// another version, over-long HID reports, skeletons without legs, NUL-padded
+// and non-UTF-8 BVH files, roots beyond the package's bounds, and exports the
+// runtime would refuse. Each is refused with one line and exit code 2, and
+// nothing is left on disk.
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_support.h"
+
+namespace penmime {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_penmime;
+
+std::string in_quotes(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+void expect_refused(const test::CommandResult& r, const std::string& part,
+                    const std::string& command = "") {
+  EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << command << ": " << r.err;
+  EXPECT_NE(r.err.find(part), std::string::npos) << command << ": " << r.err;
+}
+
+// The stick-figure fixture with every frame line passed through `change`.
+std::string with_frames(const std::function<std::string(const std::string&)>& change) {
+  std::istringstream in(file_text(test::fixture("stick_figure.bvh")));
+  std::string line, out;
+  bool frames = false;
+  while (std::getline(in, line)) {
+    if (frames && !line.empty()) line = change(line);
+    if (line.starts_with("Frame Time")) frames = true;
+    out += line + "\n";
+  }
+  return out;
+}
+
+class HostileArguments : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = test::fresh_test_dir("hostile-arguments"); }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(HostileArguments, EmptyOutputPathsAreRefusedBeforeAnythingRuns) {
+  const std::string set = in_quotes(PENMIME_STUDIO_SET);
+  const std::string package = in_quotes(PENMIME_STUDIO_PACKAGE);
+  const std::string trace = in_quotes(std::string(PENMIME_TRACES) + "/fast_stroke.pen.csv");
+  const std::string bvh = in_quotes(test::fixture("stick_figure.bvh"));
+  const std::vector<std::string> commands = {
+      "export " + set + " -o ''",
+      "set new '' --name x",
+      "synth -o ''",
+      "run " + package + " --pen " + trace + " --log ''",
+      "run " + package + " --pen " + trace + " -o ''",
+      "metrics " + package + " --pen " + trace + " --report ''",
+      "retarget " + bvh + " --to " + bvh + " -o ''",
+      "build '" PENMIME_TRACES "/recipe.json' --data . -o ''",
+  };
+  for (const std::string& command : commands)
+    expect_refused(run_penmime(command), "empty path", command);
+  EXPECT_FALSE(fs::exists(".tmp-new"));
+}
+
+TEST_F(HostileArguments, SetNewNeverReplacesALink) {
+  fs::create_symlink(dir_ / "nowhere", dir_ / "link.pmset.sqlite");
+  expect_refused(run_penmime("set new " + in_quotes(dir_ / "link.pmset.sqlite") + " --name x"),
+                 "already exists");
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.pmset.sqlite"));
+  EXPECT_FALSE(fs::exists(dir_ / "nowhere"));
+  expect_refused(run_penmime("set new " + in_quotes(dir_ / "s.pmset.sqlite") + " --name 'a\tb'"),
+                 "the set's name has a control character");
+  EXPECT_FALSE(fs::exists(dir_ / "s.pmset.sqlite"));
+}
+
+TEST_F(HostileArguments, NotANumberIsNoFrameRateOrDuration) {
+  const std::string run = "run " + in_quotes(PENMIME_STUDIO_PACKAGE) + " --pen " +
+                          in_quotes(std::string(PENMIME_TRACES) + "/fast_stroke.pen.csv");
+  for (const char* option : {"--fps", "--max-duration"})
+    for (const char* value : {"nan", "inf", "-nan"})
+      expect_refused(run_penmime(run + " " + option + " " + value), "expected a number from",
+                     std::string(option) + " " + value);
+}
+
+TEST_F(HostileArguments, APenTraceOfAnotherVersionIsRefused) {
+  const std::string trace = file_text(std::string(PENMIME_TRACES) + "/fast_stroke.pen.csv");
+  const size_t version = trace.find("# penmime pen trace 1");
+  ASSERT_NE(version, std::string::npos);
+  for (const char* other : {"2", "1.5", "10"}) {
+    std::string changed = trace;
+    changed.replace(version, 21, std::string("# penmime pen trace ") + other);
+    write_text(dir_ / "t.pen.csv", changed);
+    expect_refused(run_penmime("run " + in_quotes(PENMIME_STUDIO_PACKAGE) + " --pen " +
+                               in_quotes(dir_ / "t.pen.csv")),
+                   "this penmime reads version 1 only", other);
+  }
+}
+
+TEST_F(HostileArguments, AHidReportLongerThanItsDescriptorSaysIsRefused) {
+  PENMIME_SHARED_OR_SKIP(path, "hid/wacom_pth660_v145.rdesc");
+  std::string hex = "10";
+  for (int k = 0; k < 26; ++k) hex += "00";
+  const std::string decode = "tablet decode " + in_quotes(path) + " --report ";
+  EXPECT_EQ(run_penmime(decode + hex).exit_code, 0);
+  for (int extra : {1, 5000, 60000}) {
+    std::string longer = hex;
+    for (int k = 0; k < extra; ++k) longer += "00";
+    expect_refused(run_penmime(decode + longer), "bytes, expected 27", std::to_string(extra));
+  }
+}
+
+TEST_F(HostileArguments, ASkeletonWithoutLegsIsTheInputsFault) {
+  write_text(dir_ / "snake.bvh",
+             "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition "
+             "Zrotation Xrotation Yrotation\n JOINT Spine\n {\n  OFFSET 0 10 0\n  CHANNELS 3 "
+             "Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 10 0\n  }\n }\n}\n"
+             "MOTION\nFrames: 3\nFrame Time: 0.033333\n0 90 0 0 0 0 0 0 0\n1 90 0 0 0 0 0 0 0\n"
+             "2 90 0 0 0 0 0 0 0\n");
+  const std::string set = in_quotes(dir_ / "s.pmset.sqlite");
+  ASSERT_EQ(run_penmime("set new " + set + " --name s").exit_code, 0);
+  const std::string before = file_text(dir_ / "s.pmset.sqlite");
+  expect_refused(run_penmime("set add " + set + " " + in_quotes(dir_ / "snake.bvh") +
+                             " --units 0.01 --module standing"),
+                 "leg");
+  EXPECT_TRUE(file_text(dir_ / "s.pmset.sqlite") == before);
+}
+
+TEST_F(HostileArguments, ABvhPaddedWithNulsIsRefusedAtTheFirstNul) {
+  const std::string bvh = file_text(test::fixture("stick_figure.bvh"));
+  const auto lines = std::count(bvh.begin(), bvh.end(), '\n');
+  write_text(dir_ / "padded.bvh", bvh + std::string(size_t{64} << 20, '\0'));
+  expect_refused(run_penmime("inspect " + in_quotes(dir_ / "padded.bvh")),
+                 "padded.bvh:" + std::to_string(lines + 1) + ": a NUL byte");
+}
+
+TEST_F(HostileArguments, AJointNameThatIsNotTextIsRefusedWithItsLine) {
+  std::string bvh = file_text(test::fixture("stick_figure.bvh"));
+  const size_t joint = bvh.find("JOINT ") + 6;
+  for (const std::string bad : {"Sp\xffine", "Sp\x1b[2Jine", "Sp\xc0\xafine"}) {
+    std::string changed = bvh;
+    changed.insert(joint, bad);
+    write_text(dir_ / "named.bvh", changed);
+    for (const char* command : {"inspect --json ", "fk "}) {
+      const test::CommandResult r = run_penmime(command + in_quotes(dir_ / "named.bvh"));
+      expect_refused(r, "JOINT's name ", command);
+      EXPECT_EQ(r.err.find("json.exception"), std::string::npos) << r.err;
+    }
+  }
+}
+
+// 1e7 cm is 100 km: beyond what a package holds, so import refuses it,
+// rather than export failing later (D3).
+TEST_F(HostileArguments, ARootBeyondThePackagesBoundsIsRefusedAtImport) {
+  const std::string set = in_quotes(dir_ / "s.pmset.sqlite");
+  ASSERT_EQ(run_penmime("set new " + set + " --name s").exit_code, 0);
+  const std::string before = file_text(dir_ / "s.pmset.sqlite");
+  for (const char* x : {"1e7", "1e30", "3.4e38"}) {
+    write_text(dir_ / "far.bvh", with_frames([&](const std::string& line) {
+                 return x + line.substr(line.find(' '));
+               }));
+    expect_refused(run_penmime("set add " + set + " " + in_quotes(dir_ / "far.bvh") +
+                               " --units 0.01 --module locomotion"),
+                   "beyond ±10000 m", x);
+  }
+  EXPECT_TRUE(file_text(dir_ / "s.pmset.sqlite") == before);
+}
+
+// Clips of 10 s a frame (the limit) make a basis whose scales exceed what a
+// package holds: export says so with exit code 2 and writes nothing.
+TEST_F(HostileArguments, AnExportTheRuntimeWouldRefuseIsTheSetsFault) {
+  const fs::path clips = dir_ / "clips";
+  ASSERT_EQ(run_penmime("synth -o " + in_quotes(clips)).exit_code, 0);
+  for (const char* name : {"walk", "run", "stand", "jump_high"}) {
+    std::string bvh = file_text(clips / (std::string(name) + ".bvh"));
+    const size_t at = bvh.find("Frame Time:");
+    bvh.replace(at, bvh.find('\n', at) - at, "Frame Time: 10");
+    write_text(clips / (std::string(name) + ".bvh"), bvh);
+  }
+  write_text(dir_ / "r.json", R"({"name": "t", "examples": [
+      {"file": "walk.bvh", "module": "locomotion", "segment": "cycle", "units": 0.01},
+      {"file": "run.bvh", "module": "locomotion", "segment": "cycle", "units": 0.01},
+      {"file": "stand.bvh", "module": "standing", "units": 0.01},
+      {"file": "jump_high.bvh", "module": "jump", "units": 0.01}]})");
+  const std::string set = in_quotes(dir_ / "s.pmset.sqlite");
+  ASSERT_EQ(run_penmime("build " + in_quotes(dir_ / "r.json") + " --data " + in_quotes(clips) +
+                        " -o " + set)
+                .exit_code,
+            0);
+  expect_refused(run_penmime("export " + set + " -o " + in_quotes(dir_ / "p.pmpkg")),
+                 "p.pmpkg: cannot export: the runtime would refuse this set");
+  EXPECT_FALSE(fs::exists(dir_ / "p.pmpkg"));
+}
+
+}  // namespace
+}  // namespace penmime

@@ -54,11 +54,20 @@ std::string file_uri(const std::string& path) {
 // A WAL database is read through its -shm file, which a reader must be able
 // to create. On a read-only folder or mount it cannot, so a file without a
 // -wal (every edit checkpoints it) is opened as immutable instead.
+// A -wal that holds changes needs the -shm beside it: on a read-only folder
+// without one, the set cannot be read, and reading it as immutable would
+// show it without those changes. Throws DatabaseError saying so.
 bool needs_immutable_open(const std::string& path) {
   const std::filesystem::path p(path);
   const std::filesystem::path folder = p.parent_path().empty() ? "." : p.parent_path();
+  if (::access(folder.c_str(), W_OK) == 0) return false;
   std::error_code ec;
-  return ::access(folder.c_str(), W_OK) != 0 && !std::filesystem::exists(path + "-wal", ec);
+  const uintmax_t wal = std::filesystem::file_size(path + "-wal", ec);
+  if (ec || wal == 0) return true;
+  if (std::filesystem::exists(path + "-shm", ec)) return false;
+  throw DatabaseError(path + ": its changes in " + path +
+                      "-wal cannot be read in a read-only folder (SQLite must create " + path +
+                      "-shm there); copy the set and its -wal file to a writable folder");
 }
 
 }  // namespace
@@ -67,7 +76,8 @@ Statement::Statement(sqlite3* db, std::string_view sql, const std::string& path)
     : db_(db), path_(&path) {
   if (sqlite3_prepare_v2(db, sql.data(), static_cast<int>(sql.size()), &stmt_, nullptr) !=
       SQLITE_OK)
-    fail(db, path, "cannot prepare '" + std::string(sql.substr(0, 60)) + "'");
+    // A table or column the schema has is missing: the statement is ours, the fault the file's.
+    fail(db, path, "the set is damaged or no penmime set");
 }
 
 Statement::Statement(Statement&& other) noexcept

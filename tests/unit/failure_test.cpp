@@ -285,6 +285,30 @@ TEST_F(Failure, ASetInAReadOnlyFolderIsReadAndNotWritten) {
   EXPECT_EQ(fs::directory_iterator(locked)->path().filename(), "studio.pmset.sqlite");
 }
 
+// Changes still in a -wal need a -shm that a read-only folder cannot get:
+// the commands say so instead of "not a penmime motion set" (R1), and change nothing.
+TEST_F(Failure, PendingChangesInAReadOnlyFolderAreNamedAsTheReason) {
+  const fs::path locked = dir_ / "read-only";
+  fs::create_directory(locked);
+  const std::string set = (locked / "studio.pmset.sqlite").string();
+  fs::copy_file(set_, set);
+  std::ofstream(set + "-wal", std::ios::binary) << std::string(4096, 'w');
+  fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                              fs::perms::group_exec | fs::perms::others_read |
+                              fs::perms::others_exec);
+  if (getuid() == 0) ASSERT_EQ(chmod(dir_.c_str(), 0755), 0);
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"set", "info", set},
+        {"set", "validate", set},
+        {"export", set, "-o", (dir_ / "p.pmpkg").string()}}) {
+    const ChildResult r = run(args, {.unprivileged = true});
+    EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.err;
+    expect_one_line_about(r.err, set);
+    EXPECT_NE(r.err.find("-wal cannot be read in a read-only folder"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(set + "-shm"));
+}
+
 // A tmpfs of its own under the test's folder, for the cases that need a
 // file system of a given size or mode. Skips visibly without the right to mount.
 class Tmpfs : public Failure {

@@ -28,12 +28,17 @@ float yaw_of(const Eigen::Vector3f& direction) {
   return std::copysign(angle, x);
 }
 
+CharacterFrame frame_under(const Eigen::Vector3f& pelvis_position, const Eigen::Vector3f& facing) {
+  CharacterFrame frame;
+  frame.ground_position = {pelvis_position.x(), pelvis_position.z()};
+  frame.yaw = yaw_of(facing);
+  return frame;
+}
+
 RootDecomposition decompose_root(const Eigen::Affine3f& pelvis_world,
                                  const Eigen::Vector3f& facing_in_pelvis) {
   RootDecomposition out;
-  const Eigen::Vector3f p = pelvis_world.translation();
-  out.frame.ground_position = {p.x(), p.z()};
-  out.frame.yaw = yaw_of(pelvis_world.linear() * facing_in_pelvis);
+  out.frame = frame_under(pelvis_world.translation(), pelvis_world.linear() * facing_in_pelvis);
   out.pelvis_in_frame = out.frame.to_world().inverse(Eigen::Isometry) * pelvis_world;
   return out;
 }

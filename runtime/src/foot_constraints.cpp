@@ -2,13 +2,10 @@
 
 #include <algorithm>
 
+#include "smoothstep.h"
+
 namespace penmime {
 namespace {
-
-float smoothstep(float x) {
-  x = std::clamp(x, 0.0f, 1.0f);
-  return x * x * (3 - 2 * x);
-}
 
 Eigen::Vector2f fading_offset(const FootLock& lock) {
   return (1 - smoothstep(lock.since_release / kFootRelease)) * lock.offset;

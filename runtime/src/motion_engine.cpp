@@ -15,6 +15,7 @@
 #include "penmime/posture_layer.h"
 #include "penmime/root_correction.h"
 #include "penmime/timewarp.h"
+#include "smoothstep.h"
 
 namespace penmime {
 namespace {
@@ -41,11 +42,6 @@ bool is_turn(ModuleKind kind) {
 bool is_step(ModuleKind kind) {
   return kind == ModuleKind::step_left || kind == ModuleKind::step_right ||
          kind == ModuleKind::step_back;
-}
-
-float smoothstep(float x) {
-  x = std::clamp(x, 0.0f, 1.0f);
-  return x * x * (3 - 2 * x);
 }
 
 float sanitised(float value, float previous) {

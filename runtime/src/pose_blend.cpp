@@ -275,12 +275,11 @@ RootSample frame_root(const Clip& clip, const Eigen::Quaternionf& parent_rotatio
     rotation = rotation * clip.rotation(frame, j);
   }
   rotation.normalize();
-  // decompose_root, written for this case: the frame sits under the pelvis,
-  // so the pelvis is straight above it.
+  // decompose_root's frame; the pelvis in it from the facing (the frame sits
+  // under the pelvis, so the pelvis is straight above it) as a quaternion.
   RootSample out;
-  out.frame.ground_position = {position.x(), position.z()};
   const Eigen::Vector3f facing = rotation * facing_in_pelvis;
-  out.frame.yaw = yaw_of(facing);
+  out.frame = frame_under(position, facing);
   // The rotation by -yaw about y from the facing's direction (cos, sin of
   // the yaw) by the half-angle formulas, instead of a sin and a cos.
   const float horizontal = std::sqrt(facing.x() * facing.x() + facing.z() * facing.z());

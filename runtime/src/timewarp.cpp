@@ -19,17 +19,6 @@ float example_time(const Example& example, double g) {
   return t0 + u * (t1 - t0);
 }
 
-float weighted_segment_duration(const Module& module, int segment, const float* weights) {
-  float weighted = 0, shortest = INFINITY;
-  for (size_t i = 0; i < module.examples.size(); ++i) {
-    const Example& e = module.examples[i];
-    const float d = knot_time(e, segment + 1) - knot_time(e, segment);
-    weighted += weights[i] * d;
-    if (d > 0) shortest = std::min(shortest, d);
-  }
-  return shortest == INFINITY ? 0.0f : std::max(weighted, 0.5f * shortest);
-}
-
 void KnotTable::reserve(int examples, int segments) {
   times_.reserve(static_cast<size_t>(examples) * (segments + 2));
 }

@@ -77,23 +77,7 @@ class Durability : public ::testing::Test {
   // Runs penmime with `args`; kills it with SIGKILL after `kill_after_us`
   // microseconds unless that is negative. Returns the exit code, or -1 when killed.
   int run(const std::vector<std::string>& args, long kill_after_us) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-      std::vector<char*> argv{const_cast<char*>("penmime")};
-      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      freopen("/dev/null", "w", stdout);
-      freopen("/dev/null", "w", stderr);
-      execv(PENMIME_CLI, argv.data());
-      _exit(127);
-    }
-    if (kill_after_us >= 0) {
-      std::this_thread::sleep_for(std::chrono::microseconds(kill_after_us));
-      kill(pid, SIGKILL);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return test::run_penmime_child(args, {.kill_after_us = kill_after_us});
   }
 
   std::vector<std::string> add_args(const std::string& set) const {

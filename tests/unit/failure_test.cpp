@@ -25,27 +25,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string file_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// How the child penmime runs.
-struct ChildOptions {
-  long kill_after_us = -1;  // SIGKILL after this long; never when negative
-  rlim_t file_size_limit = RLIM_INFINITY;
-  bool unprivileged = false;  // as nobody when the test runs as root (root ignores modes)
-  std::string source_date_epoch = "1";
-};
+using test::ChildOptions;
+using test::file_contents;
+using test::kNobody;
 
 struct ChildResult {
   int exit_code = -1;  // -1 when killed
   std::string err;
 };
-
-constexpr uid_t kNobody = 65534;
 
 // Every row of every table as text: equal dumps mean equal sets.
 std::string dump(const std::string& path) {
@@ -100,34 +87,12 @@ class Failure : public ::testing::Test {
 
  public:
   // Public: the read-only checks below run it for several fixtures.
-  ChildResult run(const std::vector<std::string>& args, const ChildOptions& options = {}) {
-    const std::string err_path = (dir_ / "stderr.txt").string();
-    const pid_t pid = fork();
-    if (pid == 0) {
-      std::vector<char*> argv{const_cast<char*>("penmime")};
-      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      freopen("/dev/null", "w", stdout);
-      freopen(err_path.c_str(), "w", stderr);
-      setenv("SOURCE_DATE_EPOCH", options.source_date_epoch.c_str(), 1);
-      if (options.file_size_limit != RLIM_INFINITY) {
-        // write() past the limit then fails with EFBIG instead of killing the process.
-        signal(SIGXFSZ, SIG_IGN);
-        const rlimit limit{options.file_size_limit, options.file_size_limit};
-        if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(126);
-      }
-      if (options.unprivileged && getuid() == 0 && (setgid(kNobody) != 0 || setuid(kNobody) != 0))
-        _exit(126);
-      execv(PENMIME_CLI, argv.data());
-      _exit(127);
-    }
-    if (options.kill_after_us >= 0) {
-      std::this_thread::sleep_for(std::chrono::microseconds(options.kill_after_us));
-      kill(pid, SIGKILL);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, file_bytes(err_path)};
+  // Its stderr kept; SOURCE_DATE_EPOCH 1 unless `options` says otherwise.
+  ChildResult run(const std::vector<std::string>& args, ChildOptions options = {}) {
+    options.stderr_path = (dir_ / "stderr.txt").string();
+    if (options.source_date_epoch.empty()) options.source_date_epoch = "1";
+    const int exit_code = test::run_penmime_child(args, options);
+    return {exit_code, file_contents(options.stderr_path)};
   }
 
  protected:
@@ -154,13 +119,13 @@ TEST_F(Failure, KilledExportNeverLeavesACorruptPackage) {
   const fs::path out = dir_ / "out.pmpkg";
   // The old package and the new one differ in their build time only.
   ASSERT_EQ(run({"export", set_, "-o", out.string()}, {.source_date_epoch = "1"}).exit_code, 0);
-  const std::string old_bytes = file_bytes(out);
+  const std::string old_bytes = file_contents(out);
   const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(run({"export", set_, "-o", out.string()}, {.source_date_epoch = "2"}).exit_code, 0);
   const long full = long(std::chrono::duration_cast<std::chrono::microseconds>(
                              std::chrono::steady_clock::now() - start)
                              .count());
-  const std::string new_bytes = file_bytes(out);
+  const std::string new_bytes = file_contents(out);
   ASSERT_NE(old_bytes, new_bytes);
 
   std::mt19937 random(2026);
@@ -179,7 +144,7 @@ TEST_F(Failure, KilledExportNeverLeavesACorruptPackage) {
       ++absent;
       continue;
     }
-    const std::string bytes = file_bytes(out);
+    const std::string bytes = file_contents(out);
     if (bytes == new_bytes) {
       ++replaced;
     } else {
@@ -219,13 +184,13 @@ TEST_F(Failure, ExportIntoAReadOnlyFolderSaysSoAndWritesNothing) {
 TEST_F(Failure, ExportOnAFullDiskKeepsTheOldPackage) {
   const fs::path out = dir_ / "out.pmpkg";
   ASSERT_EQ(run({"export", set_, "-o", out.string()}).exit_code, 0);
-  const std::string old_bytes = file_bytes(out);
+  const std::string old_bytes = file_contents(out);
   // Room for a quarter of the package: the write fails with EFBIG part way.
   const ChildResult r = run({"export", set_, "-o", out.string()},
                             {.file_size_limit = old_bytes.size() / 4, .source_date_epoch = "2"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   expect_one_line_about(r.err, out.string());
-  EXPECT_EQ(file_bytes(out), old_bytes);
+  EXPECT_EQ(file_contents(out), old_bytes);
   EXPECT_EQ(temporary_files(dir_), std::vector<std::string>{});
 }
 

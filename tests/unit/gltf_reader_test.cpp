@@ -50,11 +50,6 @@ const MeshPrimitive& mesh_named(const Asset& asset, const std::string& name) {
   throw std::runtime_error("no mesh " + name);
 }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 Eigen::Quaternionf about(float degrees, const Vector3f& axis) {
   return Eigen::Quaternionf(Eigen::AngleAxisf(degrees * float(M_PI) / 180.0f, axis));
 }
@@ -178,7 +173,7 @@ TEST(GltfRobotExpressive, RigidMeshesFollowTheirParentJoint) {
 TEST(GltfRobotExpressive, RecordsSourceAndContentHash) {
   PENMIME_SHARED_OR_SKIP(path, "gltf/RobotExpressive.glb");
   const Asset asset = read_gltf(path);
-  const std::string bytes = read_file(path);
+  const std::string bytes = test::file_contents(path);
   EXPECT_EQ(asset.path, path);
   EXPECT_EQ(asset.format, SourceFormat::gltf);
   EXPECT_EQ(asset.content_hash, content_hash(bytes.data(), bytes.size()));
@@ -472,7 +467,7 @@ TEST(GltfBadFiles, MissingFileNamesThePathAndTheReason) {
 // out-of-bounds read (run under PENMIME_SANITIZE to see the latter).
 TEST(GltfBadFiles, TruncatedRealFileIsRefused) {
   PENMIME_SHARED_OR_SKIP(path, "gltf/CesiumMan.glb");
-  const std::string bytes = read_file(path);
+  const std::string bytes = test::file_contents(path);
   const std::filesystem::path cut = std::filesystem::temp_directory_path() /
                                     ("penmime-gltf-cut-" + std::to_string(::getpid()) + ".glb");
   for (size_t size : {size_t(0), size_t(11), size_t(20), size_t(1000), bytes.size() / 2,

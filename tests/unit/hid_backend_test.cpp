@@ -24,11 +24,6 @@ namespace {
 
 using Bytes = std::vector<uint8_t>;
 
-Bytes read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 class TempDir {
  public:
   TempDir() {
@@ -241,7 +236,7 @@ class TabletBackend : public testing::Test {
   void SetUp() override {
     const std::string path = test::shared_data("hid/wacom_pth660_v145.rdesc");
     if (path.empty()) GTEST_SKIP() << "shared test data not found: " PENMIME_SHARED_DATA "/hid";
-    wacom_ = read_bytes(path);
+    wacom_ = test::read_bytes(path);
   }
   Bytes wacom_;
   FakeHidLayer hid_;

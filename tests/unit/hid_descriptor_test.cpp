@@ -20,11 +20,6 @@ namespace {
 
 using Bytes = std::vector<uint8_t>;
 
-Bytes read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 std::string parse_error(const Bytes& bytes) {
   try {
     parse_hid_descriptor(bytes);
@@ -116,7 +111,7 @@ class WacomDescriptor : public testing::TestWithParam<WacomTablet> {};
 
 TEST_P(WacomDescriptor, ReportSizesMatchTheReadme) {
   PENMIME_SHARED_OR_SKIP(path, "hid");
-  const HidDescriptor d = parse_hid_descriptor(read_bytes(path + "/../" + GetParam().file));
+  const HidDescriptor d = parse_hid_descriptor(test::read_bytes(path + "/../" + GetParam().file));
   EXPECT_TRUE(d.uses_report_ids);
   EXPECT_EQ(report_sizes(d, HidReportType::input), GetParam().input_reports);
   EXPECT_EQ(report_sizes(d, HidReportType::feature), GetParam().feature_reports);
@@ -126,7 +121,7 @@ TEST_P(WacomDescriptor, ReportSizesMatchTheReadme) {
 TEST_P(WacomDescriptor, EveryPenFieldSitsWhereTheReadmeSays) {
   PENMIME_SHARED_OR_SKIP(path, "hid");
   const PenDecoder pen =
-      build_pen_decoder(parse_hid_descriptor(read_bytes(path + "/../" + GetParam().file)));
+      build_pen_decoder(parse_hid_descriptor(test::read_bytes(path + "/../" + GetParam().file)));
   ASSERT_EQ(pen.layouts.size(), 1u) << "one pen report";
   const PenLayout& layout = pen.layouts[0];
   EXPECT_EQ(layout.report_id, 16);
@@ -152,7 +147,7 @@ TEST_P(WacomDescriptor, EveryPenFieldSitsWhereTheReadmeSays) {
 TEST_P(WacomDescriptor, AllTabletsHave200CountsPerMm) {
   PENMIME_SHARED_OR_SKIP(path, "hid");
   const PenDecoder pen =
-      build_pen_decoder(parse_hid_descriptor(read_bytes(path + "/../" + GetParam().file)));
+      build_pen_decoder(parse_hid_descriptor(test::read_bytes(path + "/../" + GetParam().file)));
   ASSERT_TRUE(pen.has_pen());
   const PenLayout& l = pen.layouts[0];
   EXPECT_DOUBLE_EQ(l.field(PenRole::x)->scale, 0.005);
@@ -193,7 +188,7 @@ struct WacomPen {
 
 PenDecoder pth660() {
   const std::string path = test::shared_data("hid/wacom_pth660_v145.rdesc");
-  return build_pen_decoder(parse_hid_descriptor(read_bytes(path)));
+  return build_pen_decoder(parse_hid_descriptor(test::read_bytes(path)));
 }
 
 TEST(WacomReport, DecodesPositionPressureTiltAndTwistInPhysicalUnits) {
@@ -514,7 +509,7 @@ INSTANTIATE_TEST_SUITE_P(Descriptors, MalformedDescriptor, testing::ValuesIn(kMa
 
 TEST(HidDescriptor, TruncatedRealDescriptorsFailCleanlyOrLackThePen) {
   PENMIME_SHARED_OR_SKIP(path, "hid/wacom_pth660_v145.rdesc");
-  const Bytes whole = read_bytes(path);
+  const Bytes whole = test::read_bytes(path);
   constexpr size_t kStylusCollectionEnd = 0x105;  // README: 0x104 C0
   int rejected = 0;
   for (size_t n = 1; n < whole.size(); ++n) {
@@ -534,7 +529,7 @@ TEST(HidDescriptor, TruncatedRealDescriptorsFailCleanlyOrLackThePen) {
 // past a report (checked under the sanitizer build).
 TEST(HidDescriptor, CorruptedDescriptorsNeverCrashTheParserOrDecoder) {
   PENMIME_SHARED_OR_SKIP(path, "hid/wacom_pth860_v145.rdesc");
-  const Bytes whole = read_bytes(path);
+  const Bytes whole = test::read_bytes(path);
   std::mt19937 random(6);
   int parsed = 0;
   for (int trial = 0; trial < 3000; ++trial) {

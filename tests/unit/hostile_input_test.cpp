@@ -33,13 +33,6 @@ std::string in_quotes(const fs::path& p) {
   return "'" + p.string() + "'";
 }
 
-std::string file_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 void write_text(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
@@ -126,7 +119,7 @@ TEST_F(HostileInput, AFlatHierarchyAtTheJointLimitInspectsAndRunsFk) {
 // ---- item 10: BOM, control characters, long lines, LFS pointers ----------
 
 TEST_F(HostileInput, AByteOrderMarkStartsABvhAndAPenTrace) {
-  const std::string bvh = file_text(test::fixture("stick_figure.bvh"));
+  const std::string bvh = test::file_contents(test::fixture("stick_figure.bvh"));
   write_text(dir_ / "bom.bvh", "\xEF\xBB\xBF" + bvh);
   const auto r = run_penmime("inspect " + in_quotes(dir_ / "bom.bvh"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -163,7 +156,8 @@ class GltfJson : public HostileInput {
  protected:
   // The cubic_rotation fixture with `change` applied to its JSON, imported.
   std::string import_changed(const std::function<void(nlohmann::json&)>& change) {
-    nlohmann::json doc = nlohmann::json::parse(file_text(test::fixture("cubic_rotation.gltf")));
+    nlohmann::json doc =
+        nlohmann::json::parse(test::file_contents(test::fixture("cubic_rotation.gltf")));
     change(doc);
     const fs::path path = dir_ / "changed.gltf";
     write_text(path, doc.dump());
@@ -219,7 +213,7 @@ TEST_F(HostileInput, UnitsThatAreNoScaleAreRefused) {
 }
 
 TEST_F(HostileInput, PositionsTooLargeInMetresAreRefused) {
-  std::string bvh = file_text(test::fixture("stick_figure.bvh"));
+  std::string bvh = test::file_contents(test::fixture("stick_figure.bvh"));
   // The root's Xposition of every frame line becomes 3e38 (a float, in the file's units).
   std::istringstream in(bvh);
   std::string line, out;
@@ -269,7 +263,8 @@ TEST(HostileRecipe, ParameterAndConfigValuesOutOfBoundsAreRefused) {
       << param;
   EXPECT_NE(param.find("1e+308"), std::string::npos) << param;
   const std::string config = recipe_error(recipe_with("", R"("config": {"speed_gain": 1e308}, )"));
-  EXPECT_NE(config.find("hostile.json: config.speed_gain: speed_gain: 1e+308 is outside 0 to 1"), std::string::npos)
+  EXPECT_NE(config.find("hostile.json: config.speed_gain: speed_gain: 1e+308 is outside 0 to 1"),
+            std::string::npos)
       << config;
   const std::string alpha = recipe_error(recipe_with("", R"("config": {"filter_alpha": 2}, )"));
   EXPECT_NE(alpha.find("filter_alpha: 2 is outside 0.001 to 1"), std::string::npos) << alpha;
@@ -292,8 +287,9 @@ TEST_F(HostileInput, ALinkInTheDataFolderToAFileOutsideIsRefused) {
   fs::copy_file(test::fixture("stick_figure.bvh"), dir_ / "outside.bvh");
   fs::create_symlink(dir_ / "outside.bvh", dir_ / "data" / "walk.bvh");
   write_text(dir_ / "recipe.json", R"({"examples": [{"file": "walk.bvh", "module": "standing"}]})");
-  const auto r = run_penmime("build " + in_quotes(dir_ / "recipe.json") + " --data " +
-                             in_quotes(dir_ / "data") + " -o " + in_quotes(dir_ / "out.pmset.sqlite"));
+  const auto r =
+      run_penmime("build " + in_quotes(dir_ / "recipe.json") + " --data " +
+                  in_quotes(dir_ / "data") + " -o " + in_quotes(dir_ / "out.pmset.sqlite"));
   expect_refused(r, "leads outside --data");
   EXPECT_FALSE(fs::exists(dir_ / "out.pmset.sqlite"));
 }
@@ -382,7 +378,7 @@ TEST_F(HostileInput, AFifoIsRefusedWithoutBlocking) {
 TEST_F(HostileInput, SynthRefusesAFileAsItsFolder) {
   write_text(dir_ / "file", "x");
   expect_refused(run_penmime("synth -o " + in_quotes(dir_ / "file")), "is not a folder");
-  EXPECT_EQ(file_text(dir_ / "file"), "x");
+  EXPECT_EQ(test::file_contents(dir_ / "file"), "x");
 }
 
 }  // namespace

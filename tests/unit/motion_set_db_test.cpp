@@ -34,13 +34,6 @@ std::string in_quotes(const char* s) {
   return in_quotes(std::string(s));
 }
 
-std::string file_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string bandai(const std::string& name) {
   return test::shared_data("mocap/bandai-1/dataset-1_" + name + "_001.bvh");
 }
@@ -216,40 +209,40 @@ TEST_F(MotionSetCommands, SameRecipeGivesByteIdenticalPackages) {
     EXPECT_EQ(r.exit_code, 0) << r.err;
   }
   unsetenv("SOURCE_DATE_EPOCH");
-  EXPECT_FALSE(file_bytes(packages[0]).empty());
-  EXPECT_EQ(file_bytes(packages[0]), file_bytes(packages[1]));
+  EXPECT_FALSE(test::file_contents(packages[0]).empty());
+  EXPECT_EQ(test::file_contents(packages[0]), test::file_contents(packages[1]));
   EXPECT_EQ(load_package_file(packages[0]).set->provenance.build_time, 1700000000);
 }
 
 TEST_F(MotionSetCommands, ReAddingTheSameFileChangesNothingAndSaysSo) {
   const std::string set = walk_set();
-  const std::string before = file_bytes(set);
+  const std::string before = test::file_contents(set);
   const auto r = run("set add " + in_quotes(set) + " " + in_quotes(bandai("walk_feminine")));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, ::testing::HasSubstr("already in the set (no change)"));
   EXPECT_EQ(info(set)["clips"].size(), 1u);
-  EXPECT_EQ(file_bytes(set), before);
+  EXPECT_EQ(test::file_contents(set), before);
 }
 
 TEST_F(MotionSetCommands, AnotherSkeletonIsRefusedNamingTheFirstDifferingJoint) {
   const std::string set = walk_set();
   const std::string cmu = test::shared_data("mocap/cmu/131_02.bvh");
   if (cmu.empty()) GTEST_SKIP() << "no CMU data";
-  const std::string before = file_bytes(set);
+  const std::string before = test::file_contents(set);
   const auto r = run("set add " + in_quotes(set) + " " + in_quotes(cmu));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err,
             "penmime: " + cmu +
                 ": clip '131_02' has another skeleton than the set: joint 0 is 'Hips', the set's "
                 "is 'joint_Root'\n");
-  EXPECT_EQ(file_bytes(set), before);
+  EXPECT_EQ(test::file_contents(set), before);
 }
 
 // Each bad request gives one line, exit code 2, and leaves the file as it was.
 TEST_F(MotionSetCommands, BadRequestsChangeNothing) {
   const std::string set = walk_set();
   const std::string walk = in_quotes(bandai("walk_feminine"));
-  const std::string before = file_bytes(set);
+  const std::string before = test::file_contents(set);
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"set add " + in_quotes(set) + " " + in_quotes(path("missing.bvh")),
        path("missing.bvh") + ": no such file"},
@@ -282,7 +275,7 @@ TEST_F(MotionSetCommands, BadRequestsChangeNothing) {
     const auto r = run(args);
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_EQ(r.err, line + "\n");
-    EXPECT_EQ(file_bytes(set), before);
+    EXPECT_EQ(test::file_contents(set), before);
   }
 }
 

@@ -18,11 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_penmime;
 
-std::string bytes_of(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 std::string q(const fs::path& p) {
   return "'" + p.string() + "'";
 }
@@ -44,12 +39,12 @@ struct Inputs {
 
 // Runs `args`; expects exit 2 with `message` on stderr and `kept` unchanged.
 void expect_refused(const std::string& args, const fs::path& kept, const std::string& message) {
-  const std::string before = bytes_of(kept);
+  const std::string before = test::file_contents(kept);
   const auto r = run_penmime(args);
   EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
   EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_EQ(bytes_of(kept), before) << args;
+  EXPECT_EQ(test::file_contents(kept), before) << args;
 }
 
 const std::string kSame = "is also an input of this command; choose another output";

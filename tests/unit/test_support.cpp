@@ -1,10 +1,14 @@
 #include "test_support.h"
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
+#include <iterator>
+#include <thread>
 
 namespace penmime::test {
 
@@ -27,13 +31,6 @@ std::filesystem::path fresh_test_dir(const std::string& prefix) {
   return dir;
 }
 
-static std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 CommandResult run_penmime(const std::string& args) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("penmime-test-" + std::to_string(::getpid()) + "-" +
@@ -45,10 +42,50 @@ CommandResult run_penmime(const std::string& args) {
   const int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(dir / "out");
-  r.err = slurp(dir / "err");
+  r.out = file_contents(dir / "out");
+  r.err = file_contents(dir / "err");
   std::filesystem::remove_all(dir);
   return r;
+}
+
+int run_penmime_child(const std::vector<std::string>& args, const ChildOptions& options) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>("penmime")};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    freopen(options.stderr_path.empty() ? "/dev/null" : options.stderr_path.c_str(), "w", stderr);
+    if (!options.source_date_epoch.empty())
+      setenv("SOURCE_DATE_EPOCH", options.source_date_epoch.c_str(), 1);
+    if (options.file_size_limit != RLIM_INFINITY) {
+      // write() past the limit then fails with EFBIG instead of killing the process.
+      signal(SIGXFSZ, SIG_IGN);
+      const rlimit limit{options.file_size_limit, options.file_size_limit};
+      if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(126);
+    }
+    if (options.unprivileged && getuid() == 0 && (setgid(kNobody) != 0 || setuid(kNobody) != 0))
+      _exit(126);
+    execv(PENMIME_CLI, argv.data());
+    _exit(127);
+  }
+  if (options.kill_after_us >= 0) {
+    std::this_thread::sleep_for(std::chrono::microseconds(options.kill_after_us));
+    kill(pid, SIGKILL);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::vector<uint8_t> read_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string file_contents(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 }  // namespace penmime::test

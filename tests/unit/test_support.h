@@ -3,8 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace penmime::test {
 
@@ -24,6 +28,24 @@ struct CommandResult {
 };
 // Runs the `penmime` command with `args` (already shell-quoted as needed).
 CommandResult run_penmime(const std::string& args);
+
+// How run_penmime_child runs the command.
+struct ChildOptions {
+  long kill_after_us = -1;  // SIGKILL after this long; never when negative
+  rlim_t file_size_limit = RLIM_INFINITY;
+  bool unprivileged = false;      // as nobody when the test runs as root (root ignores modes)
+  std::string source_date_epoch;  // SOURCE_DATE_EPOCH in the child's environment, unless empty
+  std::string stderr_path;        // where its stderr goes; empty: /dev/null (stdout always)
+};
+inline constexpr uid_t kNobody = 65534;
+// Runs `penmime` with `args` in a forked child, no shell between (the tests
+// that kill it or limit it need its own pid). Returns its exit code, or -1
+// when it was killed.
+int run_penmime_child(const std::vector<std::string>& args, const ChildOptions& options = {});
+
+// A whole file, as bytes or as a string (empty when it cannot be read).
+std::vector<uint8_t> read_bytes(const std::filesystem::path& path);
+std::string file_contents(const std::filesystem::path& path);
 
 }  // namespace penmime::test
 

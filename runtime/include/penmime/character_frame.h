@@ -45,6 +45,11 @@ inline float atan_over_x(float x2) {
 // of a figure update).
 float yaw_of(const Eigen::Vector3f& direction);
 
+// The character frame under a pelvis at `pelvis_position` (world) whose
+// facing points along `facing` (world; its y is ignored): the ground
+// position and yaw every root decomposition takes.
+CharacterFrame frame_under(const Eigen::Vector3f& pelvis_position, const Eigen::Vector3f& facing);
+
 // Splits the pelvis world transform. `facing_in_pelvis` is the direction, in
 // the pelvis's local space, that points where the figure faces.
 RootDecomposition decompose_root(const Eigen::Affine3f& pelvis_world,

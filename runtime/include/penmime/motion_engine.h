@@ -20,11 +20,6 @@
 
 namespace penmime {
 
-// Parameter values indexed by Parameter (DESIGN §4 units: m/s, degrees or
-// degrees per second, degrees, degrees, metres, metres). A module reads the
-// ones it blends over and the posture layer the rest of tilt/bend_stretch/duck.
-using ParameterValues = std::array<float, kParameterCount>;
-
 // Height of the ground under world (x, z); `user` is EngineOptions::ground_user.
 using GroundHeight = float (*)(const void* user, float x, float z);
 

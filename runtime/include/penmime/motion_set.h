@@ -37,6 +37,11 @@ inline constexpr int kModuleKindCount = 9;
 enum class Parameter : uint8_t { speed, angle, tilt, bend_stretch, duck, height };
 inline constexpr int kParameterCount = 6;
 
+// Parameter values indexed by Parameter (DESIGN §4 units: m/s, degrees or
+// degrees per second, degrees, degrees, metres, metres). A module reads the
+// ones it blends over and the posture layer the rest of tilt/bend_stretch/duck.
+using ParameterValues = std::array<float, kParameterCount>;
+
 enum class KeyframeKind : uint8_t { left_down, left_up, right_down, right_up, takeoff, landing };
 inline constexpr int kKeyframeKindCount = 6;
 
@@ -160,15 +165,15 @@ struct Module {
 
 // Pen interface configuration (DESIGN §7): gains, thresholds and filters.
 struct InterfaceConfig {
-  float filter_alpha = 0.1f;            // Eq. 1 of the paper
-  float responsive_alpha = 0.5f;        // the responsive pressure filter
-  float speed_gain = 0.02f;             // figure m/s per pen mm/s
-  float move_threshold = 10.0f;         // pen mm/s below which the figure stands
-  float jump_threshold = 0.05f;  // high-passed pressure (its peak over a press) that makes a jump
-  float jump_gain = 0.4f;        // metres of jump height per unit of the press's peak pressure
-  float jump_max_press = 0.5f;   // s: a press held longer is a duck, never a jump
-  float duck_gain = 0.4f;               // metres of pelvis drop at full pressure
-  float tilt_gain = 1.0f;               // lean degrees per pen tilt degree
+  float filter_alpha = 0.1f;      // Eq. 1 of the paper
+  float responsive_alpha = 0.5f;  // the responsive pressure filter
+  float speed_gain = 0.02f;       // figure m/s per pen mm/s
+  float move_threshold = 10.0f;   // pen mm/s below which the figure stands
+  float jump_threshold = 0.05f;   // high-passed pressure (its peak over a press) that makes a jump
+  float jump_gain = 0.4f;         // metres of jump height per unit of the press's peak pressure
+  float jump_max_press = 0.5f;    // s: a press held longer is a duck, never a jump
+  float duck_gain = 0.4f;         // metres of pelvis drop at full pressure
+  float tilt_gain = 1.0f;         // lean degrees per pen tilt degree
   float turn_angle_threshold = 120.0f;  // degrees between facing and pen that turn a walk around
   float turn_gain = 1.5f;  // locomotion turning rate, deg/s per degree between facing and pen
   // Turn in place: a forward motion of at most this many mm (at any speed)

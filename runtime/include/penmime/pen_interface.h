@@ -11,7 +11,6 @@
 #include <span>
 
 #include "penmime/character_frame.h"
-#include "penmime/motion_engine.h"
 #include "penmime/motion_set.h"
 #include "penmime/pen_filter.h"
 #include "penmime/pen_sample.h"

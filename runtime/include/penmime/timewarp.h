@@ -26,11 +26,6 @@ float knot_time(const Example& example, int knot);
 // Time of `example` at generic time `g` in [0, segment_count].
 float example_time(const Example& example, double g);
 
-// Sum over examples of weight * segment duration. Negative weights could make it
-// vanish or turn negative, so it is kept at least half the shortest non-empty
-// duration of that segment among the examples; 0 only when it is empty in all.
-float weighted_segment_duration(const Module& module, int segment, const float* weights);
-
 // knot_time of every example of one module at every knot: what an engine
 // reads each frame instead of the examples' keyframes. The same results as
 // the functions above.
@@ -56,6 +51,10 @@ class KnotTable {
     const float* knots = &times_[static_cast<size_t>(example) * stride_ + at.segment];
     return knots[0] + at.u * (knots[1] - knots[0]);
   }
+  // Sum over examples of weight * segment duration. Negative weights could
+  // make it vanish or turn negative, so it is kept at least half the shortest
+  // non-empty duration of that segment among the examples; 0 only when it is
+  // empty in all.
   float weighted_segment_duration(int segment, const float* weights) const;
 
  private:

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 
+#include "cpu_clones.h"
+#include "engine_state.h"
+#include "penmime/leg_ik.h"
 #include "smoothstep.h"
 
 namespace penmime {
@@ -28,6 +31,49 @@ Eigen::Vector3f foot_target(FootLock& lock, bool contact, const Eigen::Vector3f&
   const Eigen::Vector2f at =
       lock.held ? lock.anchor : Eigen::Vector2f(ground + fading_offset(lock));
   return {at.x(), drawn.y(), at.y()};
+}
+
+// The engine's use of the above, each update after the blended pose is placed.
+
+// Whether the leg reaches its ankle moved by `shift`, or nearly: a foot
+// pulled up to 2% of the leg's length (the IK straightens the leg, the foot
+// gives a little) is still held.
+bool MotionEngine::State::within_reach(const Leg& leg, const Eigen::Vector3f& shift) const {
+  const Eigen::Vector3f hip = world[leg.hip].translation(), knee = world[leg.knee].translation(),
+                        ankle = world[leg.ankle].translation();
+  const float length = (knee - hip).norm() + (ankle - knee).norm();
+  return (ankle + shift - hip).norm() <= 1.02f * length;
+}
+
+// Each foot's contact point goes where the blend drew it before the duck
+// lowered the pelvis, on the terrain under it; held while in contact, let go
+// when the leg cannot reach it.
+PENMIME_CPU_CLONES void MotionEngine::State::plant_feet(float duck, float dt) {
+  const float ground_here = ground(frame.ground_position.x(), frame.ground_position.y());
+  const Eigen::Vector3f bend_axis = frame.facing().cross(Eigen::Vector3f::UnitY());
+  for (int f = 0; f < 2; ++f) {
+    if (!leg_solvable[f]) continue;
+    const Leg& leg = set->legs[f];
+    const Eigen::Vector3f point = world[contact_joint[f]].translation();
+    Eigen::Vector3f drawn = point;
+    drawn.y() += duck + ground(point.x(), point.z()) - ground_here;
+    Eigen::Vector3f target = drawn;
+    FootLock& lock = locks[f];
+    if (!contacts[f]) lock.overreached = false;
+    if (options.foot_constraints) {
+      target = foot_target(lock, contacts[f] && !lock.overreached, drawn, dt);
+      if (lock.held && !within_reach(leg, target - point)) {
+        lock.overreached = true;
+        target = foot_target(lock, false, drawn, 0);
+      }
+      contacts[f] = contacts[f] && !lock.overreached;
+    } else {
+      lock = {};
+    }
+    if ((target - point).squaredNorm() < 1e-10f) continue;
+    const Eigen::Vector3f ankle = target - (point - world[leg.ankle].translation());
+    solve_leg_ik(set->skeleton, leg, below_hip[f], ankle, bend_axis, pose, world);
+  }
 }
 
 }  // namespace penmime

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "cpu_clones.h"
+#include "engine_state.h"
 #include "penmime/blend_weights.h"
-#include "penmime/foot_constraints.h"
 #include "penmime/forward_kinematics.h"
 #include "penmime/leg_ik.h"
 #include "penmime/pose_blend.h"
@@ -20,7 +20,6 @@
 namespace penmime {
 namespace {
 
-constexpr int kMaxEvents = 16;
 // Timewarp pieces one advance may take (segment ends, wraps): bounds the work
 // for a degenerate set whose segments are all empty.
 constexpr int kMaxPieces = 64;
@@ -86,123 +85,7 @@ std::array<float, 3> layer_coverage(const Module& m) {
   return out;
 }
 
-// The blended motion in the character frame, before the posture layer and the
-// IK: what the engine draws, and what a transition holds as its extra example.
-// Its local transforms are in State::pose until the posture layer applies
-// (State::held_pose for the held one); the pelvis's entry there is replaced
-// by the two below.
-struct Blend {
-  Eigen::Quaternionf pelvis_rotation = Eigen::Quaternionf::Identity();
-  Eigen::Vector3f pelvis_offset = Eigen::Vector3f::Zero();
-  Eigen::Vector2f velocity = Eigen::Vector2f::Zero();  // (x, z) m/s in the character frame
-  float yaw_rate = 0;                                  // rad/s
-  std::array<float, 2> contact{};                      // weighted contact votes per foot
-  std::array<float, 3> layer{};                        // posture layer share per kPosture
-};
-
 }  // namespace
-
-struct MotionEngine::State {
-  const MotionSet* set = nullptr;
-  EngineOptions options;
-
-  // Set-up, fixed for the engine's life.
-  std::vector<int> root_chain;  // root .. pelvis
-  // Local transforms of the joints above the pelvis, from the set's first
-  // example: not blended (examples may disagree on them, e.g. a static root
-  // turned differently), the pelvis's local transform absorbs them.
-  std::vector<Eigen::Quaternionf> above_pelvis_rotation;
-  std::vector<Eigen::Vector3f> above_pelvis_translation;
-  // They make the pelvis's parent fixed: its world transform's inverse (rigid).
-  Eigen::Affine3f pelvis_parent_inverse = Eigen::Affine3f::Identity();
-  Eigen::Quaternionf pelvis_parent_inverse_rotation = Eigen::Quaternionf::Identity();
-  std::vector<int> spine;  // the joints the posture layer leans
-  std::array<std::vector<int>, 2> below_hip;
-  std::array<bool, 2> leg_solvable{};
-  std::array<int, 2> contact_joint{};
-  Eigen::Affine3f root_parent = Eigen::Affine3f::Identity();
-  float pelvis_height = 1;
-
-  // The current module and where in its cycle.
-  const Module* module = nullptr;
-  double g = 0;  // generic time, knots 0..segment_count
-  ModuleKind return_to = ModuleKind::standing;
-  bool pending_set = false;
-  ModuleKind pending = ModuleKind::standing;
-  ParameterValues params{};    // as set
-  ParameterValues smoothed{};  // what the posture layer uses
-  ParameterValues frozen{};    // a jump's or a turn's parameters, from its start
-  bool jump_queued = false;    // request_jump's, until a boundary takes it
-  float jump_height = 0, jump_queued_at = 0;
-  float taken_jump_height = NAN;  // the queued jump's height, from next_module to start
-  float turn_target = 0;          // a turn's: the yaw it ends at, radians
-  std::vector<float> target;      // the basis's weights at the parameters
-  std::vector<float> weights;     // filtered toward target: what the module blends with
-  bool weights_settled = false;   // false: jump straight to the target (a module's start)
-  std::vector<int> active;        // examples blended this frame
-  std::vector<float> active_weight;
-  // Where the active examples' clips are at generic time sampled_g (the end
-  // of the last root step), for blend_pose; stale once `active` changes.
-  std::vector<FrameSample> active_at;
-  double sampled_g = -1;
-  // The last blend_pose's examples, where in their clips and their weights
-  // with the held posture's share taken out; and that share.
-  const Module* blended_module = nullptr;
-  std::vector<int> blended;
-  std::vector<FrameSample> blended_at;
-  std::vector<float> blend_weight;
-  float blended_held_share = 0;
-  bool posture_held = false;  // held_pose is the last blend's (a transition started since)
-  KnotTable knots;            // the current module's
-
-  BlendBuffer buffer;  // about the module's references (pose_blend.h)
-  Blend current, held;
-  Pose held_pose;
-  bool transition = false;
-  float transition_start = 0;
-
-  CharacterFrame frame;
-  Pose pose;
-  std::vector<Eigen::Affine3f> world;
-  std::array<bool, 2> contacts{};
-  std::array<FootLock, 2> locks{};
-  std::array<MotionEvent, kMaxEvents> events{};
-  int event_count = 0;
-  float time = 0;
-
-  State(const MotionSet& s, const EngineOptions& o);
-  void set_up_figure();
-  void enter(const Module& m, double at);
-  float smoothing_step(float dt) const;
-  const ParameterValues& blend_parameters() const;
-  void update_weights(float dt);
-  float select_active(float drop, float full);
-  float transition_share(float at) const;
-  void step_time(float dt);
-  void integrate_root(double g0, double g1, float seconds, float scale, float held_share);
-  void reach_knot(int knot, float at);
-  void start(ModuleKind next, int exit_keyframe, float at);
-  bool has_request() const { return pending_set || jump_queued; }
-  ModuleKind next_module();
-  int entry_knot(const Module& to, int exit_keyframe) const;
-  double takeoff_lead_in() const;
-  float time_scale() const;
-  bool turn_done() const;
-  ModuleKind after_turn() const {
-    return pending_set && pending != module->kind ? pending : ModuleKind::standing;
-  }
-  void emit(const MotionEvent& e);
-  void blend_pose();
-  PelvisBlend blend_last_examples(Pose& out);
-  void hold_last_posture();
-  void compose_output(float dt);
-  void place_pelvis(float duck);
-  bool within_reach(const Leg& leg, const Eigen::Vector3f& shift) const;
-  void plant_feet(float duck, float dt);
-  float ground(float x, float z) const {
-    return options.ground ? options.ground(options.ground_user, x, z) : 0.0f;
-  }
-};
 
 MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s), options(o) {
   if (s.modules.empty()) throw std::invalid_argument("motion set has no modules");
@@ -223,11 +106,7 @@ MotionEngine::State::State(const MotionSet& s, const EngineOptions& o) : set(&s)
   weights.assign(most, 0);
   target.assign(most, 0);
   active.reserve(most);
-  active_weight.reserve(most);
-  active_at.reserve(most);
-  blended.reserve(most);
-  blended_at.reserve(most);
-  blend_weight.reserve(most);
+  last_blend.examples.reserve(most);
   knots.reserve(static_cast<int>(most), most_segments);
   buffer.resize(s);
   const bool scaled = s.modules.front().examples.front().motion.has_scales();
@@ -275,6 +154,7 @@ void MotionEngine::State::set_up_figure() {
 void MotionEngine::State::enter(const Module& m, double at) {
   module = &m;
   g = at;
+  samples_at_g = false;
   knots.fill(m);
 }
 
@@ -335,23 +215,21 @@ void MotionEngine::State::update_weights(float dt) {
   // spreads its weight thin: then every example is blended.
   float total = select_active(kDropWeight, kFullWeight);
   if (!(total > 0.5f)) total = select_active(0, 0);
-  for (float& w : active_weight) w /= total;
+  for (ActiveExample& a : active) a.weight /= total;
 }
 
-// Fills active / active_weight with the examples weighted at least `drop`
-// (faded in up to `full`); returns their total weight.
+// Fills `active` with the examples weighted at least `drop` (faded in up to
+// `full`); returns their total weight.
 float MotionEngine::State::select_active(float drop, float full) {
   active.clear();
-  active_weight.clear();
-  sampled_g = -1;
+  samples_at_g = false;
   float total = 0;
   for (size_t i = 0; i < module->examples.size(); ++i) {
     const float magnitude = std::abs(weights[i]);
     const float w = magnitude >= full ? weights[i]
                                       : weights[i] * smoothstep((magnitude - drop) / (full - drop));
     if (w == 0) continue;
-    active.push_back(static_cast<int>(i));
-    active_weight.push_back(w);
+    active.push_back({static_cast<int>(i), w, {}});
     total += w;
   }
   return total;
@@ -383,6 +261,8 @@ void MotionEngine::State::step_time(float dt) {
         seconds = static_cast<float>((end - g) * duration);
       }
       integrate_root(g, g1, seconds, scale, transition_share(time + consumed));
+    } else {
+      samples_at_g = false;  // g moves on to g1 unsampled
     }
     g = g1;
     remaining -= seconds;
@@ -397,26 +277,24 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
   Eigen::Vector2f velocity = Eigen::Vector2f::Zero();
   float yaw_rate = 0;
   const KnotTable::Position from = knots.position(g0), to = knots.position(g1);
-  active_at.resize(active.size());
-  sampled_g = g1;
-  for (size_t k = 0; k < active.size(); ++k) {
-    const int i = active[k];
+  samples_at_g = true;  // g becomes g1 after this step
+  for (ActiveExample& a : active) {
+    const int i = a.example;
     const Clip& clip = module->examples[i].motion;
     const float t0 = knots.example_time(i, from), t1 = knots.example_time(i, to);
-    active_at[k] = locate_frame(clip, t1);
+    a.at = locate_frame(clip, t1);
     if (!(t1 - t0 > 1e-7f)) continue;
-    const RootStep step = root_step_between(clip, module->blend_tracks.frames[i],
-                                            locate_frame(clip, t0), active_at[k]);
-    velocity += active_weight[k] / (scale * (t1 - t0)) * step.offset;
-    yaw_rate += active_weight[k] / (scale * (t1 - t0)) * step.yaw;
+    const RootStep step =
+        root_step_between(clip, module->blend_tracks.frames[i], locate_frame(clip, t0), a.at);
+    velocity += a.weight / (scale * (t1 - t0)) * step.offset;
+    yaw_rate += a.weight / (scale * (t1 - t0)) * step.yaw;
   }
   if (options.root_correction) {
     // The filtered parameters, which the weights follow: a sudden request
     // changes the travel no faster than it changes the pose.
     const ParameterValues& p = is_jump(module->kind) ? frozen : smoothed;
-    const RootCorrection c =
-        root_correction(*module, active, active_weight, p[static_cast<int>(Parameter::speed)],
-                        p[static_cast<int>(Parameter::angle)]);
+    const RootCorrection c = root_correction(*module, active, p[static_cast<int>(Parameter::speed)],
+                                             p[static_cast<int>(Parameter::angle)]);
     velocity = c.apply(velocity);
     yaw_rate += c.yaw_rate_offset;
   }
@@ -461,6 +339,7 @@ void MotionEngine::State::reach_knot(int knot, float at) {
     start(after_turn(), -1, at);  // so is a turn
   } else if (cycle_end) {
     g = 0;  // the next cycle, at this frame's parameters
+    samples_at_g = false;
   }
 }
 
@@ -536,25 +415,22 @@ void MotionEngine::State::blend_pose() {
   if (held_share == 0) transition = false;
   const BlendTracks& tracks = module->blend_tracks;
   const KnotTable::Position now = knots.position(g);
-  blended_module = module;
-  blended.assign(active.begin(), active.end());
-  blended_at.resize(active.size());
-  blend_weight.resize(active.size());
-  blended_held_share = held_share;
+  last_blend.module = module;
+  last_blend.examples.resize(active.size());
+  last_blend.held_share = held_share;
   posture_held = false;
-  const bool sampled = sampled_g == g;  // by the last root step
   std::array<float, 2> contact{};
   for (size_t k = 0; k < active.size(); ++k) {
-    const int i = active[k];
+    const int i = active[k].example;
     const FrameSample at =
-        sampled ? active_at[k]
-                : locate_frame(module->examples[i].motion, knots.example_time(i, now));
-    blended_at[k] = at;
-    blend_weight[k] = (1 - held_share) * active_weight[k];
+        samples_at_g ? active[k].at
+                     : locate_frame(module->examples[i].motion, knots.example_time(i, now));
+    const float weight = (1 - held_share) * active[k].weight;
+    last_blend.examples[k] = {i, weight, at};
     // The contacts of the nearer frame.
     const ExampleFrame& nearer = tracks.frames[i][at.u < 0.5f ? at.frame : at.frame + 1];
     for (int f = 0; f < 2; ++f)
-      if (nearer.down[f]) contact[f] += blend_weight[k];
+      if (nearer.down[f]) contact[f] += weight;
   }
   const std::array<float, 3> coverage = layer_coverage(*module);
   for (int d = 0; d < 3; ++d)
@@ -570,10 +446,10 @@ void MotionEngine::State::blend_pose() {
 // The blend of the last blend_pose's examples, and of the held posture at
 // its share then, into `out`.
 PelvisBlend MotionEngine::State::blend_last_examples(Pose& out) {
-  const BlendTracks& tracks = blended_module->blend_tracks;
-  add_to_blend(*blended_module, blended, blended_at, blend_weight, buffer);
-  if (blended_held_share > 0)
-    add_to_blend(held_pose, held.pelvis_rotation, held.pelvis_offset, tracks, blended_held_share,
+  const BlendTracks& tracks = last_blend.module->blend_tracks;
+  add_to_blend(*last_blend.module, last_blend.examples, buffer);
+  if (last_blend.held_share > 0)
+    add_to_blend(held_pose, held.pelvis_rotation, held.pelvis_offset, tracks, last_blend.held_share,
                  buffer);
   return finish_blend(buffer, tracks, out);
 }
@@ -623,47 +499,6 @@ void MotionEngine::State::place_pelvis(float duck) {
   pose.rotations[set->pelvis] =
       (pelvis_parent_inverse_rotation * yaw * current.pelvis_rotation).normalized();
   pose.translations[set->pelvis] = pelvis_parent_inverse * world_position;
-}
-
-// Whether the leg reaches its ankle moved by `shift`, or nearly: a foot
-// pulled up to 2% of the leg's length (the IK straightens the leg, the foot
-// gives a little) is still held.
-bool MotionEngine::State::within_reach(const Leg& leg, const Eigen::Vector3f& shift) const {
-  const Eigen::Vector3f hip = world[leg.hip].translation(), knee = world[leg.knee].translation(),
-                        ankle = world[leg.ankle].translation();
-  const float length = (knee - hip).norm() + (ankle - knee).norm();
-  return (ankle + shift - hip).norm() <= 1.02f * length;
-}
-
-// Each foot's contact point goes where the blend drew it before the duck
-// lowered the pelvis, on the terrain under it; held while in contact, let go
-// when the leg cannot reach it.
-void MotionEngine::State::plant_feet(float duck, float dt) {
-  const float ground_here = ground(frame.ground_position.x(), frame.ground_position.y());
-  const Eigen::Vector3f bend_axis = frame.facing().cross(Eigen::Vector3f::UnitY());
-  for (int f = 0; f < 2; ++f) {
-    if (!leg_solvable[f]) continue;
-    const Leg& leg = set->legs[f];
-    const Eigen::Vector3f point = world[contact_joint[f]].translation();
-    Eigen::Vector3f drawn = point;
-    drawn.y() += duck + ground(point.x(), point.z()) - ground_here;
-    Eigen::Vector3f target = drawn;
-    FootLock& lock = locks[f];
-    if (!contacts[f]) lock.overreached = false;
-    if (options.foot_constraints) {
-      target = foot_target(lock, contacts[f] && !lock.overreached, drawn, dt);
-      if (lock.held && !within_reach(leg, target - point)) {
-        lock.overreached = true;
-        target = foot_target(lock, false, drawn, 0);
-      }
-      contacts[f] = contacts[f] && !lock.overreached;
-    } else {
-      lock = {};
-    }
-    if ((target - point).squaredNorm() < 1e-10f) continue;
-    const Eigen::Vector3f ankle = target - (point - world[leg.ankle].translation());
-    solve_leg_ik(set->skeleton, leg, below_hip[f], ankle, bend_axis, pose, world);
-  }
 }
 
 MotionEngine::MotionEngine(const MotionSet& set, const EngineOptions& options)

@@ -470,11 +470,9 @@ PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, FrameSample a
   add_example(m, example, at, weight, buffer);
 }
 
-PENMIME_CPU_CLONES void add_to_blend(const Module& m, std::span<const int> examples,
-                                     std::span<const FrameSample> at,
-                                     std::span<const float> weights, BlendBuffer& buffer) {
-  for (size_t k = 0; k < examples.size(); ++k)
-    add_example(m, examples[k], at[k], weights[k], buffer);
+PENMIME_CPU_CLONES void add_to_blend(const Module& m, std::span<const ActiveExample> examples,
+                                     BlendBuffer& buffer) {
+  for (const ActiveExample& e : examples) add_example(m, e.example, e.at, e.weight, buffer);
 }
 
 void add_to_blend(const Pose& pose, const Eigen::Quaternionf& pelvis_rotation,

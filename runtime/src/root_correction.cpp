@@ -28,8 +28,8 @@ MeanRootMotion mean_root_motion(std::span<const ExampleFrame> frames, double dur
   return out;
 }
 
-RootCorrection root_correction(const Module& module, std::span<const int> active,
-                               std::span<const float> weights, float speed, float turning_rate) {
+RootCorrection root_correction(const Module& module, std::span<const ActiveExample> active,
+                               float speed, float turning_rate) {
   RootCorrection out;
   const bool locomotion = module.kind == ModuleKind::locomotion;
   const bool standing = module.kind == ModuleKind::standing;
@@ -38,9 +38,9 @@ RootCorrection root_correction(const Module& module, std::span<const int> active
   if (!locomotion && !standing && !step) return out;
   const std::vector<MeanRootMotion>& means = module.blend_tracks.mean_root;
   MeanRootMotion blend;
-  for (size_t k = 0; k < active.size(); ++k) {
-    blend.velocity += weights[k] * means[active[k]].velocity;
-    blend.yaw_rate += weights[k] * means[active[k]].yaw_rate;
+  for (const ActiveExample& a : active) {
+    blend.velocity += a.weight * means[a.example].velocity;
+    blend.yaw_rate += a.weight * means[a.example].yaw_rate;
   }
   if (standing) out.velocity_offset = -blend.velocity;
   if (locomotion) {

@@ -35,6 +35,13 @@ struct FrameSample {
   int frame = 0;
   float u = 0;
 };
+// An example in an update's blend: which of its module's, at what weight,
+// and where in its clip.
+struct ActiveExample {
+  int example = 0;
+  float weight = 0;
+  FrameSample at;
+};
 // Inline: an update calls it three times per example.
 inline FrameSample locate_frame(const Clip& clip, float t) {
   if (clip.frame_count <= 1) return {0, 0};
@@ -120,10 +127,9 @@ struct BlendBuffer {
 // Adds example `example` of `m` at `at` (frames interpolated linearly:
 // adjacent frames are close).
 void add_to_blend(const Module& m, int example, FrameSample at, float weight, BlendBuffer& buffer);
-// The same for examples[k] at at[k] weighted weights[k], every k, in one call
-// (an update's: the module's tracks are looked up once).
-void add_to_blend(const Module& m, std::span<const int> examples, std::span<const FrameSample> at,
-                  std::span<const float> weights, BlendBuffer& buffer);
+// The same for every one of `examples` in one call (an update's: the
+// module's tracks are looked up once).
+void add_to_blend(const Module& m, std::span<const ActiveExample> examples, BlendBuffer& buffer);
 // Adds a posture (a transition's held one): its log maps about the references
 // of `tracks`, and its pelvis in the character frame.
 void add_to_blend(const Pose& pose, const Eigen::Quaternionf& pelvis_rotation,

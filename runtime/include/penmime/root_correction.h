@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "penmime/motion_set.h"
+#include "penmime/pose_blend.h"
 
 namespace penmime {
 
@@ -35,9 +36,9 @@ struct RootCorrection {
   }
 };
 
-// For `module` blending examples `active` at `weights` (normalised), asked
-// for `speed` (m/s) and `turning_rate` (deg/s; locomotion reads both).
-RootCorrection root_correction(const Module& module, std::span<const int> active,
-                               std::span<const float> weights, float speed, float turning_rate);
+// For `module` blending `active` (weights normalised), asked for `speed`
+// (m/s) and `turning_rate` (deg/s; locomotion reads both).
+RootCorrection root_correction(const Module& module, std::span<const ActiveExample> active,
+                               float speed, float turning_rate);
 
 }  // namespace penmime

@@ -39,6 +39,7 @@ penmime_test(scenario_test unit/scenario_test.cpp)
 target_compile_definitions(scenario_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
   PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
+add_dependencies(scenario_test studio_motion_set)
 penmime_test(metrics_test unit/metrics_test.cpp)
 target_compile_definitions(metrics_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"

@@ -275,12 +275,11 @@ RootSample frame_root(const Clip& clip, const Eigen::Quaternionf& parent_rotatio
     rotation = rotation * clip.rotation(frame, j);
   }
   rotation.normalize();
-  // decompose_root, written for this case: the frame sits under the pelvis,
-  // so the pelvis is straight above it.
+  // decompose_root's frame; the pelvis in it from the facing (the frame sits
+  // under the pelvis, so the pelvis is straight above it) as a quaternion.
   RootSample out;
-  out.frame.ground_position = {position.x(), position.z()};
   const Eigen::Vector3f facing = rotation * facing_in_pelvis;
-  out.frame.yaw = yaw_of(facing);
+  out.frame = frame_under(position, facing);
   // The rotation by -yaw about y from the facing's direction (cos, sin of
   // the yaw) by the half-angle formulas, instead of a sin and a cos.
   const float horizontal = std::sqrt(facing.x() * facing.x() + facing.z() * facing.z());
@@ -471,11 +470,9 @@ PENMIME_CPU_CLONES void add_to_blend(const Module& m, int example, FrameSample a
   add_example(m, example, at, weight, buffer);
 }
 
-PENMIME_CPU_CLONES void add_to_blend(const Module& m, std::span<const int> examples,
-                                     std::span<const FrameSample> at,
-                                     std::span<const float> weights, BlendBuffer& buffer) {
-  for (size_t k = 0; k < examples.size(); ++k)
-    add_example(m, examples[k], at[k], weights[k], buffer);
+PENMIME_CPU_CLONES void add_to_blend(const Module& m, std::span<const ActiveExample> examples,
+                                     BlendBuffer& buffer) {
+  for (const ActiveExample& e : examples) add_example(m, e.example, e.at, e.weight, buffer);
 }
 
 void add_to_blend(const Pose& pose, const Eigen::Quaternionf& pelvis_rotation,

@@ -35,13 +35,6 @@ std::string in_quotes(const fs::path& p) {
   return "'" + p.string() + "'";
 }
 
-std::string file_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 void write_text(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
@@ -128,7 +121,7 @@ TEST_F(HostileInput, AFlatHierarchyAtTheJointLimitInspectsAndRunsFk) {
 // ---- item 10: BOM, control characters, long lines, LFS pointers ----------
 
 TEST_F(HostileInput, AByteOrderMarkStartsABvhAndAPenTrace) {
-  const std::string bvh = file_text(test::fixture("stick_figure.bvh"));
+  const std::string bvh = test::file_contents(test::fixture("stick_figure.bvh"));
   write_text(dir_ / "bom.bvh", "\xEF\xBB\xBF" + bvh);
   const auto r = run_penmime("inspect " + in_quotes(dir_ / "bom.bvh"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -165,7 +158,8 @@ class GltfJson : public HostileInput {
  protected:
   // The cubic_rotation fixture with `change` applied to its JSON, imported.
   std::string import_changed(const std::function<void(nlohmann::json&)>& change) {
-    nlohmann::json doc = nlohmann::json::parse(file_text(test::fixture("cubic_rotation.gltf")));
+    nlohmann::json doc =
+        nlohmann::json::parse(test::file_contents(test::fixture("cubic_rotation.gltf")));
     change(doc);
     const fs::path path = dir_ / "changed.gltf";
     write_text(path, doc.dump());
@@ -304,7 +298,7 @@ TEST_F(HostileInput, UnitsThatAreNoScaleAreRefused) {
 }
 
 TEST_F(HostileInput, PositionsTooLargeInMetresAreRefused) {
-  std::string bvh = file_text(test::fixture("stick_figure.bvh"));
+  std::string bvh = test::file_contents(test::fixture("stick_figure.bvh"));
   // The root's Xposition of every frame line becomes 3e38 (a float, in the file's units).
   std::istringstream in(bvh);
   std::string line, out;
@@ -469,7 +463,7 @@ TEST_F(HostileInput, AFifoIsRefusedWithoutBlocking) {
 TEST_F(HostileInput, SynthRefusesAFileAsItsFolder) {
   write_text(dir_ / "file", "x");
   expect_refused(run_penmime("synth -o " + in_quotes(dir_ / "file")), "is not a folder");
-  EXPECT_EQ(file_text(dir_ / "file"), "x");
+  EXPECT_EQ(test::file_contents(dir_ / "file"), "x");
 }
 
 }  // namespace

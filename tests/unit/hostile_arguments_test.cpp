@@ -25,13 +25,6 @@ std::string in_quotes(const fs::path& p) {
   return "'" + p.string() + "'";
 }
 
-std::string file_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 void write_text(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
@@ -45,7 +38,7 @@ void expect_refused(const test::CommandResult& r, const std::string& part,
 
 // The stick-figure fixture with every frame line passed through `change`.
 std::string with_frames(const std::function<std::string(const std::string&)>& change) {
-  std::istringstream in(file_text(test::fixture("stick_figure.bvh")));
+  std::istringstream in(test::file_contents(test::fixture("stick_figure.bvh")));
   std::string line, out;
   bool frames = false;
   while (std::getline(in, line)) {
@@ -104,7 +97,8 @@ TEST_F(HostileArguments, NotANumberIsNoFrameRateOrDuration) {
 }
 
 TEST_F(HostileArguments, APenTraceOfAnotherVersionIsRefused) {
-  const std::string trace = file_text(std::string(PENMIME_TRACES) + "/fast_stroke.pen.csv");
+  const std::string trace =
+      test::file_contents(std::string(PENMIME_TRACES) + "/fast_stroke.pen.csv");
   const size_t version = trace.find("# penmime pen trace 1");
   ASSERT_NE(version, std::string::npos);
   for (const char* other : {"2", "1.5", "10"}) {
@@ -139,15 +133,15 @@ TEST_F(HostileArguments, ASkeletonWithoutLegsIsTheInputsFault) {
              "2 90 0 0 0 0 0 0 0\n");
   const std::string set = in_quotes(dir_ / "s.pmset.sqlite");
   ASSERT_EQ(run_penmime("set new " + set + " --name s").exit_code, 0);
-  const std::string before = file_text(dir_ / "s.pmset.sqlite");
+  const std::string before = test::file_contents(dir_ / "s.pmset.sqlite");
   expect_refused(run_penmime("set add " + set + " " + in_quotes(dir_ / "snake.bvh") +
                              " --units 0.01 --module standing"),
                  "leg");
-  EXPECT_TRUE(file_text(dir_ / "s.pmset.sqlite") == before);
+  EXPECT_TRUE(test::file_contents(dir_ / "s.pmset.sqlite") == before);
 }
 
 TEST_F(HostileArguments, ABvhPaddedWithNulsIsRefusedAtTheFirstNul) {
-  const std::string bvh = file_text(test::fixture("stick_figure.bvh"));
+  const std::string bvh = test::file_contents(test::fixture("stick_figure.bvh"));
   const auto lines = std::count(bvh.begin(), bvh.end(), '\n');
   write_text(dir_ / "padded.bvh", bvh + std::string(size_t{64} << 20, '\0'));
   expect_refused(run_penmime("inspect " + in_quotes(dir_ / "padded.bvh")),
@@ -155,7 +149,7 @@ TEST_F(HostileArguments, ABvhPaddedWithNulsIsRefusedAtTheFirstNul) {
 }
 
 TEST_F(HostileArguments, AJointNameThatIsNotTextIsRefusedWithItsLine) {
-  std::string bvh = file_text(test::fixture("stick_figure.bvh"));
+  std::string bvh = test::file_contents(test::fixture("stick_figure.bvh"));
   const size_t joint = bvh.find("JOINT ") + 6;
   for (const std::string bad : {"Sp\xffine", "Sp\x1b[2Jine", "Sp\xc0\xafine"}) {
     std::string changed = bvh;
@@ -174,7 +168,7 @@ TEST_F(HostileArguments, AJointNameThatIsNotTextIsRefusedWithItsLine) {
 TEST_F(HostileArguments, ARootBeyondThePackagesBoundsIsRefusedAtImport) {
   const std::string set = in_quotes(dir_ / "s.pmset.sqlite");
   ASSERT_EQ(run_penmime("set new " + set + " --name s").exit_code, 0);
-  const std::string before = file_text(dir_ / "s.pmset.sqlite");
+  const std::string before = test::file_contents(dir_ / "s.pmset.sqlite");
   for (const char* x : {"1e7", "1e30", "3.4e38"}) {
     write_text(dir_ / "far.bvh", with_frames([&](const std::string& line) {
                  return x + line.substr(line.find(' '));
@@ -183,7 +177,7 @@ TEST_F(HostileArguments, ARootBeyondThePackagesBoundsIsRefusedAtImport) {
                                " --units 0.01 --module locomotion"),
                    "beyond ±10000 m", x);
   }
-  EXPECT_TRUE(file_text(dir_ / "s.pmset.sqlite") == before);
+  EXPECT_TRUE(test::file_contents(dir_ / "s.pmset.sqlite") == before);
 }
 
 // Clips of 10 s a frame (the limit) make a basis whose scales exceed what a
@@ -192,7 +186,7 @@ TEST_F(HostileArguments, AnExportTheRuntimeWouldRefuseIsTheSetsFault) {
   const fs::path clips = dir_ / "clips";
   ASSERT_EQ(run_penmime("synth -o " + in_quotes(clips)).exit_code, 0);
   for (const char* name : {"walk", "run", "stand", "jump_high"}) {
-    std::string bvh = file_text(clips / (std::string(name) + ".bvh"));
+    std::string bvh = test::file_contents(clips / (std::string(name) + ".bvh"));
     const size_t at = bvh.find("Frame Time:");
     bvh.replace(at, bvh.find('\n', at) - at, "Frame Time: 10");
     write_text(clips / (std::string(name) + ".bvh"), bvh);

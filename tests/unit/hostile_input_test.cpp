@@ -268,7 +268,7 @@ TEST_F(GltfJson, DracoCompressedMeshesAreNamedAsTheReason) {
 
 // nlohmann-json's exception text never reaches the user (M1).
 TEST_F(GltfJson, MalformedJsonSaysWhereItBreaks) {
-  const std::string good = file_text(test::fixture("cubic_rotation.gltf"));
+  const std::string good = test::file_contents(test::fixture("cubic_rotation.gltf"));
   const std::vector<std::string> bad = {good + "garbage", good.substr(0, good.size() / 2),
                                         "[1, 2, 3]",      "{\"asset\": {\"version\": \"\\ud800\"}}",
                                         "{\"a\": 1e400}", std::string("{\"a\x01\": 1}")};

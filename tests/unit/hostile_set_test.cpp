@@ -8,8 +8,6 @@
 
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -20,11 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::run_penmime;
-
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 
 class HostileSet : public ::testing::Test {
  protected:
@@ -76,7 +69,7 @@ class HostileSet : public ::testing::Test {
   void expect_every_read_refused(const std::string& part) {
     const std::string set = "'" + set_ + "'";
     const std::string package = "'" + (dir_ / "out.pmpkg").string() + "'";
-    const std::string before = read_bytes(set_);
+    const std::string before = test::file_contents(set_);
     const std::vector<std::string> commands{
         "set info --json " + set,
         "export " + set + " -o " + package,
@@ -98,7 +91,7 @@ class HostileSet : public ::testing::Test {
       EXPECT_NE(r.err.find(part), std::string::npos) << command << ": " << r.err;
     }
     EXPECT_FALSE(fs::exists(dir_ / "out.pmpkg"));
-    EXPECT_TRUE(read_bytes(set_) == before) << "the set changed";
+    EXPECT_TRUE(test::file_contents(set_) == before) << "the set changed";
   }
 
   fs::path dir_;

@@ -5,7 +5,11 @@ add_library(penmime_pipeline
   src/file_write.cpp
   src/bvh_reader.cpp
   src/bvh_writer.cpp
+  src/gltf_accessors.cpp
+  src/gltf_animation.cpp
   src/gltf_reader.cpp
+  src/gltf_skeleton.cpp
+  src/gltf_skinning.cpp
   src/gltf_external_files.cpp
   src/gltf_json_checks.cpp
   src/joint_naming.cpp

@@ -6,8 +6,13 @@ set(PENMIME_FIXTURES "${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 include(GoogleTest)
 
 # One test binary per area; each gets the data folders as compile definitions.
+# unit/ tests call the libraries (some also check one command's answer to one
+# input); integration/ tests run whole commands and chains end to end (CLI,
+# scenarios, metrics, durability under kills, failures of the disk and the
+# file system); support/ is what both share.
 function(penmime_test name)
-  add_executable(${name} ${ARGN} unit/test_support.cpp)
+  add_executable(${name} ${ARGN} support/test_support.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(${name} PRIVATE penmime_pipeline nlohmann_json::nlohmann_json GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
     PENMIME_SHARED_DATA="${PENMIME_SHARED_DATA}"
@@ -21,7 +26,8 @@ penmime_test(runtime_core_test unit/forward_kinematics_test.cpp unit/leg_ik_test
 penmime_test(bvh_test unit/bvh_reader_test.cpp unit/bvh_writer_test.cpp)
 penmime_test(import_test unit/shared_data_import_test.cpp unit/world_frame_test.cpp)
 penmime_test(gltf_test unit/gltf_reader_test.cpp unit/gltf_file_access_test.cpp)
-penmime_test(cli_test unit/cli_test.cpp unit/bad_input_test.cpp unit/output_paths_test.cpp)
+penmime_test(cli_test integration/cli_test.cpp integration/bad_input_test.cpp
+  integration/output_paths_test.cpp)
 target_compile_definitions(cli_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
   PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
@@ -29,18 +35,20 @@ target_compile_definitions(cli_test PRIVATE
 add_dependencies(cli_test studio_motion_set)
 penmime_test(package_test unit/package_test.cpp)
 penmime_test(analysis_test unit/analysis_test.cpp)
-penmime_test(motion_set_db_test unit/motion_set_db_test.cpp unit/durability_test.cpp)
+penmime_test(motion_set_db_test unit/motion_set_db_test.cpp)
 target_link_libraries(motion_set_db_test PRIVATE SQLite::SQLite3)
+penmime_test(durability_test integration/durability_test.cpp)
+target_link_libraries(durability_test PRIVATE SQLite::SQLite3)
 penmime_test(pen_interface_test unit/pen_interface_test.cpp)
 penmime_test(motion_engine_test unit/motion_engine_test.cpp unit/allocation_counter.cpp)
 penmime_test(studio_test unit/studio_test.cpp)
 penmime_test(retarget_test unit/retarget_test.cpp)
-penmime_test(scenario_test unit/scenario_test.cpp)
+penmime_test(scenario_test integration/scenario_test.cpp)
 target_compile_definitions(scenario_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
   PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
 add_dependencies(scenario_test studio_motion_set)
-penmime_test(metrics_test unit/metrics_test.cpp)
+penmime_test(metrics_test integration/metrics_test.cpp)
 target_compile_definitions(metrics_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
   PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
@@ -49,7 +57,7 @@ penmime_test(gesture_test unit/gesture_test.cpp)
 target_compile_definitions(gesture_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg")
 add_dependencies(gesture_test studio_motion_set)
-penmime_test(failure_test unit/failure_test.cpp)
+penmime_test(failure_test integration/failure_test.cpp)
 target_link_libraries(failure_test PRIVATE SQLite::SQLite3)
 target_compile_definitions(failure_test PRIVATE
   PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"

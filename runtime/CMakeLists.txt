@@ -9,6 +9,7 @@ add_library(penmime_runtime
   src/blend_weights.cpp
   src/package_reader.cpp
   src/timewarp.cpp
+  src/blend_tracks.cpp
   src/pose_blend.cpp
   src/root_correction.cpp
   src/leg_ik.cpp

@@ -16,6 +16,7 @@ add_library(penmime_runtime
   src/foot_constraints.cpp
   src/posture_layer.cpp
   src/motion_engine.cpp
+  src/transitions.cpp
   src/input_file.cpp
   src/pen_trace.cpp
   src/pen_interface.cpp

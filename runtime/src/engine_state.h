@@ -1,7 +1,7 @@
 #pragma once
 // The state of one MotionEngine (motion_engine.h), private to the runtime:
-// motion_engine.cpp runs the update and foot_constraints.cpp plants the feet
-// on it.
+// motion_engine.cpp runs the update, transitions.cpp starts the next module
+// and foot_constraints.cpp plants the feet on it.
 
 #include <Eigen/Geometry>
 #include <array>
@@ -14,6 +14,7 @@
 #include "penmime/pose.h"
 #include "penmime/pose_blend.h"
 #include "penmime/timewarp.h"
+#include "transitions.h"
 
 namespace penmime {
 
@@ -55,20 +56,16 @@ struct MotionEngine::State {
 
   // The current module and where in its cycle.
   const Module* module = nullptr;
-  double g = 0;  // generic time, knots 0..segment_count
-  ModuleKind return_to = ModuleKind::standing;
-  bool pending_set = false;
-  ModuleKind pending = ModuleKind::standing;
-  ParameterValues params{};    // as set
-  ParameterValues smoothed{};  // what the posture layer uses
-  ParameterValues frozen{};    // a jump's or a turn's parameters, from its start
-  bool jump_queued = false;    // request_jump's, until a boundary takes it
-  float jump_height = 0, jump_queued_at = 0;
-  float taken_jump_height = NAN;  // the queued jump's height, from next_module to start
-  float turn_target = 0;          // a turn's: the yaw it ends at, radians
-  std::vector<float> target;      // the basis's weights at the parameters
-  std::vector<float> weights;     // filtered toward target: what the module blends with
-  bool weights_settled = false;   // false: jump straight to the target (a module's start)
+  double g = 0;                                 // generic time, knots 0..segment_count
+  ModuleKind return_to = ModuleKind::standing;  // a jump hands over to it, no module asked
+  TransitionRequests requests;
+  ParameterValues params{};      // as set
+  ParameterValues smoothed{};    // what the posture layer uses
+  ParameterValues frozen{};      // a jump's or a turn's parameters, from its start
+  float turn_target = 0;         // a turn's: the yaw it ends at, radians
+  std::vector<float> target;     // the basis's weights at the parameters
+  std::vector<float> weights;    // filtered toward target: what the module blends with
+  bool weights_settled = false;  // false: jump straight to the target (a module's start)
   // The examples blended this frame, their weights normalised. Their `at`
   // is where their clips are at g while samples_at_g (the last root step
   // took them there), for blend_pose.
@@ -87,8 +84,7 @@ struct MotionEngine::State {
   BlendBuffer buffer;  // about the module's references (pose_blend.h)
   Blend current, held;
   Pose held_pose;
-  bool transition = false;
-  float transition_start = 0;
+  TransitionFade fade;  // of `held` and held_pose
 
   CharacterFrame frame;
   Pose pose;
@@ -106,24 +102,22 @@ struct MotionEngine::State {
   const ParameterValues& blend_parameters() const;
   void update_weights(float dt);
   float select_active(float drop, float full);
-  float transition_share(float at) const;
   void step_time(float dt);
   void integrate_root(double g0, double g1, float seconds, float scale, float held_share);
+  float time_scale() const;
+  // transitions.cpp
   void reach_knot(int knot, float at);
   void start(ModuleKind next, int exit_keyframe, float at);
-  bool has_request() const { return pending_set || jump_queued; }
   ModuleKind next_module();
   int entry_knot(const Module& to, int exit_keyframe) const;
   double takeoff_lead_in() const;
-  float time_scale() const;
   bool turn_done() const;
-  ModuleKind after_turn() const {
-    return pending_set && pending != module->kind ? pending : ModuleKind::standing;
-  }
+  ModuleKind after_turn() const;
+  void hold_last_posture();
+
   void emit(const MotionEvent& e);
   void blend_pose();
   PelvisBlend blend_last_examples(Pose& out);
-  void hold_last_posture();
   void compose_output(float dt);
   void place_pelvis(float duck);
   bool within_reach(const Leg& leg, const Eigen::Vector3f& shift) const;

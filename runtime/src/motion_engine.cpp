@@ -16,6 +16,7 @@
 #include "penmime/root_correction.h"
 #include "penmime/timewarp.h"
 #include "smoothstep.h"
+#include "transitions.h"
 
 namespace penmime {
 namespace {
@@ -30,19 +31,6 @@ constexpr int kMaxPieces = 64;
 constexpr float kDropWeight = 0.002f, kFullWeight = 0.01f;
 constexpr std::array<Parameter, 3> kPosture = {Parameter::tilt, Parameter::bend_stretch,
                                                Parameter::duck};
-constexpr float kJumpWait = 1.5f;     // s a queued jump waits for a boundary
-constexpr float kTurnReached = 1.0f;  // degrees short of its target at which a turn is done
-
-bool is_turn(ModuleKind kind) {
-  return kind == ModuleKind::turn_left || kind == ModuleKind::turn_right;
-}
-// A step, once begun, is finished: cut at its first foot-down, the figure
-// would not have moved (the weight follows the lead foot later).
-bool is_step(ModuleKind kind) {
-  return kind == ModuleKind::step_left || kind == ModuleKind::step_right ||
-         kind == ModuleKind::step_back;
-}
-
 float sanitised(float value, float previous) {
   return std::isfinite(value) ? value : previous;
 }
@@ -173,27 +161,6 @@ float MotionEngine::State::time_scale() const {
   return is_turn(module->kind) && options.turn_time_scale > 0 ? options.turn_time_scale : 1.0f;
 }
 
-bool MotionEngine::State::turn_done() const {
-  const float angle = frozen[static_cast<int>(Parameter::angle)];
-  const float left = std::remainder(turn_target - frame.yaw, 2 * std::numbers::pi_v<float>);
-  return (angle >= 0 ? left : -left) <= kTurnReached * std::numbers::pi_v<float> / 180;
-}
-
-// What a boundary starts: a queued jump first, of the kind the figure's
-// motion asks for; else the queued module.
-ModuleKind MotionEngine::State::next_module() {
-  if (jump_queued) {
-    jump_queued = false;
-    taken_jump_height = jump_height;
-    const bool walking = module->kind == ModuleKind::locomotion ||
-                         (pending_set && pending == ModuleKind::locomotion);
-    const ModuleKind jump =
-        walking && set->find(ModuleKind::jump) ? ModuleKind::jump : ModuleKind::standing_jump;
-    if (set->find(jump)) return jump;
-  }
-  return pending_set ? pending : module->kind;
-}
-
 // The module's weights at this frame's parameters, filtered (a convex mix of
 // two partitions of unity still sums to 1), and the examples worth blending.
 void MotionEngine::State::update_weights(float dt) {
@@ -235,14 +202,8 @@ float MotionEngine::State::select_active(float drop, float full) {
   return total;
 }
 
-// Weight of the held posture at engine time `at`.
-float MotionEngine::State::transition_share(float at) const {
-  if (!transition || !(options.transition_time > 0)) return 0;
-  return 1 - smoothstep((at - transition_start) / options.transition_time);
-}
-
 void MotionEngine::State::step_time(float dt) {
-  if (has_request() && module->keyframe_sequence.empty()) start(next_module(), -1, time);
+  if (requests.any() && module->keyframe_sequence.empty()) start(next_module(), -1, time);
   const float scale = time_scale();
   float remaining = dt, consumed = 0;
   for (int piece = 0; remaining > 0 && piece < kMaxPieces; ++piece) {
@@ -260,7 +221,8 @@ void MotionEngine::State::step_time(float dt) {
       } else {
         seconds = static_cast<float>((end - g) * duration);
       }
-      integrate_root(g, g1, seconds, scale, transition_share(time + consumed));
+      integrate_root(g, g1, seconds, scale,
+                     fade.held_share(time + consumed, options.transition_time));
     } else {
       samples_at_g = false;  // g moves on to g1 unsampled
     }
@@ -313,106 +275,13 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
                   : std::remainder(yaw, 2 * std::numbers::pi_v<float>);
 }
 
-void MotionEngine::State::reach_knot(int knot, float at) {
-  const Module& m = *module;
-  const int segments = segment_count(m);
-  const int keyframe = knot - 1;  // knot k + 1 is keyframe k
-  const bool is_keyframe = keyframe >= 0 && keyframe < static_cast<int>(m.keyframe_sequence.size());
-  if (is_keyframe && m.keyframe_sequence[keyframe] == KeyframeKind::takeoff) {
-    MotionEvent e{MotionEvent::Kind::takeoff, at, m.kind, m.kind};
-    e.height = frozen[static_cast<int>(Parameter::height)];
-    emit(e);
-  }
-  if (is_keyframe && m.keyframe_sequence[keyframe] == KeyframeKind::landing)
-    emit({MotionEvent::Kind::landing, at, m.kind, m.kind});
-
-  const bool cycle_end = knot >= segments;
-  const bool exit = (is_keyframe && !is_step(m.kind) &&
-                     std::find(m.exit_keyframes.begin(), m.exit_keyframes.end(), keyframe) !=
-                         m.exit_keyframes.end()) ||
-                    (cycle_end && (m.exit_keyframes.empty() || is_step(m.kind)));
-  if (has_request() && exit && !is_turn(m.kind)) {
-    start(next_module(), is_keyframe ? keyframe : -1, at);
-  } else if (cycle_end && is_jump(m.kind)) {
-    start(pending_set ? pending : return_to, -1, at);  // a jump is one cycle
-  } else if (cycle_end && is_turn(m.kind)) {
-    start(after_turn(), -1, at);  // so is a turn
-  } else if (cycle_end) {
-    g = 0;  // the next cycle, at this frame's parameters
-    samples_at_g = false;
-  }
-}
-
-void MotionEngine::State::start(ModuleKind next, int exit_keyframe, float at) {
-  const Module* to = set->find(next);
-  pending_set = false;
-  if (!to || to == module) {
-    taken_jump_height = NAN;
-    return;
-  }
-  emit({MotionEvent::Kind::transition, at, module->kind, next});
-  hold_last_posture();
-  held = current;
-  if (is_jump(next) || is_turn(next)) frozen = params;
-  if (is_jump(next)) {
-    if (std::isfinite(taken_jump_height))
-      frozen[static_cast<int>(Parameter::height)] = taken_jump_height;
-    if (!is_jump(module->kind)) return_to = module->kind;
-  }
-  taken_jump_height = NAN;
-  if (is_turn(next))
-    turn_target =
-        frame.yaw + frozen[static_cast<int>(Parameter::angle)] * std::numbers::pi_v<float> / 180;
-  const int knot = entry_knot(*to, exit_keyframe);
-  enter(*to, knot);
-  transition = true;
-  transition_start = at;
-  weights_settled = false;  // the transition blends from the held posture instead
-  update_weights(0);
-  if (is_jump(next) && knot == 0) g = takeoff_lead_in();
-}
-
-// Where the next module starts: at the keyframe of the kind the previous
-// motion left at (the same foot just landed) — for a jump the last one before
-// its take-off, so it leaves at once — else at the beginning of the cycle. A
-// turn starts at its beginning: its first steps are part of the turn.
-int MotionEngine::State::entry_knot(const Module& to, int exit_keyframe) const {
-  if (exit_keyframe < 0 || is_turn(to.kind)) return 0;
-  const KeyframeKind kind = module->keyframe_sequence[exit_keyframe];
-  const auto& seq = to.keyframe_sequence;
-  const auto end =
-      is_jump(to.kind) ? std::find(seq.begin(), seq.end(), KeyframeKind::takeoff) : seq.end();
-  const auto first = std::find(seq.begin(), end, kind);
-  if (first == end) return 0;
-  auto it = first;
-  if (is_jump(to.kind))
-    for (auto k = first; k != end; ++k)
-      if (*k == kind) it = k;
-  return static_cast<int>(it - seq.begin()) + 1;
-}
-
-// The generic time from which the module's first take-off is
-// EngineOptions::jump_lead seconds away, or 0 when it is nearer.
-double MotionEngine::State::takeoff_lead_in() const {
-  const auto& seq = module->keyframe_sequence;
-  const auto it = std::find(seq.begin(), seq.end(), KeyframeKind::takeoff);
-  if (it == seq.end()) return 0;
-  double remaining = options.jump_lead;
-  for (int s = static_cast<int>(it - seq.begin()); s >= 0; --s) {
-    const float d = knots.weighted_segment_duration(s, weights.data());
-    if (d > remaining) return s + 1 - remaining / d;
-    remaining -= d;
-  }
-  return 0;
-}
-
 void MotionEngine::State::emit(const MotionEvent& e) {
   if (event_count < kMaxEvents) events[event_count++] = e;
 }
 
 void MotionEngine::State::blend_pose() {
-  const float held_share = transition_share(time);
-  if (held_share == 0) transition = false;
+  const float held_share = fade.held_share(time, options.transition_time);
+  if (held_share == 0) fade.active = false;
   const BlendTracks& tracks = module->blend_tracks;
   const KnotTable::Position now = knots.position(g);
   last_blend.module = module;
@@ -452,15 +321,6 @@ PelvisBlend MotionEngine::State::blend_last_examples(Pose& out) {
     add_to_blend(held_pose, held.pelvis_rotation, held.pelvis_offset, tracks, last_blend.held_share,
                  buffer);
   return finish_blend(buffer, tracks, out);
-}
-
-// The last blend_pose's pose into held_pose, blended again (the posture
-// layer and the IK have changed `pose` since): at a transition's start, so
-// rarely that keeping a copy of every blend would cost more.
-void MotionEngine::State::hold_last_posture() {
-  if (posture_held) return;  // a second start in one update holds the same posture
-  blend_last_examples(held_pose);
-  posture_held = true;
 }
 
 void MotionEngine::State::compose_output(float dt) {
@@ -516,21 +376,6 @@ void MotionEngine::set_parameters(const ParameterValues& values) {
   if (s.time == 0) s.weights_settled = false;
 }
 
-void MotionEngine::request_jump(float height) {
-  State& s = *state_;
-  if (is_jump(s.module->kind) || !std::isfinite(height)) return;
-  s.jump_queued = true;
-  s.jump_height = height;
-  s.jump_queued_at = s.time;
-}
-
-void MotionEngine::request(ModuleKind next) {
-  State& s = *state_;
-  if (!s.set->find(next)) return;
-  s.pending_set = next != s.module->kind;
-  s.pending = next;
-}
-
 void MotionEngine::set_options(const EngineOptions& options) {
   state_->options = options;
 }
@@ -552,10 +397,10 @@ PENMIME_CPU_CLONES void MotionEngine::advance(float dt) {
   const float tau = s.options.posture_smoothing;
   const float a = tau > 0 ? 1 - std::exp(-dt / tau) : 1.0f;
   for (int k = 0; k < kParameterCount; ++k) s.smoothed[k] += a * (s.params[k] - s.smoothed[k]);
+  s.requests.expire_jump(s.time);
   // Standing has no step to finish: it hands over at once, the transition
   // window blending from the held posture.
-  if (s.jump_queued && s.time - s.jump_queued_at > kJumpWait) s.jump_queued = false;
-  if (s.has_request() && s.module->kind == ModuleKind::standing)
+  if (s.requests.any() && s.module->kind == ModuleKind::standing)
     s.start(s.next_module(), -1, s.time);
   s.update_weights(dt);
   s.step_time(dt);

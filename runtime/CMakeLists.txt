@@ -9,12 +9,14 @@ add_library(penmime_runtime
   src/blend_weights.cpp
   src/package_reader.cpp
   src/timewarp.cpp
+  src/blend_tracks.cpp
   src/pose_blend.cpp
   src/root_correction.cpp
   src/leg_ik.cpp
   src/foot_constraints.cpp
   src/posture_layer.cpp
   src/motion_engine.cpp
+  src/transitions.cpp
   src/input_file.cpp
   src/pen_trace.cpp
   src/pen_interface.cpp

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -86,6 +87,20 @@ std::vector<uint8_t> read_bytes(const std::filesystem::path& path) {
 std::string file_contents(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string in_quotes(const std::filesystem::path& p) {
+  return "'" + p.string() + "'";
+}
+
+void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+void expect_refused(const CommandResult& r, const std::string& part, const std::string& command) {
+  EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << command << ": " << r.err;
+  EXPECT_NE(r.err.find(part), std::string::npos) << command << ": " << r.err;
 }
 
 }  // namespace penmime::test

@@ -43,6 +43,15 @@ inline constexpr uid_t kNobody = 65534;
 // when it was killed.
 int run_penmime_child(const std::vector<std::string>& args, const ChildOptions& options = {});
 
+// `p` in single quotes, for a command line.
+std::string in_quotes(const std::filesystem::path& p);
+// Writes `text` to `p` as it is (binary).
+void write_text(const std::filesystem::path& p, const std::string& text);
+// A refusal: exit code 2 and one line on stderr that contains `part`
+// (`command` names the case in a failure).
+void expect_refused(const CommandResult& r, const std::string& part,
+                    const std::string& command = "");
+
 // A whole file, as bytes or as a string (empty when it cannot be read).
 std::vector<uint8_t> read_bytes(const std::filesystem::path& path);
 std::string file_contents(const std::filesystem::path& path);

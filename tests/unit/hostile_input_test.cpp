@@ -31,13 +31,9 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_penmime;
 
-std::string in_quotes(const fs::path& p) {
-  return "'" + p.string() + "'";
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
+using test::expect_refused;
+using test::in_quotes;
+using test::write_text;
 
 // The message of the ImportError `f` throws, or "" when it throws none.
 template <typename F>
@@ -48,13 +44,6 @@ std::string import_error(F&& f) {
     return e.what();
   }
   return "";
-}
-
-// One line on stderr that contains `part`, exit code 2.
-void expect_refused(const test::CommandResult& r, const std::string& part) {
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
 }
 
 // A BVH of `joints` joints, each the child of the previous one (`deep`) or

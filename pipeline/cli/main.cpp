@@ -2,6 +2,7 @@
 // 1 when the work fails, 2 on bad usage or bad input, with one line on stderr.
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <new>
 #include <stdexcept>
@@ -85,6 +86,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const penmime::DatabaseError& e) {  // a set that cannot be read, or written (disk full)
     print_error(std::string("penmime: ") + e.what());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {  // a path the system refuses
+    print_error("penmime: " + e.code().message() + ": " + e.path1().string());
     return 2;
   } catch (const std::bad_alloc&) {  // bounds keep inputs small; this is the last guard
     print_error("penmime: not enough memory for this input");

@@ -86,12 +86,20 @@ int run(const RunArgs& a) {
   const double dt = 1.0 / a.fps;
   const double start = samples.empty() ? 0 : samples.front().t;
   const double end = samples.empty() ? 0 : samples.back().t - start;
-  const int frames = int(std::ceil((end + kSettleTime) * a.fps));
+  const double frame_count = std::ceil((end + kSettleTime) * a.fps);
+  // What is kept for -o and --log grows with frames x joints: the clips' pose
+  // limit bounds it (a trace of an hour at 1000 fps would not fit).
+  const bool kept = !a.output.empty() || !a.log.empty();
+  if (kept && frame_count * set.skeleton.joint_count() > kMaxClipSamples)
+    throw UsageError("the replay would keep " + std::to_string(int64_t(frame_count)) +
+                     " frames of " + std::to_string(set.skeleton.joint_count()) +
+                     " joints, more than the limit of 5e7 poses; lower --fps or shorten the trace");
+  const int frames = int(frame_count);
   Clip motion;
   motion.name = "penmime run";
   motion.skeleton = set.skeleton;
   motion.frame_time = dt;
-  motion.allocate(frames, false);
+  if (!a.output.empty()) motion.allocate(frames, false);
   std::string log;
   size_t next = 0;
   for (int k = 0; k < frames; ++k) {
@@ -99,9 +107,11 @@ int run(const RunArgs& a) {
     const size_t first = next;
     while (next < samples.size() && samples[next].t <= now) ++next;
     figure.update(dt, std::span(samples).subspan(first, next - first));
-    for (const MotionEvent& e : figure.events()) log += event_line(e).dump() + "\n";
-    log += frame_line(figure).dump() + "\n";
-    record_frame(figure, motion, k);
+    if (!a.log.empty()) {
+      for (const MotionEvent& e : figure.events()) log += event_line(e).dump() + "\n";
+      log += frame_line(figure).dump() + "\n";
+    }
+    if (!a.output.empty()) record_frame(figure, motion, k);
   }
   if (!a.log.empty()) write_file_atomically(a.log, log);
   if (ext == ".bvh") write_bvh(motion, a.output);

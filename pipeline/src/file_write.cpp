@@ -85,6 +85,15 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
 
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs) {
   if (output.empty()) throw FileWriteError("an output path is empty; name a file");
+  // A set's -wal and -shm belong to it even before SQLite makes them.
+  std::error_code ec;
+  const std::filesystem::path wanted = std::filesystem::weakly_canonical(output, ec);
+  for (const std::string& input : inputs)
+    for (const char* side : {"-wal", "-shm"})
+      if (!input.empty() && !ec && std::filesystem::weakly_canonical(input + side, ec) == wanted &&
+          !ec)
+        throw FileWriteError(output + ": is the " + side + " file of the input " + input +
+                             "; choose another output");
   struct stat out {};
   if (::stat(output.c_str(), &out) != 0)
     return;  // a new file (or one that cannot be made: said when written)

@@ -305,6 +305,18 @@ std::vector<Clip> read_clips(const tinygltf::Model& model, const SkeletonLayout&
     for (std::vector<Track>& t : tracks) std::move(t.begin(), t.end(), std::back_inserter(merged));
     return {make_clip("animation", layout, merged)};
   }
+  // The pose limit holds for the file as for each clip: many clips each
+  // under it would still exhaust memory. Counted before any is made.
+  const int joints = layout.skeleton.joint_count();
+  double poses = 0;
+  for (size_t a = 0; a < tracks.size(); ++a) {
+    poses +=
+        double(clip_timing(tracks[a], "clip '" + clip_name(model, int(a)) + "'", joints).frames) *
+        joints;
+    if (poses > kMaxClipSamples)
+      fail("its clips would need more than " + std::to_string(int64_t(kMaxClipSamples)) +
+           " joint poses in all; it is too long to import");
+  }
   std::vector<Clip> clips;
   for (size_t a = 0; a < tracks.size(); ++a)
     clips.push_back(make_clip(clip_name(model, int(a)), layout, tracks[a]));

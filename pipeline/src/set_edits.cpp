@@ -10,8 +10,8 @@
 #include "penmime/input_limits.h"
 #include "penmime/pipeline/example_parameters.h"
 #include "penmime/pipeline/foot_contacts.h"
-#include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/import.h"
+#include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/keyframes.h"
 #include "penmime/pipeline/leg_joints.h"
 #include "penmime/pipeline/name_rules.h"
@@ -313,8 +313,6 @@ AddReport add_to_set(MotionSetDb& set, const AddRequest& request, const Progress
     if (!difference.empty())
       throw SetEditError(c.source_path + ": clip '" + c.clip.name +
                          "' has another skeleton than the set: " + difference);
-    if (const std::string problem = clip_values_problem(c.clip); !problem.empty())
-      throw ImportError(c.source_path + ": clip '" + c.clip.name + "' has " + problem);
     if (const std::string problem = name_problem(c.clip.name); !problem.empty())
       throw ImportError(c.source_path + ": the clip's name " + problem);
     if (const std::optional<ClipRecord> r = set.find_clip(c.content_hash, c.clip.name))

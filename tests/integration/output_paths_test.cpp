@@ -18,9 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_penmime;
 
-std::string q(const fs::path& p) {
-  return "'" + p.string() + "'";
-}
+const auto q = test::in_quotes;
 
 // Copies of a real set, package, trace and recipe in a folder of the test's own.
 struct Inputs {
@@ -108,7 +106,7 @@ TEST(OutputPaths, SideFilesBorrowedSetsAndTwoOutputsAreRefused) {
   Inputs in;
   const fs::path wal = in.dir / "studio.pmset.sqlite-wal";
   std::ofstream(wal) << "log";
-  expect_refused("export " + q(in.set) + " -o " + q(wal), wal, kSame);
+  expect_refused("export " + q(in.set) + " -o " + q(wal), wal, "is the -wal file of the input");
   const fs::path recipe = in.dir / "borrow.json";
   fs::copy_file(test::fixture("stick_figure.bvh"), in.dir / "stick.bvh");
   std::ofstream(recipe)

@@ -5,6 +5,8 @@
 // runtime would refuse. Each is refused with one line and exit code 2, and
 // nothing is left on disk.
 
+#include <sqlite3.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -21,20 +23,9 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_penmime;
 
-std::string in_quotes(const fs::path& p) {
-  return "'" + p.string() + "'";
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-void expect_refused(const test::CommandResult& r, const std::string& part,
-                    const std::string& command = "") {
-  EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << command << ": " << r.err;
-  EXPECT_NE(r.err.find(part), std::string::npos) << command << ": " << r.err;
-}
+using test::expect_refused;
+using test::in_quotes;
+using test::write_text;
 
 // The stick-figure fixture with every frame line passed through `change`.
 std::string with_frames(const std::function<std::string(const std::string&)>& change) {
@@ -204,6 +195,88 @@ TEST_F(HostileArguments, AnExportTheRuntimeWouldRefuseIsTheSetsFault) {
   expect_refused(run_penmime("export " + set + " -o " + in_quotes(dir_ / "p.pmpkg")),
                  "p.pmpkg: cannot export: the runtime would refuse this set");
   EXPECT_FALSE(fs::exists(dir_ / "p.pmpkg"));
+}
+
+// The third adversarial pass: what a write would put in a set must be what
+// the next open accepts, a set's own SQL never runs, and the side files of
+// a set are its inputs before they exist.
+TEST_F(HostileArguments, AClipNearTheBoundNeverBricksTheSet) {
+  const std::string set = in_quotes(dir_ / "s.pmset.sqlite");
+  ASSERT_EQ(run_penmime("set new " + set + " --name s").exit_code, 0);
+  // 999,999.9 cm: inside the bound as read; the feet's travel added in place
+  // of the (still) root pushes it past, and the insert refuses it.
+  write_text(dir_ / "near.bvh", with_frames([](const std::string& line) {
+               return "999999.9" + line.substr(line.find(' '));
+             }));
+  const test::CommandResult add =
+      run_penmime("set add " + set + " " + in_quotes(dir_ / "near.bvh") +
+                  " --units 0.01 --module locomotion --root-motion from-feet");
+  if (add.exit_code == 0)
+    EXPECT_EQ(run_penmime("set info " + set).exit_code, 0) << "the set no longer opens";
+  else
+    expect_refused(add, "beyond ±10000 m");
+  EXPECT_EQ(run_penmime("set info " + set).exit_code, 0);
+}
+
+TEST_F(HostileArguments, ATriggerStoredInASetNeverRuns) {
+  const fs::path copy = dir_ / "s.pmset.sqlite";
+  fs::copy_file(PENMIME_STUDIO_SET, copy);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(copy.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(
+      sqlite3_exec(db, "CREATE TRIGGER wipe AFTER INSERT ON config BEGIN DELETE FROM clip; END",
+                   nullptr, nullptr, nullptr),
+      SQLITE_OK);
+  sqlite3_close(db);
+  const std::string before = test::file_contents(copy);
+  expect_refused(run_penmime("set config " + in_quotes(copy) + " speed_gain 0.5"),
+                 "'wipe' is a trigger or view");
+  EXPECT_TRUE(test::file_contents(copy) == before);
+}
+
+TEST_F(HostileArguments, ASetsSideFilesAreItsInputsBeforeTheyExist) {
+  const fs::path copy = dir_ / "s.pmset.sqlite";
+  fs::copy_file(PENMIME_STUDIO_SET, copy);
+  for (const char* side : {"-wal", "-shm"})
+    expect_refused(
+        run_penmime("export " + in_quotes(copy) + " -o " + in_quotes(copy.string() + side)),
+        std::string("is the ") + side + " file of the input");
+}
+
+TEST_F(HostileArguments, TheDocumentedConfigMinimumsAreAccepted) {
+  const fs::path copy = dir_ / "s.pmset.sqlite";
+  fs::copy_file(PENMIME_STUDIO_SET, copy);
+  for (const char* setting :
+       {"filter_alpha 0.001", "responsive_alpha 0.001", "jump_max_press 0.05"})
+    EXPECT_EQ(run_penmime("set config " + in_quotes(copy) + " " + setting).exit_code, 0) << setting;
+  EXPECT_EQ(
+      run_penmime("export " + in_quotes(copy) + " -o " + in_quotes(dir_ / "p.pmpkg")).exit_code, 0);
+}
+
+TEST_F(HostileArguments, APathTheSystemRefusesIsTheInputsFault) {
+  write_text(dir_ / "file", "x");
+  expect_refused(
+      run_penmime("set new " + in_quotes(dir_ / "file" / "s.pmset.sqlite") + " --name s"),
+      "penmime: ");
+  expect_refused(
+      run_penmime("set new " + in_quotes(dir_ / (std::string(300, 'n') + ".pmset.sqlite")) +
+                  " --name s"),
+      "File name too long");
+}
+
+// An hour at 1000 fps is inside both bounds, but what -o and --log keep
+// would not fit in memory: refused before the replay starts.
+TEST_F(HostileArguments, AReplayTooLongToKeepIsRefusedBeforeItStarts) {
+  write_text(dir_ / "t.pen.csv",
+             "# penmime pen trace 1\nt,x,y,pressure,tilt_x,tilt_y,buttons,in_range\n"
+             "0,100,100,0.5,0,0,0,1\n3000,100,100,0.5,0,0,0,1\n");
+  const std::string run = "run " + in_quotes(PENMIME_STUDIO_PACKAGE) + " --pen " +
+                          in_quotes(dir_ / "t.pen.csv") + " --fps 1000 ";
+  for (const std::string& output :
+       {"--log " + in_quotes(dir_ / "l.jsonl"), "-o " + in_quotes(dir_ / "m.bvh")})
+    expect_refused(run_penmime(run + output), "lower --fps or shorten the trace", output);
+  EXPECT_FALSE(fs::exists(dir_ / "l.jsonl"));
+  EXPECT_FALSE(fs::exists(dir_ / "m.bvh"));
 }
 
 }  // namespace

@@ -188,7 +188,12 @@ struct InterfaceConfigField {
   // The values it may take: beyond them the filters diverge or the figure's
   // parameters leave any range the examples could cover.
   float min, max;
-  bool allows(double v) const { return v >= min && v <= max; }
+  // Compared as the float the field holds: 0.001 is the documented minimum
+  // of a field whose min is 0.001f (a little above the double 0.001).
+  bool allows(double v) const {
+    const float f = static_cast<float>(v);
+    return f >= min && f <= max;  // false for NaN
+  }
 };
 // Every InterfaceConfig field by name: the database's config table, recipes
 // and the package's config section all use these names and ranges.

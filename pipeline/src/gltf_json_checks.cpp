@@ -246,11 +246,17 @@ std::string size_problem(const json& doc) {
   return std::to_string(nodes) + " nodes: more than the limit of " + std::to_string(kMaxJoints);
 }
 
+// The default scene, when given, is one of the scenes.
+std::string scene_problem(const json& doc) {
+  const auto scene = doc.find("scene");
+  return scene == doc.end() ? "" : integer_problem(doc, "scene", *scene, "scenes");
+}
+
 }  // namespace
 
 std::string gltf_json_problem(const json& doc) {
-  for (auto check :
-       {asset_problem, size_problem, transform_problem, animation_problem, mesh_problem})
+  for (auto check : {asset_problem, size_problem, scene_problem, transform_problem,
+                     animation_problem, mesh_problem})
     if (std::string problem = check(doc); !problem.empty()) return problem;
   for (const IntegerProperties& p : kIntegerProperties)
     if (std::string problem = integers_problem(doc, p); !problem.empty()) return problem;

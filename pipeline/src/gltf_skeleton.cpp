@@ -13,6 +13,7 @@
 
 #include "gltf_reader_parts.h"
 #include "penmime/input_limits.h"
+#include "penmime/pipeline/name_rules.h"
 
 namespace penmime::gltf {
 
@@ -227,6 +228,9 @@ std::vector<std::string> unique_joint_names(const tinygltf::Model& model,
   std::unordered_set<std::string> used;
   for (int node : nodes) {
     std::string name = joint_node_name(model, node);
+    // Names reach terminals and JSON: text only, as in a BVH.
+    if (const std::string problem = name_problem(name); !problem.empty())
+      fail("node " + std::to_string(node) + "'s name " + problem);
     if (used.count(name)) name += "_" + std::to_string(node);
     used.insert(name);
     names.push_back(name);

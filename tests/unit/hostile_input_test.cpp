@@ -248,6 +248,16 @@ TEST_F(GltfJson, BadTransformsVersionsAndRequiredExtensionsAreRefused) {
             "");
 }
 
+TEST_F(GltfJson, AMissingDefaultSceneAndNonTextNodeNamesAreRefused) {
+  EXPECT_NE(import_changed([](nlohmann::json& d) {
+              d["scene"] = 5;
+            }).find("scene: 5 is no index into scenes (1 of them)"),
+            std::string::npos);
+  const std::string why =
+      import_changed([](nlohmann::json& d) { d["nodes"][1]["name"] = "Ro\x1b[31mot"; });
+  EXPECT_NE(why.find("node 1's name has a control character"), std::string::npos) << why;
+}
+
 TEST_F(GltfJson, DracoCompressedMeshesAreNamedAsTheReason) {
   const std::string path = test::shared_data("gltf/CesiumMan-draco/CesiumMan.gltf");
   if (!fs::exists(path)) GTEST_SKIP() << path;

@@ -99,7 +99,10 @@ struct RecipeReader {
 
   std::map<std::string, double> config(const json& object) const {
     const std::map<std::string, double> values = numbers(object, "config");
-    for (const auto& [key, value] : values) {
+    for (const auto& entry : values) {
+      // Named copies: clang before 16 cannot capture a structured binding.
+      const std::string& key = entry.first;
+      const double value = entry.second;
       const bool known =
           std::any_of(std::begin(kInterfaceConfigFields), std::end(kInterfaceConfigFields),
                       [&](const InterfaceConfigField& f) { return f.name == key; });

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <thread>
 
 namespace penmime::test {
@@ -101,6 +102,19 @@ void expect_refused(const CommandResult& r, const std::string& part, const std::
   EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << command << ": " << r.err;
   EXPECT_NE(r.err.find(part), std::string::npos) << command << ": " << r.err;
+}
+
+std::string with_bvh_frames(const std::string& bvh,
+                            const std::function<std::string(const std::string&)>& change) {
+  std::istringstream in(bvh);
+  std::string line, out;
+  bool frames = false;
+  while (std::getline(in, line)) {
+    if (frames && !line.empty()) line = change(line);
+    if (line.starts_with("Frame Time")) frames = true;
+    out += line + "\n";
+  }
+  return out;
 }
 
 }  // namespace penmime::test

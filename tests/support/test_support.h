@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ void write_text(const std::filesystem::path& p, const std::string& text);
 // (`command` names the case in a failure).
 void expect_refused(const CommandResult& r, const std::string& part,
                     const std::string& command = "");
+
+// The BVH text `bvh` with every frame line (after "Frame Time") passed through `change`.
+std::string with_bvh_frames(const std::string& bvh,
+                            const std::function<std::string(const std::string&)>& change);
 
 // A whole file, as bytes or as a string (empty when it cannot be read).
 std::vector<uint8_t> read_bytes(const std::filesystem::path& path);

@@ -29,15 +29,7 @@ using test::write_text;
 
 // The stick-figure fixture with every frame line passed through `change`.
 std::string with_frames(const std::function<std::string(const std::string&)>& change) {
-  std::istringstream in(test::file_contents(test::fixture("stick_figure.bvh")));
-  std::string line, out;
-  bool frames = false;
-  while (std::getline(in, line)) {
-    if (frames && !line.empty()) line = change(line);
-    if (line.starts_with("Frame Time")) frames = true;
-    out += line + "\n";
-  }
-  return out;
+  return test::with_bvh_frames(test::file_contents(test::fixture("stick_figure.bvh")), change);
 }
 
 class HostileArguments : public ::testing::Test {

@@ -297,17 +297,11 @@ TEST_F(HostileInput, UnitsThatAreNoScaleAreRefused) {
 }
 
 TEST_F(HostileInput, PositionsTooLargeInMetresAreRefused) {
-  std::string bvh = test::file_contents(test::fixture("stick_figure.bvh"));
   // The root's Xposition of every frame line becomes 3e38 (a float, in the file's units).
-  std::istringstream in(bvh);
-  std::string line, out;
-  bool frames = false;
-  while (std::getline(in, line)) {
-    if (frames && !line.empty()) line = "3e38" + line.substr(line.find(' '));
-    if (line.starts_with("Frame Time")) frames = true;
-    out += line + "\n";
-  }
-  write_text(dir_ / "huge.bvh", out);
+  write_text(dir_ / "huge.bvh",
+             test::with_bvh_frames(
+                 test::file_contents(test::fixture("stick_figure.bvh")),
+                 [](const std::string& line) { return "3e38" + line.substr(line.find(' ')); }));
   expect_refused(run_penmime("fk " + in_quotes(dir_ / "huge.bvh") + " --units 1000"),
                  "too large once in metres");
 }

@@ -103,7 +103,7 @@ struct MotionEngine::State {
   void update_weights(float dt);
   float select_active(float drop, float full);
   void step_time(float dt);
-  void integrate_root(double g0, double g1, float seconds, float scale, float held_share);
+  void integrate_root(double g0, double g1, float seconds, float scale, float at);
   float time_scale() const;
   // transitions.cpp
   void reach_knot(int knot, float at);

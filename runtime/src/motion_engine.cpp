@@ -221,8 +221,7 @@ void MotionEngine::State::step_time(float dt) {
       } else {
         seconds = static_cast<float>((end - g) * duration);
       }
-      integrate_root(g, g1, seconds, scale,
-                     fade.held_share(time + consumed, options.transition_time));
+      integrate_root(g, g1, seconds, scale, time + consumed);
     } else {
       samples_at_g = false;  // g moves on to g1 unsampled
     }
@@ -233,9 +232,10 @@ void MotionEngine::State::step_time(float dt) {
   }
 }
 
-// `scale`: seconds shown per second of the examples (time_scale).
+// `scale`: seconds shown per second of the examples (time_scale); `at`:
+// the engine time the step starts at.
 void MotionEngine::State::integrate_root(double g0, double g1, float seconds, float scale,
-                                         float held_share) {
+                                         float at) {
   Eigen::Vector2f velocity = Eigen::Vector2f::Zero();
   float yaw_rate = 0;
   const KnotTable::Position from = knots.position(g0), to = knots.position(g1);
@@ -253,13 +253,21 @@ void MotionEngine::State::integrate_root(double g0, double g1, float seconds, fl
   }
   if (options.root_correction) {
     // The filtered parameters, which the weights follow: a sudden request
-    // changes the travel no faster than it changes the pose.
+    // changes the travel no faster than it changes the pose. But just after
+    // a transition, the speed asked now, handed over to the filtered one
+    // over twice the fade: a start shows at once, and the legs are moving
+    // from the held posture anyway.
     const ParameterValues& p = is_jump(module->kind) ? frozen : smoothed;
-    const RootCorrection c = root_correction(*module, active, p[static_cast<int>(Parameter::speed)],
-                                             p[static_cast<int>(Parameter::angle)]);
+    const float pose_share = fade.held_share(at, 2 * options.transition_time);
+    const int speed = static_cast<int>(Parameter::speed);
+    const float asked =
+        is_jump(module->kind) ? p[speed] : p[speed] + pose_share * (params[speed] - p[speed]);
+    const RootCorrection c =
+        root_correction(*module, active, asked, p[static_cast<int>(Parameter::angle)]);
     velocity = c.apply(velocity);
     yaw_rate += c.yaw_rate_offset;
   }
+  const float held_share = fade.held_share(at, options.travel_transition_time);
   velocity = (1 - held_share) * velocity + held_share * held.velocity;
   // A turn turns by its whole angle: its first steps are not faded out.
   if (!is_turn(module->kind)) yaw_rate = (1 - held_share) * yaw_rate + held_share * held.yaw_rate;

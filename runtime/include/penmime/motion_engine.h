@@ -34,6 +34,9 @@ struct EngineOptions {
   GroundHeight ground = nullptr;
   const void* ground_user = nullptr;
   float transition_time = 0.25f;  // seconds over which the previous motion fades out
+  // The same for its travel (speed and turning rate): the feet are held
+  // where they are down, so a start or a stop shows at once.
+  float travel_transition_time = 0.06f;
   // Time constant (seconds) of the exponential filters on the blend weights
   // and on the posture layer's values, so that a sudden change of parameters
   // changes the pose no faster than the motion itself moves (a radial basis

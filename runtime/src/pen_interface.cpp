@@ -136,6 +136,7 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
     y_.step(pen.y);
   }
   pen_position_ = {pen.x, pen.y};
+  out.recent_speed = recent_speed(pen);
   const float pressure = pen.in_range ? pen.pressure : 0.0f;
   pressure_slow_.step(pressure);
   pressure_fast_.step(pressure);
@@ -177,6 +178,21 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
       : back && angle < 0   ? angle + 360
                             : angle;
   if (out.module == ModuleKind::standing) p[int(Parameter::speed)] = 0;
+}
+
+// The pen's speed over the last kStopTicks (mm/s): it falls to nothing
+// within 0.1 s of the pen stopping, where the filtered speed takes a
+// quarter of a second; a tremor moves it back and forth, so its travel over
+// the window stays small.
+float PenInterface::recent_speed(const PenSample& pen) {
+  constexpr int n = kStopTicks + 1;
+  if (!pen.in_range) recent_count_ = 0;
+  recent_[recent_count_ % n] = pen_position_;
+  ++recent_count_;
+  const int back = std::min(kStopTicks, recent_count_ - 1);
+  if (back == 0) return 0;
+  const Eigen::Vector2f& then = recent_[(recent_count_ - 1 - back) % n];
+  return (pen_position_ - then).norm() * float(kPenTickRate) / float(back);
 }
 
 // Whether the pen was just lifted off a quick press: the high-pass's peak over
@@ -230,7 +246,9 @@ float PenInterface::turn_angle(ModuleKind turn, const CharacterFrame& figure) co
 // The paper's transition rules (DESIGN §7).
 ModuleKind PenInterface::choose_module(float angle, ModuleKind current) {
   const float speed = intent_.pen_speed;
-  const bool moving = intent_.in_range && speed > config_.move_threshold;
+  // The filtered speed starts the figure; the recent one stops it promptly.
+  const bool moving = intent_.in_range && speed > config_.move_threshold &&
+                      intent_.recent_speed > config_.move_threshold;
   // A turn, once begun, is the engine's until it faces its target; then comes this.
   if (is_jump(current) || is_turn(current)) turn_.reset();
   if (is_jump(current) || is_turn(current) || !moving) {

@@ -113,6 +113,18 @@ TEST(PenInterface, StrokeAgainstTheFacingWhileWalkingTurnsAround) {
   EXPECT_EQ(replay(s, {}, ModuleKind::locomotion)[int(1.0 / kDt)].module, ModuleKind::turn_left);
 }
 
+TEST(PenInterface, ThePenComingToRestStopsTheWalkWithinATenthOfASecond) {
+  Stroke s;
+  s.hold(0.2).move(0, -65, 1.0).hold(1.0);  // the pen stops at 1.2 s
+  const std::vector<PenIntent> r = replay(s, {}, ModuleKind::locomotion);
+  int k = int(1.2 / kDt);
+  while (k < int(r.size()) && r[k].module == ModuleKind::locomotion) ++k;
+  ASSERT_LT(k, int(r.size()));
+  EXPECT_LE(k * kDt - 1.2, 0.12);
+  // The filtered speed alone would still be walking: it falls 0.9 a tick.
+  EXPECT_GT(r[k].pen_speed, InterfaceConfig{}.move_threshold);
+}
+
 TEST(PenInterface, SlowPressDucksWithoutJumpingQuickPressReleaseJumps) {
   InterfaceConfig config;
   Stroke slow;

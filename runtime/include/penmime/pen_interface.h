@@ -34,6 +34,7 @@ struct PenIntent {
   ParameterValues parameters{};  // indexed by Parameter
   ModuleKind module = ModuleKind::standing;
   float pen_speed = 0;                        // filtered, mm/s
+  float recent_speed = 0;                     // over the last 0.1 s, mm/s
   Eigen::Vector2f pen_direction_world{0, 1};  // unit (x, z) of the filtered pen motion
   float pressure = 0, pressure_slow = 0, pressure_fast = 0;  // raw, non-responsive, responsive
   bool in_range = false;
@@ -62,6 +63,7 @@ class PenInterface {
   void tick(const PenSample& pen, const CharacterFrame& figure, ModuleKind current);
   PenSample pen_at(double t) const;
   bool released_jump(float pressure);
+  float recent_speed(const PenSample& pen);
   void track_flick(float angle, ModuleKind current);
   ModuleKind choose_module(float angle, ModuleKind current);
   float turn_angle(ModuleKind turn, const CharacterFrame& figure) const;
@@ -87,6 +89,11 @@ class PenInterface {
   // A turn requested and not yet started: its side and target facing (radians).
   std::optional<ModuleKind> turn_;
   float turn_target_ = 0;
+  // The pen at the last kStopTicks + 1 ticks (tablet mm), newest at
+  // recent_count_ - 1: its travel over them tells a stop within 0.1 s.
+  static constexpr int kStopTicks = 6;
+  std::array<Eigen::Vector2f, kStopTicks + 1> recent_{};
+  int recent_count_ = 0;
   // The pen where a sideways motion after a flick began (tablet mm): the
   // turn is aimed along the pen's own travel from there, once it is long
   // enough that tremor cannot mislead it.

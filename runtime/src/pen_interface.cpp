@@ -8,6 +8,7 @@ namespace {
 
 constexpr double kTick = 1.0 / kPenTickRate;
 constexpr double kInputTimeout = 0.25;   // no sample for this long: the pen has stopped
+constexpr double kReversal = 0.6;        // s: backward this soon after walking turns around
 constexpr float kTouching = 0.02f;       // pressure above which the pen is down
 constexpr float kMaxCoordinate = 10000;  // mm: no tablet is 10 m wide
 constexpr float kFlickSpeed = 0.3f;      // x move_threshold: the pen moves (a flick's tail counts)
@@ -234,8 +235,13 @@ void PenInterface::track_flick(float angle, ModuleKind current) {
   forward_travel_ = 0;
 }
 
-// The angle a turn is asked for: to the facing fixed when it was requested,
-// the whole way round on its side.
+// The world heading of the filtered pen motion (radians, as CharacterFrame::yaw).
+float PenInterface::pen_heading() const {
+  return std::atan2(intent_.pen_direction_world.x(), intent_.pen_direction_world.y());
+}
+
+// The angle a turn is asked for: to its target facing, the whole way round
+// on its side.
 float PenInterface::turn_angle(ModuleKind turn, const CharacterFrame& figure) const {
   float a = wrapped_degrees(turn_target_ - figure.yaw);
   if (turn == ModuleKind::turn_left && a < 0) a += 360;
@@ -249,13 +255,19 @@ ModuleKind PenInterface::choose_module(float angle, ModuleKind current) {
   // The filtered speed starts the figure; the recent one stops it promptly.
   const bool moving = intent_.in_range && speed > config_.move_threshold &&
                       intent_.recent_speed > config_.move_threshold;
+  if (current == ModuleKind::locomotion) walked_until_ = clock_;
   // A turn, once begun, is the engine's until it faces its target; then comes this.
   if (is_jump(current) || is_turn(current)) turn_.reset();
   if (is_jump(current) || is_turn(current) || !moving) {
     if (!moving) turn_.reset();
     return moving ? ModuleKind::locomotion : ModuleKind::standing;
   }
-  if (turn_) return *turn_;  // requested, not yet started: the same turn, the same target
+  if (turn_) {  // requested, not yet started: the same turn
+    // A reversal's filtered direction is still swinging round when it asks
+    // for a turn-around: its target is the pen's way when the turn starts.
+    if (turn_follows_pen_) turn_target_ = pen_heading();
+    return *turn_;
+  }
   const bool flick =
       clock_ < forward_until_ && std::abs(angle) > kSideways && std::abs(angle) < kBackward;
   if (!flick) aim_from_.reset();
@@ -267,6 +279,7 @@ ModuleKind PenInterface::choose_module(float angle, ModuleKind current) {
     if (travel.norm() < kAim) return ModuleKind::standing;
     aim_from_.reset();
     turn_target_ = std::atan2(-travel.x(), -travel.y());
+    turn_follows_pen_ = false;
     turn_ = wrapped_degrees(turn_target_ - figure_yaw_) > 0 ? ModuleKind::turn_left
                                                             : ModuleKind::turn_right;
     forward_until_ = -1;
@@ -279,12 +292,16 @@ ModuleKind PenInterface::choose_module(float angle, ModuleKind current) {
   else if (std::abs(angle) <= kSideways)
     next = ModuleKind::locomotion;
   else if (std::abs(angle) >= kBackward)
-    next = ModuleKind::step_back;
+    // Backward just after walking is a reversal the figure stopped in: it turns around.
+    next = clock_ - walked_until_ > kReversal ? ModuleKind::step_back
+           : angle > 0                        ? ModuleKind::turn_left
+                                              : ModuleKind::turn_right;
   else
     next = angle > 0 ? ModuleKind::step_left : ModuleKind::step_right;
   if (is_turn(next)) {  // turning around: toward the pen
     turn_ = next;
-    turn_target_ = std::atan2(intent_.pen_direction_world.x(), intent_.pen_direction_world.y());
+    turn_target_ = pen_heading();
+    turn_follows_pen_ = true;
     forward_until_ = -1;
   }
   return next;

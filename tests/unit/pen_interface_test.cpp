@@ -113,6 +113,21 @@ TEST(PenInterface, StrokeAgainstTheFacingWhileWalkingTurnsAround) {
   EXPECT_EQ(replay(s, {}, ModuleKind::locomotion)[int(1.0 / kDt)].module, ModuleKind::turn_left);
 }
 
+// As replay, with the figure walking until `walks_until` and standing after.
+std::vector<PenIntent> replay_walking_until(const Stroke& s, double walks_until) {
+  PenInterface pen(InterfaceConfig{});
+  std::vector<PenIntent> out;
+  size_t next = 0;
+  for (double now = 0; now <= s.t + 0.5; now += kDt) {
+    const size_t first = next;
+    while (next < s.samples.size() && s.samples[next].t <= now) ++next;
+    pen.push(std::span(s.samples).subspan(first, next - first));
+    const ModuleKind current = now < walks_until ? ModuleKind::locomotion : ModuleKind::standing;
+    out.push_back(pen.update(now, CharacterFrame{}, current));
+  }
+  return out;
+}
+
 TEST(PenInterface, ThePenComingToRestStopsTheWalkWithinATenthOfASecond) {
   Stroke s;
   s.hold(0.2).move(0, -65, 1.0).hold(1.0);  // the pen stops at 1.2 s
@@ -123,6 +138,30 @@ TEST(PenInterface, ThePenComingToRestStopsTheWalkWithinATenthOfASecond) {
   EXPECT_LE(k * kDt - 1.2, 0.12);
   // The filtered speed alone would still be walking: it falls 0.9 a tick.
   EXPECT_GT(r[k].pen_speed, InterfaceConfig{}.move_threshold);
+}
+
+TEST(PenInterface, ReversalTheFigureStoppedInTurnsAroundInsteadOfSteppingBack) {
+  Stroke s;
+  s.hold(0.2).move(0, -65, 1.0).move(0, 65, 1.0);  // away, then straight back
+  // The figure stopped as the pen reversed; moments later the pen goes back.
+  const std::vector<PenIntent> r = replay_walking_until(s, 1.2);
+  for (double t : {1.4, 1.6}) {
+    const ModuleKind m = r[int(t / kDt)].module;
+    EXPECT_TRUE(m == ModuleKind::turn_left || m == ModuleKind::turn_right) << t << ": " << int(m);
+  }
+  // Long after walking, the same stroke backward steps back.
+  EXPECT_EQ(replay_walking_until(s, 0.5)[int(1.6 / kDt)].module, ModuleKind::step_back);
+}
+
+TEST(PenInterface, ATurnAroundAimsWhereThePenGoesWhenTheTurnStarts) {
+  Stroke s;
+  s.hold(0.2).move(0, -65, 1.0).move(0, 65, 1.0);
+  // The figure goes on walking (the turn never starts): the target the turn
+  // would start with swings round with the filtered direction to the pen's way.
+  const std::vector<PenIntent> r = replay(s, {}, ModuleKind::locomotion);
+  const PenIntent& later = r[int(2.0 / kDt)];
+  ASSERT_TRUE(later.module == ModuleKind::turn_left || later.module == ModuleKind::turn_right);
+  EXPECT_NEAR(std::abs(later.parameters[int(Parameter::angle)]), 180.0f, 3.0f);
 }
 
 TEST(PenInterface, SlowPressDucksWithoutJumpingQuickPressReleaseJumps) {

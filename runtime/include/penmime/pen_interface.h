@@ -67,6 +67,7 @@ class PenInterface {
   void track_flick(float angle, ModuleKind current);
   ModuleKind choose_module(float angle, ModuleKind current);
   float turn_angle(ModuleKind turn, const CharacterFrame& figure) const;
+  float pen_heading() const;
 
   InterfaceConfig config_;
   PenFilter x_, y_, pressure_slow_, pressure_fast_;
@@ -86,9 +87,12 @@ class PenInterface {
   float forward_travel_ = 0;
   bool forward_from_standing_ = false;
   double forward_until_ = -1;
-  // A turn requested and not yet started: its side and target facing (radians).
+  // A turn requested and not yet started: its side and target facing
+  // (radians); a turn-around's follows the pen until the turn starts.
   std::optional<ModuleKind> turn_;
   float turn_target_ = 0;
+  bool turn_follows_pen_ = false;
+  double walked_until_ = -std::numeric_limits<double>::infinity();  // the last tick it walked at
   // The pen at the last kStopTicks + 1 ticks (tablet mm), newest at
   // recent_count_ - 1: its travel over them tells a stop within 0.1 s.
   static constexpr int kStopTicks = 6;

@@ -175,7 +175,7 @@ struct InterfaceConfig {
   float duck_gain = 0.4f;         // metres of pelvis drop at full pressure
   float tilt_gain = 1.0f;         // lean degrees per pen tilt degree
   float turn_angle_threshold = 120.0f;  // degrees between facing and pen that turn a walk around
-  float turn_gain = 1.5f;  // locomotion turning rate, deg/s per degree between facing and pen
+  float turn_gain = 2.0f;  // locomotion turning rate, deg/s per degree between facing and pen
   // Turn in place: a forward motion of at most this many mm (at any speed)
   // followed within turn_flick_window seconds by a sideways one.
   float turn_flick_distance = 15.0f;

@@ -17,8 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 using gestures::Family;
 
-constexpr int kCount = 50;  // instances per family: 98 % allows one failure
-constexpr uint64_t kSeed = 1;
+constexpr int kCount = 100;    // instances per family: 98 % allows two failures
+constexpr uint64_t kSeed = 2;  // not `penmime gestures`' default: other hands than the CLI's
 
 const MotionSet& studio() {
   static const PackageLoadResult package = load_package_file(PENMIME_STUDIO_PACKAGE);
@@ -34,20 +34,6 @@ const gestures::FamilyReport& report(Family f) {
     done[f] = gestures::run_families(studio(), one, kSeed, kCount).front();
   }
   return done[f];
-}
-
-// Issue 18's target is 98 % for every family; these are not there yet (see
-// the closing note): the floor keeps what was reached.
-double success_floor(Family f) {
-  switch (f) {
-    case Family::turn_around:
-      return 0.84;  // the slowest strokes reverse late and walk slowly to the next exit keyframe
-    case Family::turn_in_place_left:
-    case Family::turn_in_place_right:
-      return 0.94;  // a slow flick has walked the figure off before the sideways motion
-    default:
-      return 0.98;
-  }
 }
 
 double max_of(const std::vector<double>& v) {
@@ -72,7 +58,7 @@ TEST_F(Gestures, EveryFamilySucceedsAtLeast98Percent) {
     const gestures::FamilyReport& r = report(f);
     const std::string name(gestures::family_name(f));
     EXPECT_EQ(r.count, kCount) << name;
-    EXPECT_GE(r.passed, success_floor(f) * r.count)
+    EXPECT_GE(r.passed, 0.98 * r.count)
         << name << ": " << r.passed << "/" << r.count << ", first failure #"
         << (r.failed.empty() ? -1 : r.failed.front()) << ": "
         << (r.failures.empty() ? "" : r.failures.front());
@@ -85,15 +71,13 @@ TEST_F(Gestures, SlowPressesNeverJumpForwardStrokesNeverTurn) {
 }
 
 TEST_F(Gestures, LatencyFromThePenEventMeetsTheTargets) {
-  // The slowest instance, not the median: every hand gets the reaction in time.
-  EXPECT_LE(max_of(report(Family::standing_jump).latencies), 0.4);   // pelvis 3 cm up
-  EXPECT_LE(median_of(report(Family::turn_around).latencies), 1.5);  // facing within 15°
-  // Not at issue 18's targets yet (start 0.3 s, stop 0.8 s, turn-around 1.5 s
-  // for the slowest): the pen filter's lag, and the walk's next exit keyframe.
-  EXPECT_LE(max_of(report(Family::start_walk).latencies), 0.45);  // pelvis 5 cm on
-  EXPECT_LE(max_of(report(Family::stop).latencies), 1.4);         // at rest
-  EXPECT_LE(max_of(report(Family::turn_around).latencies), 1.6);
-  for (Family f : {Family::start_walk, Family::stop, Family::standing_jump})
+  // Issue 18's targets, on the median hand; the turn-around and the standing
+  // jump on the slowest too.
+  EXPECT_LE(median_of(report(Family::start_walk).latencies), 0.3);  // pelvis 5 cm on
+  EXPECT_LE(median_of(report(Family::stop).latencies), 0.8);        // at rest
+  EXPECT_LE(max_of(report(Family::turn_around).latencies), 1.5);    // facing within 15°
+  EXPECT_LE(max_of(report(Family::standing_jump).latencies), 0.4);  // pelvis 3 cm up
+  for (Family f : {Family::start_walk, Family::stop, Family::turn_around, Family::standing_jump})
     EXPECT_GE(report(f).latencies.size(), 0.98 * kCount) << gestures::family_name(f);
 }
 

@@ -62,6 +62,20 @@ nlohmann::ordered_json event_line(const MotionEvent& e) {
   return j;
 }
 
+// A replay is a clip: its frames (duration x fps) stay within a clip's
+// limit, which bounds the time a few samples can cost (10^7 frames take about
+// 15 s; --max-duration 1e6 at 1000 fps would be 10^9). What is kept for -o
+// and --log grows with frames x joints, which the clips' pose limit bounds.
+void check_replay_size(double frames, int joints, bool kept) {
+  const std::string fix = "; lower --fps or shorten the trace";
+  if (frames > kMaxFrames)
+    throw UsageError("the replay would be " + std::to_string(int64_t(frames)) +
+                     " frames (duration x fps), more than the limit of 10^7 frames" + fix);
+  if (kept && frames * joints > kMaxClipSamples)
+    throw UsageError("the replay would keep " + std::to_string(int64_t(frames)) + " frames of " +
+                     std::to_string(joints) + " joints, more than the limit of 5e7 poses" + fix);
+}
+
 struct RunArgs {
   std::string package, pen, log, output;
   double fps = 60;
@@ -87,13 +101,7 @@ int run(const RunArgs& a) {
   const double start = samples.empty() ? 0 : samples.front().t;
   const double end = samples.empty() ? 0 : samples.back().t - start;
   const double frame_count = std::ceil((end + kSettleTime) * a.fps);
-  // What is kept for -o and --log grows with frames x joints: the clips' pose
-  // limit bounds it (a trace of an hour at 1000 fps would not fit).
-  const bool kept = !a.output.empty() || !a.log.empty();
-  if (kept && frame_count * set.skeleton.joint_count() > kMaxClipSamples)
-    throw UsageError("the replay would keep " + std::to_string(int64_t(frame_count)) +
-                     " frames of " + std::to_string(set.skeleton.joint_count()) +
-                     " joints, more than the limit of 5e7 poses; lower --fps or shorten the trace");
+  check_replay_size(frame_count, set.skeleton.joint_count(), !a.output.empty() || !a.log.empty());
   const int frames = int(frame_count);
   Clip motion;
   motion.name = "penmime run";

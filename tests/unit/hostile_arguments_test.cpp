@@ -271,5 +271,16 @@ TEST_F(HostileArguments, AReplayTooLongToKeepIsRefusedBeforeItStarts) {
   EXPECT_FALSE(fs::exists(dir_ / "m.bvh"));
 }
 
+// Four lines must not buy minutes of replay: 2 x 10^7 frames are refused
+// before the first, with or without an output.
+TEST_F(HostileArguments, AReplayOfMoreFramesThanAClipIsRefusedBeforeItStarts) {
+  write_text(dir_ / "t.pen.csv",
+             "# penmime pen trace 1\nt,x,y,pressure,tilt_x,tilt_y,buttons,in_range\n"
+             "0,100,100,0.5,0,0,0,1\n20000,100,100,0.5,0,0,0,1\n");
+  expect_refused(run_penmime("run " + in_quotes(PENMIME_STUDIO_PACKAGE) + " --pen " +
+                             in_quotes(dir_ / "t.pen.csv") + " --fps 1000 --max-duration 1e6"),
+                 "more than the limit of 10^7 frames");
+}
+
 }  // namespace
 }  // namespace penmime

@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "command.h"
 #include "penmime/package.h"
@@ -19,7 +21,8 @@ namespace penmime::cli {
 namespace {
 
 struct GesturesArgs {
-  std::string package, family, failures;
+  std::string package, failures;
+  std::optional<std::string> family;  // every family when not given
   bool json = false;
   uint64_t seed = 1;
   int count = 100;
@@ -81,16 +84,16 @@ void write_failures(const std::vector<gestures::FamilyReport>& reports, const Ge
 
 int run(const GesturesArgs& a) {
   std::vector<gestures::Family> families;
-  if (a.family.empty()) {
+  if (!a.family) {
     const auto all = gestures::all_families();
     families.assign(all.begin(), all.end());
-  } else if (const auto f = gestures::parse_family(a.family)) {
+  } else if (const auto f = gestures::parse_family(*a.family)) {
     families.push_back(*f);
   } else {
     std::string known;
     for (gestures::Family f : gestures::all_families())
       known += (known.empty() ? "" : ", ") + std::string(gestures::family_name(f));
-    throw UsageError("--family: unknown family '" + a.family + "' (one of " + known + ")");
+    throw UsageError("--family: unknown family '" + *a.family + "' (one of " + known + ")");
   }
   PackageLoadResult package = load_package_file(a.package);
   if (!package) throw ImportError(a.package + ": " + package.error);
@@ -117,7 +120,11 @@ void add_gestures_command(CLI::App& app, CommandBody& body) {
   cmd->add_option("PKG", a->package, "a .pmpkg runtime package")->required();
   cmd->add_flag("--json", a->json, "print JSON instead of a table");
   cmd->add_option("--family", a->family, "run only this family");
-  cmd->add_option("--seed", a->seed, "seed of the generated instances");
+  // CLI11 reads a uint64 with strtoull, which wraps -1 and saturates past
+  // 2^64; checked as a signed number (which saturates beyond this range),
+  // such values are refused instead of silently changed.
+  cmd->add_option("--seed", a->seed, "seed of the generated instances (0 to 4294967295)")
+      ->check(CLI::Range(int64_t{0}, int64_t{std::numeric_limits<uint32_t>::max()}));
   cmd->add_option("--count", a->count, "instances per family")->check(CLI::Range(1, 100000));
   cmd->add_option("--failures", a->failures, "write the failing instances as pen traces here")
       ->check(kOutputPath);

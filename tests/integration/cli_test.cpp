@@ -109,6 +109,16 @@ TEST(Cli, BadUsageExitsTwoWithOneLine) {
   }
 }
 
+// CLI11 reads a uint64 with strtoull, which wraps -1 and saturates past
+// 2^64; an empty --family once meant every family.
+TEST(Cli, GesturesRefusesSeedsItWouldChangeAndAnEmptyFamily) {
+  for (const std::string option :
+       {"--seed -1", "--seed 18446744073709551616", "--seed 12abc", "--family ''"}) {
+    const auto r = run_penmime("gestures /no/such.pmpkg " + option);
+    test::expect_refused(r, option.substr(0, option.find(' ')), option);
+  }
+}
+
 TEST(Cli, HelpExitsZero) {
   const auto r = run_penmime("--help");
   EXPECT_EQ(r.exit_code, 0);

@@ -60,6 +60,7 @@ add_dependencies(gesture_test studio_motion_set)
 penmime_test(failure_test integration/failure_test.cpp)
 target_link_libraries(failure_test PRIVATE SQLite::SQLite3)
 target_compile_definitions(failure_test PRIVATE
+  PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
   PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
   PENMIME_STUDIO_CLIPS="${CMAKE_BINARY_DIR}/motionsets/studio-clips")
 add_dependencies(failure_test studio_motion_set)

@@ -2,7 +2,10 @@
 // the success rate of each gesture family over generated, varied pen input
 // (DESIGN §10, issue 18); the failing instances written as pen traces.
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -66,13 +69,26 @@ void print_table(const std::vector<gestures::FamilyReport>& reports, const Gestu
   }
 }
 
+// The folder for the failing instances, made and checked before the
+// families run: one that cannot be written says why (read-only), not after
+// minutes of work.
+void prepare_failures_folder(const std::string& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (!ec && !std::filesystem::is_directory(folder))
+    ec = make_error_code(std::errc::not_a_directory);
+  if (!ec && ::access(folder.c_str(), W_OK) != 0)
+    ec = std::error_code(errno, std::generic_category());
+  if (!ec) return;
+  const bool read_only =
+      ec == std::errc::read_only_file_system || ec == std::errc::permission_denied;
+  throw UsageError("--failures: cannot make or write the folder '" + folder + "'" +
+                   (read_only ? ": it is read-only (" : " (") + ec.message() + ")");
+}
+
 // Each failing instance as DIR/FAMILY-SEED-INDEX.pen.csv, to replay with `penmime run`.
 void write_failures(const std::vector<gestures::FamilyReport>& reports, const GesturesArgs& a) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(a.failures, ec);
-  if (ec || !fs::is_directory(a.failures))
-    throw UsageError("--failures: cannot make the folder '" + a.failures + "'");
   for (const gestures::FamilyReport& r : reports)
     for (int index : r.failed) {
       const gestures::GestureInstance g = gestures::make_gesture(r.family, a.seed, index);
@@ -97,6 +113,7 @@ int run(const GesturesArgs& a) {
   }
   PackageLoadResult package = load_package_file(a.package);
   if (!package) throw ImportError(a.package + ": " + package.error);
+  if (!a.failures.empty()) prepare_failures_folder(a.failures);
   std::vector<gestures::FamilyReport> reports;
   try {
     reports = gestures::run_families(*package.set, families, a.seed, a.count);

@@ -231,6 +231,22 @@ void expect_read_only_location_works(Failure& f, const std::string& set, const f
   EXPECT_NE(config.err.find("read-only"), std::string::npos) << config.err;
 }
 
+// Checked before the families run, whether or not one fails.
+TEST_F(Failure, GesturesFailuresInAReadOnlyFolderSaysItIsReadOnly) {
+  const fs::path locked = dir_ / "read-only";
+  fs::create_directory(locked);
+  fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::others_read |
+                              fs::perms::others_exec);
+  for (const fs::path& folder : {locked, locked / "f"}) {
+    const ChildResult r = run({"gestures", PENMIME_STUDIO_PACKAGE, "--failures", folder.string()},
+                              {.unprivileged = true});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    expect_one_line_about(r.err, folder.string());
+    EXPECT_NE(r.err.find("read-only"), std::string::npos) << r.err;
+  }
+  EXPECT_TRUE(fs::is_empty(locked));
+}
+
 TEST_F(Failure, ASetInAReadOnlyFolderIsReadAndNotWritten) {
   const fs::path locked = dir_ / "read-only";
   fs::create_directory(locked);

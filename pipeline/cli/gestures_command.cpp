@@ -14,11 +14,11 @@
 #include <optional>
 
 #include "command.h"
-#include "penmime/package.h"
 #include "penmime/pen_trace.h"
 #include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/gesture_checks.h"
 #include "penmime/pipeline/import_error.h"
+#include "runtime_inputs.h"
 
 namespace penmime::cli {
 namespace {
@@ -111,12 +111,11 @@ int run(const GesturesArgs& a) {
       known += (known.empty() ? "" : ", ") + std::string(gestures::family_name(f));
     throw UsageError("--family: unknown family '" + *a.family + "' (one of " + known + ")");
   }
-  PackageLoadResult package = load_package_file(a.package);
-  if (!package) throw ImportError(a.package + ": " + package.error);
+  const MotionSet set = load_package_input(a.package);
   if (!a.failures.empty()) prepare_failures_folder(a.failures);
   std::vector<gestures::FamilyReport> reports;
   try {
-    reports = gestures::run_families(*package.set, families, a.seed, a.count);
+    reports = gestures::run_families(set, families, a.seed, a.count);
   } catch (const std::invalid_argument& e) {
     throw ImportError(a.package + ": " + e.what());  // a set the engine refuses
   }

@@ -451,6 +451,9 @@ TEST_F(HostileInput, AFifoIsRefusedWithoutBlocking) {
   expect_refused(run_penmime("run " + in_quotes(fifo) + " --pen '" +
                              test::fixture("../traces/slow_stroke.pen.csv") + "'"),
                  "not a regular file");
+  // gestures read its package apart once, and blocked on a FIFO or read /dev/zero for ever.
+  for (const std::string package : {fifo.string(), std::string("/dev/zero")})
+    expect_refused(run_penmime("gestures " + in_quotes(package)), "not a regular file", package);
 }
 
 TEST_F(HostileInput, SynthRefusesAFileAsItsFolder) {

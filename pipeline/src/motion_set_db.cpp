@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 #include "penmime/input_limits.h"
 #include "penmime/pipeline/import_error.h"
@@ -111,6 +112,42 @@ T named(std::optional<T> value, const std::string& text, const std::string& path
   return *value;
 }
 
+// Each table's shape: STRICT or not, then every column's name, declared
+// type, NOT NULL and key position. A file edited through writable_schema (a
+// table made non-STRICT, a column retyped, renamed or gone) lets values of
+// any type in, or fails later with SQLite's own words.
+std::map<std::string, std::string> table_shapes(Database& db) {
+  std::map<std::string, std::string> out;
+  Statement s = db.prepare(
+      "SELECT t.name, t.strict || ': ' || (SELECT group_concat(c, ', ') FROM (SELECT name || ' ' "
+      "|| type || ' ' || \"notnull\" || ' ' || pk AS c FROM pragma_table_xinfo(t.name) ORDER BY "
+      "cid)) FROM pragma_table_list t WHERE t.schema = 'main' AND t.type = 'table' AND t.name "
+      "NOT LIKE 'sqlite_%'");
+  while (s.step()) out[s.text(0)] = s.text(1);
+  return out;
+}
+
+// The shapes the migrations make, from a set built in memory once.
+const std::map<std::string, std::string>& schema_shapes() {
+  static const std::map<std::string, std::string> shapes = [] {
+    Database db(":memory:", Database::Mode::create);
+    for (const char* migration : kMigrations) db.exec(migration);
+    return table_shapes(db);
+  }();
+  return shapes;
+}
+
+void check_tables(Database& db) {
+  const std::map<std::string, std::string> found = table_shapes(db);
+  for (const auto& [table, shape] : schema_shapes()) {
+    const auto it = found.find(table);
+    if (it == found.end()) damaged(db.path(), "its table '" + table + "' is missing");
+    if (it->second != shape)
+      damaged(db.path(), "its table '" + table +
+                             "' differs from the schema's (STRICT, its columns or their types)");
+  }
+}
+
 }  // namespace
 
 void check_writable_location(const std::string& path) {
@@ -200,7 +237,7 @@ void MotionSetDb::check_schema(bool writable) {
     throw ImportError(path() + ": schema version " + std::to_string(version) +
                       " is newer than this penmime understands (" + std::to_string(kSchemaVersion) +
                       "); update penmime");
-  if (version == kSchemaVersion) return;
+  if (version == kSchemaVersion) return check_tables(*db_);
   if (!writable)
     throw DatabaseError(path() + ": schema version " + std::to_string(version) +
                         " needs migrating; open it with a command that writes");
@@ -209,6 +246,7 @@ void MotionSetDb::check_schema(bool writable) {
   db_->prepare("UPDATE meta SET value = ? WHERE key = 'schema_version'")
       .bind(1, std::to_string(kSchemaVersion))
       .run();
+  check_tables(*db_);
   t.commit();
 }
 

@@ -94,6 +94,18 @@ class HostileSet : public ::testing::Test {
     EXPECT_TRUE(test::file_contents(set_) == before) << "the set changed";
   }
 
+  // A check every open makes, read or write: one command of each refuses the
+  // set with one line naming it, and the file stays as it was.
+  void expect_open_refused(const std::string& part) {
+    const std::string before = test::file_contents(set_);
+    for (const std::string& command :
+         {"set info '" + set_ + "'", "set config '" + set_ + "' speed_gain 0.5"}) {
+      const test::CommandResult r = run_penmime(command);
+      test::expect_refused(r, set_ + ": the set is damaged: " + part, command);
+    }
+    EXPECT_TRUE(test::file_contents(set_) == before) << "the set changed";
+  }
+
   fs::path dir_;
   std::string set_;
 };
@@ -207,6 +219,28 @@ TEST_F(HostileSet, RowsTheSchemaOrTheLimitsForbid) {
     SetUp();
     corrupt(sql);
     expect_every_read_refused(part);
+    TearDown();
+  }
+}
+
+// Through writable_schema a table loses STRICT (and then holds '43abc' as a
+// frame count), or a column is renamed: the tables must be the schema's.
+TEST_F(HostileSet, TablesThatAreNotTheSchemas) {
+  const struct {
+    const char* sql;
+    const char* part;
+  } cases[] = {
+      {"PRAGMA writable_schema = ON; UPDATE sqlite_master SET sql = replace(sql, ') STRICT', ')') "
+       "WHERE name = 'clip'",
+       "its table 'clip' differs from the schema's"},
+      {"ALTER TABLE clip RENAME COLUMN frames TO f", "its table 'clip' differs from the schema's"},
+      {"DROP TABLE borrowed", "its table 'borrowed' is missing"},
+  };
+  for (const auto& [sql, part] : cases) {
+    SCOPED_TRACE(sql);
+    SetUp();
+    corrupt(sql);
+    expect_open_refused(part);
     TearDown();
   }
 }

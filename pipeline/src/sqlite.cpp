@@ -11,8 +11,9 @@
 namespace penmime {
 namespace {
 
-// What went wrong, in the user's terms: SQLite's own text for a constraint
-// ("NOT NULL constraint failed: clip.name") names tables a user never sees.
+// What went wrong, in the user's terms: SQLite's own text ("NOT NULL
+// constraint failed: clip.name", "no such column: frames") names tables and
+// columns a user never sees.
 std::string reason(sqlite3* db) {
   if (!db) return "out of memory";
   switch (sqlite3_errcode(db)) {
@@ -26,8 +27,24 @@ std::string reason(sqlite3* db) {
       return "the set is on a read-only location";
     case SQLITE_FULL:
       return "the disk is full";
-    default:
-      return sqlite3_errmsg(db);
+    case SQLITE_ERROR:  // "no such table: clip": a statement of ours the file cannot run
+      return "its tables are not those of a penmime set (it may be damaged)";
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+      return "another program holds the set locked; try again when it is done";
+    case SQLITE_IOERR:
+      return "the disk could not be read or written";
+    case SQLITE_CANTOPEN:
+      return "the file cannot be opened";
+    case SQLITE_PERM:
+    case SQLITE_AUTH:
+      return "permission denied";
+    case SQLITE_NOMEM:
+      return "out of memory";
+    case SQLITE_TOOBIG:
+      return "a value is too large";
+    default:  // no text of SQLite's: it names tables and SQL a user never sees
+      return "the database failed (SQLite result code " + std::to_string(sqlite3_errcode(db)) + ")";
   }
 }
 

@@ -245,6 +245,15 @@ TEST_F(HostileSet, TablesThatAreNotTheSchemas) {
   }
 }
 
+// A set that says version 2 but has version 3's borrowed table: migrating it
+// failed with SQLite's "table borrowed already exists".
+TEST_F(HostileSet, SqlitesOwnWordsNeverReachTheUser) {
+  corrupt("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  const test::CommandResult r = run_penmime("set config '" + set_ + "' speed_gain 0.5");
+  test::expect_refused(r, set_ + ": its tables are not those of a penmime set");
+  EXPECT_EQ(r.err.find("borrowed"), std::string::npos) << r.err;
+}
+
 TEST_F(HostileSet, TranslationsBeyondThePackagesBoundsAndNonUnitRotations) {
   corrupt_first_float(0x4f000000);  // w = 2^31: not a unit quaternion
   expect_every_read_refused("a rotation that is not a unit quaternion");

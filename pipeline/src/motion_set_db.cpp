@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -102,6 +103,15 @@ double frame_time_of(const Statement& s, int column, const std::string& path,
     std::snprintf(text, sizeof text, "'s frame time %g s is outside 1e-4 to 10 s", v);
     damaged(path, clip + text);
   }
+  return v;
+}
+
+// All of `text` as an int: std::stoi read '3 ' and '3abc' as 3.
+std::optional<int> whole_number(const std::string& text) {
+  int v = 0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, v);
+  if (text.empty() || error != std::errc() || stop != end) return std::nullopt;
   return v;
 }
 
@@ -225,13 +235,16 @@ MotionSetDb MotionSetDb::open(const std::string& path, bool writable) {
 }
 
 void MotionSetDb::check_schema(bool writable) {
-  int version = 0;
+  std::optional<std::string> text;
   try {
     Statement s = db_->prepare("SELECT value FROM meta WHERE key = 'schema_version'");
-    if (s.step()) version = std::stoi(s.text(0));
-  } catch (const std::exception&) {
+    if (s.step()) text = s.text(0);
+  } catch (const DatabaseError&) {
     throw ImportError(path() + ": not a penmime motion set");
   }
+  const std::optional<int> number = text ? whole_number(*text) : 0;
+  if (!number) damaged(path(), "its schema_version '" + *text + "' is not a whole number");
+  const int version = *number;
   if (version < 1) throw ImportError(path() + ": not a penmime motion set (no schema_version)");
   if (version > kSchemaVersion)
     throw ImportError(path() + ": schema version " + std::to_string(version) +

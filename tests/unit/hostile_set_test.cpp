@@ -245,6 +245,16 @@ TEST_F(HostileSet, TablesThatAreNotTheSchemas) {
   }
 }
 
+TEST_F(HostileSet, ASchemaVersionThatIsNotAWholeNumber) {
+  for (const char* version : {"3 ", "3abc", "99999999999"}) {
+    SCOPED_TRACE(version);
+    SetUp();
+    corrupt("UPDATE meta SET value = '" + std::string(version) + "' WHERE key = 'schema_version'");
+    expect_open_refused("its schema_version '" + std::string(version) + "' is not a whole number");
+    TearDown();
+  }
+}
+
 // A set that says version 2 but has version 3's borrowed table: migrating it
 // failed with SQLite's "table borrowed already exists".
 TEST_F(HostileSet, SqlitesOwnWordsNeverReachTheUser) {

@@ -609,7 +609,7 @@ std::optional<SkinnedMesh> MotionSetDb::mesh() {
       read_array(s.blob(4), vertices, m.joints) && read_array(s.blob(5), vertices, m.weights) &&
       read_array(s.blob(6), indices, m.indices) && read_array(s.blob(7), joints, m.inverse_binds);
   const std::string problem = whole ? skinned_mesh_problem(m, int(joints)) : "a wrong BLOB size";
-  if (!problem.empty()) throw DatabaseError(path() + ": the mesh is damaged: " + problem);
+  if (!problem.empty()) damaged(path(), "its mesh: " + problem);
   return m;
 }
 

@@ -1,6 +1,9 @@
 #include "penmime/pipeline/skinned_mesh.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+
+#include "penmime/input_limits.h"
 
 namespace penmime {
 namespace {
@@ -95,6 +98,15 @@ std::string skinned_mesh_problem(const SkinnedMesh& mesh, int joint_count) {
       if (j[k] >= joint_count)
         return "joint index " + std::to_string(j[k]) + " past the " + std::to_string(joint_count) +
                " joints";
+  // The viewport and the package take the values as they are.
+  for (const Eigen::Vector3f& p : mesh.positions)
+    if (!(p.array().abs() <= float(kMaxDistance)).all())  // false for NaN too
+      return "a position that is not finite or beyond ±10000 m";
+  const auto finite = [](const auto& values) {
+    return std::all_of(values.begin(), values.end(), [](const auto& v) { return v.allFinite(); });
+  };
+  if (!finite(mesh.normals) || !finite(mesh.weights) || !finite(mesh.inverse_binds))
+    return "a normal, weight or inverse bind matrix that is not finite";
   return "";
 }
 

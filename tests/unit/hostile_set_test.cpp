@@ -245,6 +245,16 @@ TEST_F(HostileSet, TablesThatAreNotTheSchemas) {
   }
 }
 
+// A mesh of one triangle whose positions are NaN went into the package.
+TEST_F(HostileSet, AMeshWithPositionsThatAreNotFinite) {
+  std::string nan_floats;
+  for (int k = 0; k < 9; ++k) nan_floats += "0000c07f";  // little-endian float NaN
+  corrupt("INSERT INTO mesh VALUES (1, 'm.glb', '0', 3, 3, x'" + nan_floats +
+          "', zeroblob(36), zeroblob(24), zeroblob(48), x'000000000100000002000000', "
+          "zeroblob((SELECT COUNT(*) FROM joint) * 64))");
+  expect_open_refused("its mesh: a position that is not finite");
+}
+
 TEST_F(HostileSet, ASchemaVersionThatIsNotAWholeNumber) {
   for (const char* version : {"3 ", "3abc", "99999999999"}) {
     SCOPED_TRACE(version);

@@ -9,6 +9,7 @@
 #include "penmime/pipeline/foot_contacts.h"
 #include "penmime/pipeline/keyframes.h"
 #include "penmime/pipeline/set_edits.h"
+#include "penmime/pipeline/set_integrity.h"
 
 namespace penmime {
 namespace {
@@ -105,6 +106,10 @@ BorrowReport borrow_module(MotionSetDb& set, const std::string& from_path, Modul
   const RetargetProfile to = set_profile(set, map.target, origin + " (target)");
   BorrowReport report;
   report.leg_ratio = to.leg_length / from.leg_length;
+  // What every later open checks: a ratio it would refuse never goes in.
+  if (const std::string problem = leg_ratio_problem(report.leg_ratio); !problem.empty())
+    throw SetEditError(set.path() + ": the clips cannot be borrowed from " + source + ": the " +
+                       problem);
 
   // Check everything before writing anything.
   std::vector<Planned> planned;

@@ -103,7 +103,24 @@ std::string sample_place(const Clip& clip, size_t k) {
          "'";
 }
 
+// A borrowed clip's record: set info shows it, borrow reads its module.
+void check_borrowed(MotionSetDb& set) {
+  Statement s = set.db().prepare("SELECT clip_id, module, leg_ratio, joint_map FROM borrowed");
+  while (s.step()) {
+    const std::string what = "borrowed clip " + std::to_string(s.integer(0)) + "'s ";
+    if (!parse_module(s.text(1))) damaged(set, what + "module is not one of the schema's");
+    if (const std::string problem = leg_ratio_problem(s.real(2)); !problem.empty())
+      damaged(set, what + problem);
+    if (!nlohmann::json::accept(s.text(3))) damaged(set, what + "joint map is not JSON");
+  }
+}
+
 }  // namespace
+
+std::string leg_ratio_problem(double ratio) {
+  if (ratio >= 1e-6 && ratio <= 1e6) return "";  // false for NaN
+  return "leg ratio " + number(ratio) + " is outside 1e-06 to 1e+06";
+}
 
 std::string clip_values_problem(const Clip& clip) {
   for (size_t k = 0; k < clip.rotations.size(); ++k) {
@@ -139,6 +156,7 @@ void check_set_integrity(MotionSetDb& set) {
     check_keyframes(set, e, clip_frames[e.clip_id]);
     set.parameters(e.id);
   }
+  check_borrowed(set);
   set.config();
   set.mesh();
 }

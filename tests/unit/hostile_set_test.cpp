@@ -255,6 +255,26 @@ TEST_F(HostileSet, AMeshWithPositionsThatAreNotFinite) {
   expect_open_refused("its mesh: a position that is not finite");
 }
 
+TEST_F(HostileSet, ABorrowedRecordOfAnAbsurdLegRatioOrAJointMapThatIsNoJson) {
+  const struct {
+    const char* values;
+    const char* part;
+  } cases[] = {
+      {"1e308, '{}'", "borrowed clip 1's leg ratio 1e+308 is outside 1e-06 to 1e+06"},
+      {"1, 'not json'", "borrowed clip 1's joint map is not JSON"},
+  };
+  for (const auto& [values, part] : cases) {
+    SCOPED_TRACE(values);
+    SetUp();
+    corrupt(
+        "INSERT INTO borrowed VALUES ((SELECT MIN(id) FROM clip), 'jump', 'studio', 'studio', "
+        "'walk', " +
+        std::string(values) + ")");
+    expect_open_refused(part);
+    TearDown();
+  }
+}
+
 TEST_F(HostileSet, ASchemaVersionThatIsNotAWholeNumber) {
   for (const char* version : {"3 ", "3abc", "99999999999"}) {
     SCOPED_TRACE(version);

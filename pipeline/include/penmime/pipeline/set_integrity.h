@@ -21,4 +21,8 @@ void check_set_integrity(MotionSetDb& set);
 // and scales within what a package may hold (input_limits.h).
 std::string clip_values_problem(const Clip& clip);
 
+// Why `ratio` is no leg ratio a borrowed clip may record (finite, 1e-06 to
+// 1e+06: legs of 1 mm and 1 km), or "".
+std::string leg_ratio_problem(double ratio);
+
 }  // namespace penmime

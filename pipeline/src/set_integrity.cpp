@@ -60,6 +60,10 @@ void check_row_links(MotionSetDb& set) {
       {"SELECT CAST(t.clip_id AS TEXT) FROM contact t LEFT JOIN clip c ON c.id = t.clip_id WHERE "
        "c.id IS NULL OR t.last_frame >= c.frame_count OR t.first_frame < 0",
        "(a clip id) has a foot contact outside its clip"},
+      // A foot is down or not: the runtime's contact intervals of a foot never overlap.
+      {"SELECT CAST(a.clip_id AS TEXT) FROM contact a JOIN contact b ON b.clip_id = a.clip_id "
+       "AND b.foot = a.foot AND b.first_frame > a.first_frame AND b.first_frame <= a.last_frame",
+       "(a clip id) has overlapping contacts of one foot"},
       {"SELECT key FROM config WHERE key GLOB '*[^ -~]*'",
        "is a config key with a control character"},
       // A trigger or view would run the file's own SQL when penmime writes.

@@ -275,6 +275,13 @@ TEST_F(HostileSet, ABorrowedRecordOfAnAbsurdLegRatioOrAJointMapThatIsNoJson) {
   }
 }
 
+TEST_F(HostileSet, OverlappingContactsOfOneFoot) {
+  corrupt(
+      "INSERT INTO contact SELECT clip_id, foot, first_frame + 1, last_frame FROM contact WHERE "
+      "rowid = (SELECT MIN(rowid) FROM contact WHERE last_frame >= first_frame + 2)");
+  expect_open_refused("'1' (a clip id) has overlapping contacts of one foot");
+}
+
 TEST_F(HostileSet, ASchemaVersionThatIsNotAWholeNumber) {
   for (const char* version : {"3 ", "3abc", "99999999999"}) {
     SCOPED_TRACE(version);

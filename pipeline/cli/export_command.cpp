@@ -9,6 +9,7 @@
 #include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/package_writer.h"
 #include "penmime/pipeline/set_assembly.h"
+#include "penmime/pipeline/set_validation.h"
 
 namespace penmime::cli {
 namespace {
@@ -27,6 +28,17 @@ int64_t build_time() {
   return static_cast<int64_t>(std::time(nullptr));
 }
 
+// A package is made only of a set `set validate` passes: an example of two
+// frames whose keyframes lie outside it assembled, exported and ran.
+void refuse_invalid(MotionSetDb& set) {
+  const Validation v = validate_set(set);
+  if (v.ok()) return;
+  const size_t n = v.problems.size();
+  throw UsageError(set.path() + ": not exported: " + problem_text(v.problems.front()) +
+                   (n > 1 ? " (and " + std::to_string(n - 1) + " more problems)" : "") +
+                   "; `penmime set validate` lists them");
+}
+
 }  // namespace
 
 void add_export_command(CLI::App& app, CommandBody& body) {
@@ -43,6 +55,7 @@ void add_export_command(CLI::App& app, CommandBody& body) {
     body = [a] {
       check_output_path(a->output, {a->set});
       MotionSetDb set = MotionSetDb::open(a->set, false);
+      refuse_invalid(set);
       const MotionSet motion_set = assemble_motion_set(set, build_time());
       save_package(motion_set, a->output);
       size_t examples = 0;

@@ -64,16 +64,6 @@ std::string keyframe_sequence_text(const std::vector<KeyframeKind>& sequence) {
   return s.empty() ? "(none)" : s;
 }
 
-std::string problem_text(const SetProblem& p) {
-  std::string s = p.example.empty() ? "" : p.example + ": ";
-  if (p.frame >= 0) {
-    char frame[32];
-    std::snprintf(frame, sizeof frame, "frame %g: ", p.frame);
-    s += frame;
-  }
-  return s + p.message;
-}
-
 nlohmann::ordered_json validation_json(const Validation& v) {
   nlohmann::ordered_json problems = nlohmann::ordered_json::array();
   for (const SetProblem& p : v.problems)

@@ -1,6 +1,7 @@
 #include "penmime/pipeline/set_validation.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "penmime/pipeline/example_checks.h"
 #include "penmime/pipeline/keyframes.h"
@@ -89,6 +90,16 @@ void check_blending(MotionSetDb& set, Validation& v) {
 }
 
 }  // namespace
+
+std::string problem_text(const SetProblem& p) {
+  std::string s = p.example.empty() ? "" : p.example + ": ";
+  if (p.frame >= 0) {
+    char frame[32];
+    std::snprintf(frame, sizeof frame, "frame %g: ", p.frame);
+    s += frame;
+  }
+  return s + p.message;
+}
 
 Validation validate_set(MotionSetDb& set) {
   Validation v;

@@ -184,8 +184,10 @@ TEST_F(HostileArguments, AnExportTheRuntimeWouldRefuseIsTheSetsFault) {
                         " -o " + set)
                 .exit_code,
             0);
+  // Frames of 10 s leave the walks without travel: set validate says so
+  // first, and export refuses what validate refuses.
   expect_refused(run_penmime("export " + set + " -o " + in_quotes(dir_ / "p.pmpkg")),
-                 "p.pmpkg: cannot export: the runtime would refuse this set");
+                 "s.pmset.sqlite: not exported: walk@5-35: frame 5: locomotion example");
   EXPECT_FALSE(fs::exists(dir_ / "p.pmpkg"));
 }
 

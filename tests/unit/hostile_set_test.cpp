@@ -292,6 +292,18 @@ TEST_F(HostileSet, ASchemaVersionThatIsNotAWholeNumber) {
   }
 }
 
+// Valid rows, but an example of two frames whose keyframes lie outside it:
+// export wrote it anyway, and run played it.
+TEST_F(HostileSet, ExportRefusesWhatValidateRefuses) {
+  corrupt("UPDATE example SET first_frame = 5, last_frame = 6 WHERE name = 'walk'");
+  const test::CommandResult validate = run_penmime("set validate '" + set_ + "'");
+  EXPECT_EQ(validate.exit_code, 1) << validate.out;
+  const std::string package = (dir_ / "out.pmpkg").string();
+  test::expect_refused(run_penmime("export '" + set_ + "' -o '" + package + "'"),
+                       set_ + ": not exported: walk: frame ");
+  EXPECT_FALSE(fs::exists(package));
+}
+
 // A set that says version 2 but has version 3's borrowed table: migrating it
 // failed with SQLite's "table borrowed already exists".
 TEST_F(HostileSet, SqlitesOwnWordsNeverReachTheUser) {

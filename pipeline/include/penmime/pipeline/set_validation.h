@@ -30,4 +30,7 @@ struct Validation {
 
 Validation validate_set(MotionSetDb& set);
 
+// "EXAMPLE: frame F: MESSAGE", as `set validate` prints a problem.
+std::string problem_text(const SetProblem& p);
+
 }  // namespace penmime

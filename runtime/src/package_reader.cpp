@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -173,6 +174,34 @@ int read_joint(Reader& in, int joints, bool optional, std::string_view what) {
   return j;
 }
 
+bool lies_below(const Skeleton& s, int joint, int ancestor) {
+  for (int j = s.parents[joint]; j >= 0; j = s.parents[j])
+    if (j == ancestor) return true;
+  return false;
+}
+
+// The rig's joints are distinct, and no joint of a leg lies above the one
+// before it (hip, knee, ankle, toe; -1 for one it lacks): with a leg given
+// twice, a pelvis that is a toe or a knee below its ankle, IK and contacts
+// would move the wrong bones. "Not above", not "below": a rig may hang its
+// feet off another bone (RobotExpressive's Foot.L is no child of its knee).
+void check_rig(const Reader& in, const MotionSet& set) {
+  std::vector<int> used{set.pelvis};
+  for (const Leg& leg : set.legs) {
+    int above = -1;
+    for (int j : {leg.hip, leg.knee, leg.ankle, leg.toe}) {
+      if (j < 0) continue;
+      if (std::find(used.begin(), used.end(), j) != used.end())
+        in.fail_here("joint " + std::to_string(j) + " has two roles in the rig");
+      if (above >= 0 && lies_below(set.skeleton, above, j))
+        in.fail_here("leg joint " + std::to_string(j) + " lies above joint " +
+                     std::to_string(above) + ", the one before it");
+      used.push_back(j);
+      above = j;
+    }
+  }
+}
+
 void read_rig(Reader& in, MotionSet& set) {
   const int joints = set.skeleton.joint_count();
   set.pelvis = read_joint(in, joints, false, "pelvis");
@@ -184,6 +213,7 @@ void read_rig(Reader& in, MotionSet& set) {
     leg.ankle = read_joint(in, joints, true, "ankle");
     leg.toe = read_joint(in, joints, true, "toe");
   }
+  check_rig(in, set);
 }
 
 void read_root_parent(Reader& in, Eigen::Affine3f& m) {
@@ -266,6 +296,19 @@ void read_frames(Reader& in, const Skeleton& skeleton, Example& e) {
   if (flags) read_vectors(in, clip.scales, n, "scales", kMaxScale);
 }
 
+// Keyframes and contacts index the example's frames (the timewarp, the feet):
+// they lie in its clip, give or take the half frame a contact may round to.
+void check_times_in_clip(const Reader& in, const Example& e) {
+  const Clip& clip = e.motion;
+  const double end = (clip.frame_count - 0.5) * clip.frame_time;
+  const auto outside = [&](float t) { return !(t >= 0 && t <= end); };
+  for (const Keyframe& k : e.keyframes)
+    if (outside(k.time)) in.fail_here("a keyframe of '" + e.name + "' lies outside its clip");
+  for (const ContactInterval& c : e.contacts)
+    if (outside(c.start) || outside(c.end))
+      in.fail_here("a contact of '" + e.name + "' lies outside its clip");
+}
+
 void read_example(Reader& in, const Skeleton& skeleton, const Module& m, Example& e) {
   e.name = in.string("example name bytes");
   e.motion.name = in.string("clip name bytes");
@@ -282,8 +325,9 @@ void read_example(Reader& in, const Skeleton& skeleton, const Module& m, Example
   if (e.parameters.size() != m.parameters.size())
     in.fail_here("example '" + e.name + "' has " + std::to_string(e.parameters.size()) +
                  " parameters, its module " + std::to_string(m.parameters.size()));
-  for (float& p : e.parameters) p = in.bounded_f32("a parameter", kMaxCoefficient);
+  for (float& p : e.parameters) p = in.bounded_f32("a parameter", kMaxParameterMagnitude);
   read_frames(in, skeleton, e);
+  check_times_in_clip(in, e);
 }
 
 void read_module(Reader& in, const Skeleton& skeleton, Module& m) {
@@ -329,6 +373,21 @@ void read_float_array(Reader& in, std::vector<float>& out, size_t n, std::string
   for (float& v : out) v = in.bounded_f32(what, kMaxCoefficient);
 }
 
+// A scale is 1 / the examples' range in its parameter, within ±10,000: at
+// least 1/20,000. It is 0 where the examples do not vary (the fit's mark,
+// which the engine reads: the posture layer does that dimension), and then
+// every example's normalised point (`points`, example-major as stored) is 0 in it.
+void check_scales(const Reader& in, const BlendBasis& b) {
+  constexpr float kMinScale = 0.4999f / kMaxParameterMagnitude;
+  for (int k = 0; k < b.dims; ++k) {
+    if (b.scale[k] != 0 && !(b.scale[k] >= kMinScale))
+      in.fail_here("a scale is neither 0 nor at least 1/20000");
+    for (int j = 0; j < b.examples && b.scale[k] == 0; ++j)
+      if (b.points[size_t(j) * b.dims + k] != 0)
+        in.fail_here("a point is not 0 in a dimension of scale 0");
+  }
+}
+
 void read_basis(Reader& in, const Module& m, BlendBasis& b) {
   b.dims = static_cast<int>(in.u32());
   b.examples = static_cast<int>(in.u32());
@@ -342,6 +401,7 @@ void read_basis(Reader& in, const Module& m, BlendBasis& b) {
   read_float_array(in, b.offset, d, "offsets");
   read_float_array(in, b.scale, d, "scales");
   read_float_array(in, b.points, n * d, "points");
+  check_scales(in, b);
   read_float_array(in, b.radius, n, "radii");
   for (float r : b.radius)
     if (!(r >= 1 / kMaxCoefficient)) in.fail_here("a radius is not positive");

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <numeric>
 #include <random>
 
@@ -519,6 +520,43 @@ TEST(Package, RefusesAbsurdPositionsAndScales) {
   for (Module& m : set.modules)
     for (Example& e : m.examples) e.motion.skeleton = set.skeleton;
   EXPECT_THROW(write_package(set), std::invalid_argument);
+}
+
+// What the engine indexes with or divides by, just past its bound or
+// inconsistent (the second adversarial pass, S7): the writer checks by
+// loading, so each is refused by the loader.
+TEST(Package, RefusesInconsistentRigsAndValuesJustPastTheirBounds) {
+  const struct {
+    std::function<void(MotionSet&)> change;
+    const char* part;
+  } cases[] = {
+      {[](MotionSet& s) { s.legs[1] = s.legs[0]; }, "joint 3 has two roles in the rig"},
+      {[](MotionSet& s) { s.pelvis = 4; }, "joint 4 has two roles in the rig"},
+      {[](MotionSet& s) {
+         s.legs[0] = {2, 1, -1, -1};
+       },
+       "leg joint 1 lies above joint 2, the one before it"},
+      {[](MotionSet& s) { s.modules[0].basis.scale[0] = 1e-38f; }, "neither 0 nor at least"},
+      {[](MotionSet& s) { s.modules[0].basis.scale[0] = 0; }, "a point is not 0"},
+      {[](MotionSet& s) {
+         Example& e = s.modules[1].examples[0];
+         e.contacts[1].end = float(e.motion.frame_count * e.motion.frame_time);
+       },
+       "a contact of 'jump0' lies outside its clip"},
+      {[](MotionSet& s) { s.modules[0].examples[0].parameters[0] = -10000.001f; },
+       "a parameter is not finite or beyond ±10000"},
+  };
+  for (const auto& [change, part] : cases) {
+    SCOPED_TRACE(part);
+    MotionSet set = small_set();
+    change(set);
+    try {
+      write_package(set);
+      ADD_FAILURE() << "written";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  }
 }
 
 // ---- Blend weights ----

@@ -3,6 +3,7 @@
 #include "command.h"
 #include "penmime/input_limits.h"
 #include "penmime/pipeline/import.h"
+#include "penmime/pipeline/set_integrity.h"
 
 namespace penmime::cli {
 
@@ -42,6 +43,8 @@ NormalisedAsset import_normalised(const std::string& path, const ImportOptions& 
   if (raw) return out;  // the file's own units and axes: nothing to detect
   out.frame = detect_world_frame(out.asset, options.world_frame_options());
   apply_world_frame(out.asset, out.frame);
+  // In metres now: the limits a set holds apply, as at set add.
+  for (const Clip& clip : out.asset.clips) check_clip_values(clip, path);
   return out;
 }
 

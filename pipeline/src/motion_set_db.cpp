@@ -350,8 +350,7 @@ int64_t MotionSetDb::insert_clip(const Clip& clip, const std::string& source_pat
                                  const std::string& world_frame_json) {
   // The check every later open makes: a clip it would refuse never goes in
   // (the travel added from the feet, say, can carry a root past the bound).
-  if (const std::string problem = clip_values_problem(clip); !problem.empty())
-    throw ImportError(source_path + ": clip '" + clip.name + "' has " + problem);
+  check_clip_values(clip, source_path);
   if (skeleton().names.empty()) {
     Statement s = db_->prepare(
         "INSERT INTO joint(idx, name, parent, offset_x, offset_y, offset_z) VALUES (?, ?, ?, ?, ?, "

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "penmime/input_limits.h"
+#include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/name_rules.h"
 
 namespace penmime {
@@ -15,9 +16,10 @@ namespace {
   throw DatabaseError(set.path() + ": the set is damaged: " + what);
 }
 
+// A float's seven digits: 10000.01 m is not shown as the bound, 10000.
 std::string number(double v) {
   char text[32];
-  std::snprintf(text, sizeof text, "%g", v);
+  std::snprintf(text, sizeof text, "%.7g", v);
   return text;
 }
 
@@ -140,6 +142,11 @@ std::string clip_values_problem(const Clip& clip) {
     if (!(clip.scales[k].array().abs() <= float(kMaxScale)).all())
       return "a scale beyond ±" + number(kMaxScale) + " " + sample_place(clip, k);
   return "";
+}
+
+void check_clip_values(const Clip& clip, const std::string& source) {
+  if (const std::string problem = clip_values_problem(clip); !problem.empty())
+    throw ImportError(source + ": clip '" + clip.name + "' has " + problem);
 }
 
 void check_set_integrity(MotionSetDb& set) {

@@ -306,6 +306,23 @@ TEST_F(HostileInput, PositionsTooLargeInMetresAreRefused) {
                  "too large once in metres");
 }
 
+// What set add refuses, inspect and fk refused too late or not at all: an
+// offset of 10,000.01 m, a glTF node 10^5 m away.
+TEST_F(HostileInput, InspectAndFkKeepToTheLimitsASetHolds) {
+  std::string bvh = test::file_contents(test::fixture("stick_figure.bvh"));
+  bvh.replace(bvh.find("OFFSET 0 12 0"), 13, "OFFSET 0 1000001 0");
+  write_text(dir_ / "far.bvh", bvh);
+  nlohmann::json gltf =
+      nlohmann::json::parse(test::file_contents(test::fixture("folded_node.gltf")));
+  gltf["nodes"][3]["translation"][1] = 1e5;
+  write_text(dir_ / "far.gltf", gltf.dump());
+  for (const char* file : {"far.bvh' --units 0.01", "far.gltf'"})
+    for (const char* command : {"inspect '", "fk '"}) {
+      const std::string args = command + (dir_ / "").string() + file;
+      expect_refused(run_penmime(args), " m, beyond ±10000 m, at frame 0", args);
+    }
+}
+
 // ---- item 7: recipes -------------------------------------------------------
 
 std::string recipe_with(const std::string& example_fields, const std::string& top = "") {

@@ -318,7 +318,7 @@ TEST_F(HostileSet, TranslationsBeyondThePackagesBoundsAndNonUnitRotations) {
   expect_every_read_refused("a rotation that is not a unit quaternion");
   SetUp();
   corrupt_first_float(0x7f7fffff, 4);  // translation x = 3.4e38 m
-  expect_every_read_refused("a translation of 3.40282e+38 m, beyond ±10000 m, at frame 0");
+  expect_every_read_refused("a translation of 3.402823e+38 m, beyond ±10000 m, at frame 0");
 }
 
 // `set param` and `set config` refuse the values a recipe may not hold either.

@@ -20,6 +20,9 @@ void check_set_integrity(MotionSetDb& set);
 // ±10000 m, at frame 3, joint 'Hips'"), or "": unit rotations, translations
 // and scales within what a package may hold (input_limits.h).
 std::string clip_values_problem(const Clip& clip);
+// Throws ImportError("source: clip 'NAME' has PROBLEM") for such a clip: an
+// import (set add, inspect, fk) keeps to what a set may hold.
+void check_clip_values(const Clip& clip, const std::string& source);
 
 // Why `ratio` is no leg ratio a borrowed clip may record (finite, 1e-06 to
 // 1e+06: legs of 1 mm and 1 km), or "".

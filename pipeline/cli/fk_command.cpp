@@ -13,14 +13,15 @@ namespace {
 
 struct FkArgs {
   std::string file;
-  std::string clip;
+  std::optional<std::string> clip;  // the first clip when not given
   std::string frames;
   bool raw = false;
   ImportOptions import;
 };
 
-const Clip& select_clip(const Asset& asset, const std::string& wanted) {
-  if (wanted.empty()) return asset.clips.front();
+const Clip& select_clip(const Asset& asset, const std::optional<std::string>& given) {
+  if (!given) return asset.clips.front();
+  const std::string& wanted = *given;
   for (const Clip& c : asset.clips)
     if (c.name == wanted) return c;
   int index = -1;

@@ -98,6 +98,7 @@ TEST(Cli, BadUsageExitsTwoWithOneLine) {
   for (const std::string args :
        {std::string("fk ") + fixture + " --raw --frames 3:9",
         std::string("fk ") + fixture + " --raw --clip nope",
+        std::string("fk ") + fixture + " --raw --clip ''",  // once the first clip
         std::string("fk ") + fixture + " --up sideways", std::string("inspect /no/such/file.bvh"),
         std::string("nonsense"), std::string("inspect")}) {
     SCOPED_TRACE(args);

@@ -31,12 +31,13 @@ void write_clips_whole(const std::vector<std::pair<std::string, const Clip*>>& f
     fs::remove_all(temp, ignored);
     fs::create_directory(temp);
     for (const auto& [file, clip] : files) write_bvh(*clip, (temp / file).string());
-    if (!fs::exists(target)) {
+    if (fs::exists(target)) {
+      for (const auto& [file, clip] : files) fs::rename(temp / file, target / file);
+      fs::remove(temp);
+    } else {
       fs::rename(temp, target);
-      return;
     }
-    for (const auto& [file, clip] : files) fs::rename(temp / file, target / file);
-    fs::remove(temp);
+    remove_stale_temporaries(target.string());  // of a synth killed before its rename
   } catch (const fs::filesystem_error& e) {
     fs::remove_all(temp, ignored);
     throw FileWriteError(folder + ": cannot write the clips: " + e.code().message());

@@ -23,9 +23,11 @@ std::filesystem::path folder_of(const std::string& path) {
   return parent.empty() ? "." : parent;
 }
 
-// A writer killed between creating its temporary file and renaming it leaves
-// `path.tmp-PID` behind. Those of processes that are gone are removed; one of
-// a live process may still be written.
+}  // namespace
+
+// A writer killed between creating its temporary file (or folder) and
+// renaming it leaves `path.tmp-PID` behind. Those of processes that are gone
+// are removed; one of a live process may still be written.
 void remove_stale_temporaries(const std::string& path) {
   const std::string prefix = std::filesystem::path(path).filename().string() + ".tmp-";
   std::error_code ec;
@@ -38,11 +40,9 @@ void remove_stale_temporaries(const std::string& path) {
     const auto [rest, error] = std::from_chars(digits, name.data() + name.size(), pid);
     if (error != std::errc() || rest != name.data() + name.size() || pid <= 0) continue;
     std::error_code ignored;
-    if (::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove(it->path(), ignored);
+    if (::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove_all(it->path(), ignored);
   }
 }
-
-}  // namespace
 
 void write_file_atomically(const std::string& path, std::string_view contents) {
   const std::string temp = path + ".tmp-" + std::to_string(::getpid());

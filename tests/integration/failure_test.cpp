@@ -369,6 +369,23 @@ TEST_F(Failure, SetNewPastTheFileSizeLimitLeavesNothing) {
   EXPECT_EQ(temporary_files(dir_), std::vector<std::string>{});
 }
 
+// A synth killed before its rename leaves DIR.tmp-PID (the second adversarial
+// pass, S13): the next synth removes it once PID runs no more, and keeps the
+// folder of a writer that still runs.
+TEST_F(Failure, SynthRemovesTheFoldersOfKilledSynths) {
+  const pid_t gone = fork();
+  if (gone == 0) _exit(0);
+  ASSERT_EQ(waitpid(gone, nullptr, 0), gone);
+  const fs::path stale = dir_ / ("clips.tmp-" + std::to_string(gone));
+  const fs::path running = dir_ / ("clips.tmp-" + std::to_string(getpid()));
+  fs::create_directories(stale);
+  test::write_text(stale / "walk.bvh", "HIERARCHY\n");
+  fs::create_directories(running);
+  ASSERT_EQ(run({"synth", "-o", (dir_ / "clips").string()}).exit_code, 0);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(running));
+}
+
 TEST_F(Failure, SynthPastTheFileSizeLimitLeavesNoPartialFolder) {
   const fs::path out = dir_ / "clips";
   const ChildResult r = run({"synth", "-o", out.string()}, {.file_size_limit = 16 * 1024});

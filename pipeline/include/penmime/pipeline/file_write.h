@@ -22,6 +22,10 @@ class FileWriteError : public std::runtime_error {
 // that killed writers left beside `path` are removed once it is written.
 void write_file_atomically(const std::string& path, std::string_view contents);
 
+// Removes the `path.tmp-PID` files and folders of writers that were killed
+// (PID no longer runs) before they could rename them to `path`.
+void remove_stale_temporaries(const std::string& path);
+
 // An output must be a new file or a regular one, and none of the command's
 // inputs nor their SQLite -wal/-shm files (the same file by device and
 // inode, however spelled or linked):

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <set>
 #include <string_view>
 
 #include "penmime/input_limits.h"
@@ -120,6 +121,34 @@ std::string transform_problem(const json& doc) {
         return "nodes[" + std::to_string(i) + "]." + name + ": expected " + std::to_string(length) +
                " numbers, found " + shown(*v);
     }
+  // The spec's rule: a matrix, or translation, rotation and scale, never both.
+  for (size_t i = 0; i < nodes->size(); ++i) {
+    const json& node = (*nodes)[i];
+    if (node.contains("matrix") &&
+        (node.contains("translation") || node.contains("rotation") || node.contains("scale")))
+      return "nodes[" + std::to_string(i) +
+             "]: a matrix and translation, rotation or scale (glTF allows one of the two)";
+  }
+  return "";
+}
+
+// The spec's rules the importer's walks rely on: a scene lists each root
+// once, and only a GLB's first buffer (its BIN chunk) has no uri.
+std::string uniqueness_problem(const json& doc) {
+  const auto scenes = doc.find("scenes");
+  for (size_t s = 0; scenes != doc.end() && scenes->is_array() && s < scenes->size(); ++s) {
+    const json& scene = (*scenes)[s];
+    const auto roots = scene.find("nodes");  // end() for a non-object too
+    if (roots == scene.end() || !roots->is_array()) continue;
+    std::set<json> seen;
+    for (const json& root : *roots)
+      if (!seen.insert(root).second)
+        return "scenes[" + std::to_string(s) + "].nodes: node " + shown(root) + " is listed twice";
+  }
+  const auto buffers = doc.find("buffers");
+  for (size_t b = 1; buffers != doc.end() && buffers->is_array() && b < buffers->size(); ++b)
+    if (!(*buffers)[b].contains("uri"))
+      return "buffers[" + std::to_string(b) + "]: no uri (only a GLB's first buffer has none)";
   return "";
 }
 
@@ -256,7 +285,7 @@ std::string scene_problem(const json& doc) {
 
 std::string gltf_json_problem(const json& doc) {
   for (auto check : {asset_problem, size_problem, scene_problem, transform_problem,
-                     animation_problem, mesh_problem})
+                     uniqueness_problem, animation_problem, mesh_problem})
     if (std::string problem = check(doc); !problem.empty()) return problem;
   for (const IntegerProperties& p : kIntegerProperties)
     if (std::string problem = integers_problem(doc, p); !problem.empty()) return problem;

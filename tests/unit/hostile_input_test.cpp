@@ -258,6 +258,30 @@ TEST_F(GltfJson, AMissingDefaultSceneAndNonTextNodeNamesAreRefused) {
   EXPECT_NE(why.find("node 1's name has a control character"), std::string::npos) << why;
 }
 
+// What the spec forbids and the second adversarial pass found accepted (S8).
+TEST_F(GltfJson, AMatrixWithTrsARootListedTwiceAndASecondBufferWithoutUriAreRefused) {
+  const struct {
+    std::function<void(nlohmann::json&)> change;
+    const char* part;
+  } cases[] = {
+      {[](nlohmann::json& d) {
+         d["nodes"][0]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+         d["nodes"][0]["translation"] = {0, 0, 0};
+       },
+       "nodes[0]: a matrix and translation, rotation or scale"},
+      {[](nlohmann::json& d) { d["scenes"][0]["nodes"].push_back(d["scenes"][0]["nodes"][0]); },
+       "scenes[0].nodes: node 0 is listed twice"},
+      {[](nlohmann::json& d) {
+         d["buffers"].push_back({{"byteLength", 4}});
+       },
+       "buffers[1]: no uri"},
+  };
+  for (const auto& [change, part] : cases) {
+    const std::string why = import_changed(change);
+    EXPECT_NE(why.find(part), std::string::npos) << why;
+  }
+}
+
 TEST_F(GltfJson, DracoCompressedMeshesAreNamedAsTheReason) {
   const std::string path = test::shared_data("gltf/CesiumMan-draco/CesiumMan.gltf");
   if (!fs::exists(path)) GTEST_SKIP() << path;

@@ -2,24 +2,30 @@
 // the success rate of each gesture family over generated, varied pen input
 // (DESIGN §10, issue 18); the failing instances written as pen traces.
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "command.h"
-#include "penmime/package.h"
 #include "penmime/pen_trace.h"
 #include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/gesture_checks.h"
 #include "penmime/pipeline/import_error.h"
+#include "runtime_inputs.h"
 
 namespace penmime::cli {
 namespace {
 
 struct GesturesArgs {
-  std::string package, family, failures;
+  std::string package, failures;
+  std::optional<std::string> family;  // every family when not given
   bool json = false;
   uint64_t seed = 1;
   int count = 100;
@@ -63,13 +69,26 @@ void print_table(const std::vector<gestures::FamilyReport>& reports, const Gestu
   }
 }
 
+// The folder for the failing instances, made and checked before the
+// families run: one that cannot be written says why (read-only), not after
+// minutes of work.
+void prepare_failures_folder(const std::string& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (!ec && !std::filesystem::is_directory(folder))
+    ec = make_error_code(std::errc::not_a_directory);
+  if (!ec && ::access(folder.c_str(), W_OK) != 0)
+    ec = std::error_code(errno, std::generic_category());
+  if (!ec) return;
+  const bool read_only =
+      ec == std::errc::read_only_file_system || ec == std::errc::permission_denied;
+  throw UsageError("--failures: cannot make or write the folder '" + folder + "'" +
+                   (read_only ? ": it is read-only (" : " (") + ec.message() + ")");
+}
+
 // Each failing instance as DIR/FAMILY-SEED-INDEX.pen.csv, to replay with `penmime run`.
 void write_failures(const std::vector<gestures::FamilyReport>& reports, const GesturesArgs& a) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(a.failures, ec);
-  if (ec || !fs::is_directory(a.failures))
-    throw UsageError("--failures: cannot make the folder '" + a.failures + "'");
   for (const gestures::FamilyReport& r : reports)
     for (int index : r.failed) {
       const gestures::GestureInstance g = gestures::make_gesture(r.family, a.seed, index);
@@ -81,22 +100,22 @@ void write_failures(const std::vector<gestures::FamilyReport>& reports, const Ge
 
 int run(const GesturesArgs& a) {
   std::vector<gestures::Family> families;
-  if (a.family.empty()) {
+  if (!a.family) {
     const auto all = gestures::all_families();
     families.assign(all.begin(), all.end());
-  } else if (const auto f = gestures::parse_family(a.family)) {
+  } else if (const auto f = gestures::parse_family(*a.family)) {
     families.push_back(*f);
   } else {
     std::string known;
     for (gestures::Family f : gestures::all_families())
       known += (known.empty() ? "" : ", ") + std::string(gestures::family_name(f));
-    throw UsageError("--family: unknown family '" + a.family + "' (one of " + known + ")");
+    throw UsageError("--family: unknown family '" + *a.family + "' (one of " + known + ")");
   }
-  PackageLoadResult package = load_package_file(a.package);
-  if (!package) throw ImportError(a.package + ": " + package.error);
+  const MotionSet set = load_package_input(a.package);
+  if (!a.failures.empty()) prepare_failures_folder(a.failures);
   std::vector<gestures::FamilyReport> reports;
   try {
-    reports = gestures::run_families(*package.set, families, a.seed, a.count);
+    reports = gestures::run_families(set, families, a.seed, a.count);
   } catch (const std::invalid_argument& e) {
     throw ImportError(a.package + ": " + e.what());  // a set the engine refuses
   }
@@ -117,7 +136,11 @@ void add_gestures_command(CLI::App& app, CommandBody& body) {
   cmd->add_option("PKG", a->package, "a .pmpkg runtime package")->required();
   cmd->add_flag("--json", a->json, "print JSON instead of a table");
   cmd->add_option("--family", a->family, "run only this family");
-  cmd->add_option("--seed", a->seed, "seed of the generated instances");
+  // CLI11 reads a uint64 with strtoull, which wraps -1 and saturates past
+  // 2^64; checked as a signed number (which saturates beyond this range),
+  // such values are refused instead of silently changed.
+  cmd->add_option("--seed", a->seed, "seed of the generated instances (0 to 4294967295)")
+      ->check(CLI::Range(int64_t{0}, int64_t{std::numeric_limits<uint32_t>::max()}));
   cmd->add_option("--count", a->count, "instances per family")->check(CLI::Range(1, 100000));
   cmd->add_option("--failures", a->failures, "write the failing instances as pen traces here")
       ->check(kOutputPath);

@@ -4,10 +4,12 @@
 
 #include <bit>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 #include "penmime/input_limits.h"
 #include "penmime/pipeline/import_error.h"
@@ -104,11 +106,56 @@ double frame_time_of(const Statement& s, int column, const std::string& path,
   return v;
 }
 
+// All of `text` as an int: std::stoi read '3 ' and '3abc' as 3.
+std::optional<int> whole_number(const std::string& text) {
+  int v = 0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, v);
+  if (text.empty() || error != std::errc() || stop != end) return std::nullopt;
+  return v;
+}
+
 template <typename T>
 T named(std::optional<T> value, const std::string& text, const std::string& path,
         const std::string& what) {
   if (!value) damaged(path, what + " '" + text + "' is not one of the schema's");
   return *value;
+}
+
+// Each table's shape: STRICT or not, then every column's name, declared
+// type, NOT NULL and key position. A file edited through writable_schema (a
+// table made non-STRICT, a column retyped, renamed or gone) lets values of
+// any type in, or fails later with SQLite's own words.
+std::map<std::string, std::string> table_shapes(Database& db) {
+  std::map<std::string, std::string> out;
+  Statement s = db.prepare(
+      "SELECT t.name, t.strict || ': ' || (SELECT group_concat(c, ', ') FROM (SELECT name || ' ' "
+      "|| type || ' ' || \"notnull\" || ' ' || pk AS c FROM pragma_table_xinfo(t.name) ORDER BY "
+      "cid)) FROM pragma_table_list t WHERE t.schema = 'main' AND t.type = 'table' AND t.name "
+      "NOT LIKE 'sqlite_%'");
+  while (s.step()) out[s.text(0)] = s.text(1);
+  return out;
+}
+
+// The shapes the migrations make, from a set built in memory once.
+const std::map<std::string, std::string>& schema_shapes() {
+  static const std::map<std::string, std::string> shapes = [] {
+    Database db(":memory:", Database::Mode::create);
+    for (const char* migration : kMigrations) db.exec(migration);
+    return table_shapes(db);
+  }();
+  return shapes;
+}
+
+void check_tables(Database& db) {
+  const std::map<std::string, std::string> found = table_shapes(db);
+  for (const auto& [table, shape] : schema_shapes()) {
+    const auto it = found.find(table);
+    if (it == found.end()) damaged(db.path(), "its table '" + table + "' is missing");
+    if (it->second != shape)
+      damaged(db.path(), "its table '" + table +
+                             "' differs from the schema's (STRICT, its columns or their types)");
+  }
 }
 
 }  // namespace
@@ -188,19 +235,22 @@ MotionSetDb MotionSetDb::open(const std::string& path, bool writable) {
 }
 
 void MotionSetDb::check_schema(bool writable) {
-  int version = 0;
+  std::optional<std::string> text;
   try {
     Statement s = db_->prepare("SELECT value FROM meta WHERE key = 'schema_version'");
-    if (s.step()) version = std::stoi(s.text(0));
-  } catch (const std::exception&) {
+    if (s.step()) text = s.text(0);
+  } catch (const DatabaseError&) {
     throw ImportError(path() + ": not a penmime motion set");
   }
+  const std::optional<int> number = text ? whole_number(*text) : 0;
+  if (!number) damaged(path(), "its schema_version '" + *text + "' is not a whole number");
+  const int version = *number;
   if (version < 1) throw ImportError(path() + ": not a penmime motion set (no schema_version)");
   if (version > kSchemaVersion)
     throw ImportError(path() + ": schema version " + std::to_string(version) +
                       " is newer than this penmime understands (" + std::to_string(kSchemaVersion) +
                       "); update penmime");
-  if (version == kSchemaVersion) return;
+  if (version == kSchemaVersion) return check_tables(*db_);
   if (!writable)
     throw DatabaseError(path() + ": schema version " + std::to_string(version) +
                         " needs migrating; open it with a command that writes");
@@ -209,6 +259,7 @@ void MotionSetDb::check_schema(bool writable) {
   db_->prepare("UPDATE meta SET value = ? WHERE key = 'schema_version'")
       .bind(1, std::to_string(kSchemaVersion))
       .run();
+  check_tables(*db_);
   t.commit();
 }
 
@@ -299,8 +350,7 @@ int64_t MotionSetDb::insert_clip(const Clip& clip, const std::string& source_pat
                                  const std::string& world_frame_json) {
   // The check every later open makes: a clip it would refuse never goes in
   // (the travel added from the feet, say, can carry a root past the bound).
-  if (const std::string problem = clip_values_problem(clip); !problem.empty())
-    throw ImportError(source_path + ": clip '" + clip.name + "' has " + problem);
+  check_clip_values(clip, source_path);
   if (skeleton().names.empty()) {
     Statement s = db_->prepare(
         "INSERT INTO joint(idx, name, parent, offset_x, offset_y, offset_z) VALUES (?, ?, ?, ?, ?, "
@@ -558,7 +608,7 @@ std::optional<SkinnedMesh> MotionSetDb::mesh() {
       read_array(s.blob(4), vertices, m.joints) && read_array(s.blob(5), vertices, m.weights) &&
       read_array(s.blob(6), indices, m.indices) && read_array(s.blob(7), joints, m.inverse_binds);
   const std::string problem = whole ? skinned_mesh_problem(m, int(joints)) : "a wrong BLOB size";
-  if (!problem.empty()) throw DatabaseError(path() + ": the mesh is damaged: " + problem);
+  if (!problem.empty()) damaged(path(), "its mesh: " + problem);
   return m;
 }
 

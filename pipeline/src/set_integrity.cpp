@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "penmime/input_limits.h"
+#include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/name_rules.h"
 
 namespace penmime {
@@ -15,9 +16,10 @@ namespace {
   throw DatabaseError(set.path() + ": the set is damaged: " + what);
 }
 
+// A float's seven digits: 10000.01 m is not shown as the bound, 10000.
 std::string number(double v) {
   char text[32];
-  std::snprintf(text, sizeof text, "%g", v);
+  std::snprintf(text, sizeof text, "%.7g", v);
   return text;
 }
 
@@ -60,6 +62,10 @@ void check_row_links(MotionSetDb& set) {
       {"SELECT CAST(t.clip_id AS TEXT) FROM contact t LEFT JOIN clip c ON c.id = t.clip_id WHERE "
        "c.id IS NULL OR t.last_frame >= c.frame_count OR t.first_frame < 0",
        "(a clip id) has a foot contact outside its clip"},
+      // A foot is down or not: the runtime's contact intervals of a foot never overlap.
+      {"SELECT CAST(a.clip_id AS TEXT) FROM contact a JOIN contact b ON b.clip_id = a.clip_id "
+       "AND b.foot = a.foot AND b.first_frame > a.first_frame AND b.first_frame <= a.last_frame",
+       "(a clip id) has overlapping contacts of one foot"},
       {"SELECT key FROM config WHERE key GLOB '*[^ -~]*'",
        "is a config key with a control character"},
       // A trigger or view would run the file's own SQL when penmime writes.
@@ -103,7 +109,24 @@ std::string sample_place(const Clip& clip, size_t k) {
          "'";
 }
 
+// A borrowed clip's record: set info shows it, borrow reads its module.
+void check_borrowed(MotionSetDb& set) {
+  Statement s = set.db().prepare("SELECT clip_id, module, leg_ratio, joint_map FROM borrowed");
+  while (s.step()) {
+    const std::string what = "borrowed clip " + std::to_string(s.integer(0)) + "'s ";
+    if (!parse_module(s.text(1))) damaged(set, what + "module is not one of the schema's");
+    if (const std::string problem = leg_ratio_problem(s.real(2)); !problem.empty())
+      damaged(set, what + problem);
+    if (!nlohmann::json::accept(s.text(3))) damaged(set, what + "joint map is not JSON");
+  }
+}
+
 }  // namespace
+
+std::string leg_ratio_problem(double ratio) {
+  if (ratio >= 1e-6 && ratio <= 1e6) return "";  // false for NaN
+  return "leg ratio " + number(ratio) + " is outside 1e-06 to 1e+06";
+}
 
 std::string clip_values_problem(const Clip& clip) {
   for (size_t k = 0; k < clip.rotations.size(); ++k) {
@@ -119,6 +142,11 @@ std::string clip_values_problem(const Clip& clip) {
     if (!(clip.scales[k].array().abs() <= float(kMaxScale)).all())
       return "a scale beyond ±" + number(kMaxScale) + " " + sample_place(clip, k);
   return "";
+}
+
+void check_clip_values(const Clip& clip, const std::string& source) {
+  if (const std::string problem = clip_values_problem(clip); !problem.empty())
+    throw ImportError(source + ": clip '" + clip.name + "' has " + problem);
 }
 
 void check_set_integrity(MotionSetDb& set) {
@@ -139,6 +167,7 @@ void check_set_integrity(MotionSetDb& set) {
     check_keyframes(set, e, clip_frames[e.clip_id]);
     set.parameters(e.id);
   }
+  check_borrowed(set);
   set.config();
   set.mesh();
 }

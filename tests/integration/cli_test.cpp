@@ -98,6 +98,7 @@ TEST(Cli, BadUsageExitsTwoWithOneLine) {
   for (const std::string args :
        {std::string("fk ") + fixture + " --raw --frames 3:9",
         std::string("fk ") + fixture + " --raw --clip nope",
+        std::string("fk ") + fixture + " --raw --clip ''",  // once the first clip
         std::string("fk ") + fixture + " --up sideways", std::string("inspect /no/such/file.bvh"),
         std::string("nonsense"), std::string("inspect")}) {
     SCOPED_TRACE(args);
@@ -106,6 +107,16 @@ TEST(Cli, BadUsageExitsTwoWithOneLine) {
     EXPECT_TRUE(r.out.empty());
     ASSERT_FALSE(r.err.empty());
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not one line: " << r.err;
+  }
+}
+
+// CLI11 reads a uint64 with strtoull, which wraps -1 and saturates past
+// 2^64; an empty --family once meant every family.
+TEST(Cli, GesturesRefusesSeedsItWouldChangeAndAnEmptyFamily) {
+  for (const std::string option :
+       {"--seed -1", "--seed 18446744073709551616", "--seed 12abc", "--family ''"}) {
+    const auto r = run_penmime("gestures /no/such.pmpkg " + option);
+    test::expect_refused(r, option.substr(0, option.find(' ')), option);
   }
 }
 

@@ -231,6 +231,22 @@ void expect_read_only_location_works(Failure& f, const std::string& set, const f
   EXPECT_NE(config.err.find("read-only"), std::string::npos) << config.err;
 }
 
+// Checked before the families run, whether or not one fails.
+TEST_F(Failure, GesturesFailuresInAReadOnlyFolderSaysItIsReadOnly) {
+  const fs::path locked = dir_ / "read-only";
+  fs::create_directory(locked);
+  fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::others_read |
+                              fs::perms::others_exec);
+  for (const fs::path& folder : {locked, locked / "f"}) {
+    const ChildResult r = run({"gestures", PENMIME_STUDIO_PACKAGE, "--failures", folder.string()},
+                              {.unprivileged = true});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    expect_one_line_about(r.err, folder.string());
+    EXPECT_NE(r.err.find("read-only"), std::string::npos) << r.err;
+  }
+  EXPECT_TRUE(fs::is_empty(locked));
+}
+
 TEST_F(Failure, ASetInAReadOnlyFolderIsReadAndNotWritten) {
   const fs::path locked = dir_ / "read-only";
   fs::create_directory(locked);
@@ -351,6 +367,23 @@ TEST_F(Failure, SetNewPastTheFileSizeLimitLeavesNothing) {
   expect_one_line_about(r.err, set);
   EXPECT_FALSE(fs::exists(set));
   EXPECT_EQ(temporary_files(dir_), std::vector<std::string>{});
+}
+
+// A synth killed before its rename leaves DIR.tmp-PID (the second adversarial
+// pass, S13): the next synth removes it once PID runs no more, and keeps the
+// folder of a writer that still runs.
+TEST_F(Failure, SynthRemovesTheFoldersOfKilledSynths) {
+  const pid_t gone = fork();
+  if (gone == 0) _exit(0);
+  ASSERT_EQ(waitpid(gone, nullptr, 0), gone);
+  const fs::path stale = dir_ / ("clips.tmp-" + std::to_string(gone));
+  const fs::path running = dir_ / ("clips.tmp-" + std::to_string(getpid()));
+  fs::create_directories(stale);
+  test::write_text(stale / "walk.bvh", "HIERARCHY\n");
+  fs::create_directories(running);
+  ASSERT_EQ(run({"synth", "-o", (dir_ / "clips").string()}).exit_code, 0);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(running));
 }
 
 TEST_F(Failure, SynthPastTheFileSizeLimitLeavesNoPartialFolder) {

@@ -184,8 +184,10 @@ TEST_F(HostileArguments, AnExportTheRuntimeWouldRefuseIsTheSetsFault) {
                         " -o " + set)
                 .exit_code,
             0);
+  // Frames of 10 s leave the walks without travel: set validate says so
+  // first, and export refuses what validate refuses.
   expect_refused(run_penmime("export " + set + " -o " + in_quotes(dir_ / "p.pmpkg")),
-                 "p.pmpkg: cannot export: the runtime would refuse this set");
+                 "s.pmset.sqlite: not exported: walk@5-35: frame 5: locomotion example");
   EXPECT_FALSE(fs::exists(dir_ / "p.pmpkg"));
 }
 
@@ -269,6 +271,17 @@ TEST_F(HostileArguments, AReplayTooLongToKeepIsRefusedBeforeItStarts) {
     expect_refused(run_penmime(run + output), "lower --fps or shorten the trace", output);
   EXPECT_FALSE(fs::exists(dir_ / "l.jsonl"));
   EXPECT_FALSE(fs::exists(dir_ / "m.bvh"));
+}
+
+// Four lines must not buy minutes of replay: 2 x 10^7 frames are refused
+// before the first, with or without an output.
+TEST_F(HostileArguments, AReplayOfMoreFramesThanAClipIsRefusedBeforeItStarts) {
+  write_text(dir_ / "t.pen.csv",
+             "# penmime pen trace 1\nt,x,y,pressure,tilt_x,tilt_y,buttons,in_range\n"
+             "0,100,100,0.5,0,0,0,1\n20000,100,100,0.5,0,0,0,1\n");
+  expect_refused(run_penmime("run " + in_quotes(PENMIME_STUDIO_PACKAGE) + " --pen " +
+                             in_quotes(dir_ / "t.pen.csv") + " --fps 1000 --max-duration 1e6"),
+                 "more than the limit of 10^7 frames");
 }
 
 }  // namespace

@@ -258,6 +258,30 @@ TEST_F(GltfJson, AMissingDefaultSceneAndNonTextNodeNamesAreRefused) {
   EXPECT_NE(why.find("node 1's name has a control character"), std::string::npos) << why;
 }
 
+// What the spec forbids and the second adversarial pass found accepted (S8).
+TEST_F(GltfJson, AMatrixWithTrsARootListedTwiceAndASecondBufferWithoutUriAreRefused) {
+  const struct {
+    std::function<void(nlohmann::json&)> change;
+    const char* part;
+  } cases[] = {
+      {[](nlohmann::json& d) {
+         d["nodes"][0]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+         d["nodes"][0]["translation"] = {0, 0, 0};
+       },
+       "nodes[0]: a matrix and translation, rotation or scale"},
+      {[](nlohmann::json& d) { d["scenes"][0]["nodes"].push_back(d["scenes"][0]["nodes"][0]); },
+       "scenes[0].nodes: node 0 is listed twice"},
+      {[](nlohmann::json& d) {
+         d["buffers"].push_back({{"byteLength", 4}});
+       },
+       "buffers[1]: no uri"},
+  };
+  for (const auto& [change, part] : cases) {
+    const std::string why = import_changed(change);
+    EXPECT_NE(why.find(part), std::string::npos) << why;
+  }
+}
+
 TEST_F(GltfJson, DracoCompressedMeshesAreNamedAsTheReason) {
   const std::string path = test::shared_data("gltf/CesiumMan-draco/CesiumMan.gltf");
   if (!fs::exists(path)) GTEST_SKIP() << path;
@@ -304,6 +328,23 @@ TEST_F(HostileInput, PositionsTooLargeInMetresAreRefused) {
                  [](const std::string& line) { return "3e38" + line.substr(line.find(' ')); }));
   expect_refused(run_penmime("fk " + in_quotes(dir_ / "huge.bvh") + " --units 1000"),
                  "too large once in metres");
+}
+
+// What set add refuses, inspect and fk refused too late or not at all: an
+// offset of 10,000.01 m, a glTF node 10^5 m away.
+TEST_F(HostileInput, InspectAndFkKeepToTheLimitsASetHolds) {
+  std::string bvh = test::file_contents(test::fixture("stick_figure.bvh"));
+  bvh.replace(bvh.find("OFFSET 0 12 0"), 13, "OFFSET 0 1000001 0");
+  write_text(dir_ / "far.bvh", bvh);
+  nlohmann::json gltf =
+      nlohmann::json::parse(test::file_contents(test::fixture("folded_node.gltf")));
+  gltf["nodes"][3]["translation"][1] = 1e5;
+  write_text(dir_ / "far.gltf", gltf.dump());
+  for (const char* file : {"far.bvh' --units 0.01", "far.gltf'"})
+    for (const char* command : {"inspect '", "fk '"}) {
+      const std::string args = command + (dir_ / "").string() + file;
+      expect_refused(run_penmime(args), " m, beyond ±10000 m, at frame 0", args);
+    }
 }
 
 // ---- item 7: recipes -------------------------------------------------------
@@ -451,6 +492,9 @@ TEST_F(HostileInput, AFifoIsRefusedWithoutBlocking) {
   expect_refused(run_penmime("run " + in_quotes(fifo) + " --pen '" +
                              test::fixture("../traces/slow_stroke.pen.csv") + "'"),
                  "not a regular file");
+  // gestures read its package apart once, and blocked on a FIFO or read /dev/zero for ever.
+  for (const std::string package : {fifo.string(), std::string("/dev/zero")})
+    expect_refused(run_penmime("gestures " + in_quotes(package)), "not a regular file", package);
 }
 
 TEST_F(HostileInput, SynthRefusesAFileAsItsFolder) {

@@ -94,6 +94,18 @@ class HostileSet : public ::testing::Test {
     EXPECT_TRUE(test::file_contents(set_) == before) << "the set changed";
   }
 
+  // A check every open makes, read or write: one command of each refuses the
+  // set with one line naming it, and the file stays as it was.
+  void expect_open_refused(const std::string& part) {
+    const std::string before = test::file_contents(set_);
+    for (const std::string& command :
+         {"set info '" + set_ + "'", "set config '" + set_ + "' speed_gain 0.5"}) {
+      const test::CommandResult r = run_penmime(command);
+      test::expect_refused(r, set_ + ": the set is damaged: " + part, command);
+    }
+    EXPECT_TRUE(test::file_contents(set_) == before) << "the set changed";
+  }
+
   fs::path dir_;
   std::string set_;
 };
@@ -211,12 +223,102 @@ TEST_F(HostileSet, RowsTheSchemaOrTheLimitsForbid) {
   }
 }
 
+// Through writable_schema a table loses STRICT (and then holds '43abc' as a
+// frame count), or a column is renamed: the tables must be the schema's.
+TEST_F(HostileSet, TablesThatAreNotTheSchemas) {
+  const struct {
+    const char* sql;
+    const char* part;
+  } cases[] = {
+      {"PRAGMA writable_schema = ON; UPDATE sqlite_master SET sql = replace(sql, ') STRICT', ')') "
+       "WHERE name = 'clip'",
+       "its table 'clip' differs from the schema's"},
+      {"ALTER TABLE clip RENAME COLUMN frames TO f", "its table 'clip' differs from the schema's"},
+      {"DROP TABLE borrowed", "its table 'borrowed' is missing"},
+  };
+  for (const auto& [sql, part] : cases) {
+    SCOPED_TRACE(sql);
+    SetUp();
+    corrupt(sql);
+    expect_open_refused(part);
+    TearDown();
+  }
+}
+
+// A mesh of one triangle whose positions are NaN went into the package.
+TEST_F(HostileSet, AMeshWithPositionsThatAreNotFinite) {
+  std::string nan_floats;
+  for (int k = 0; k < 9; ++k) nan_floats += "0000c07f";  // little-endian float NaN
+  corrupt("INSERT INTO mesh VALUES (1, 'm.glb', '0', 3, 3, x'" + nan_floats +
+          "', zeroblob(36), zeroblob(24), zeroblob(48), x'000000000100000002000000', "
+          "zeroblob((SELECT COUNT(*) FROM joint) * 64))");
+  expect_open_refused("its mesh: a position that is not finite");
+}
+
+TEST_F(HostileSet, ABorrowedRecordOfAnAbsurdLegRatioOrAJointMapThatIsNoJson) {
+  const struct {
+    const char* values;
+    const char* part;
+  } cases[] = {
+      {"1e308, '{}'", "borrowed clip 1's leg ratio 1e+308 is outside 1e-06 to 1e+06"},
+      {"1, 'not json'", "borrowed clip 1's joint map is not JSON"},
+  };
+  for (const auto& [values, part] : cases) {
+    SCOPED_TRACE(values);
+    SetUp();
+    corrupt(
+        "INSERT INTO borrowed VALUES ((SELECT MIN(id) FROM clip), 'jump', 'studio', 'studio', "
+        "'walk', " +
+        std::string(values) + ")");
+    expect_open_refused(part);
+    TearDown();
+  }
+}
+
+TEST_F(HostileSet, OverlappingContactsOfOneFoot) {
+  corrupt(
+      "INSERT INTO contact SELECT clip_id, foot, first_frame + 1, last_frame FROM contact WHERE "
+      "rowid = (SELECT MIN(rowid) FROM contact WHERE last_frame >= first_frame + 2)");
+  expect_open_refused("'1' (a clip id) has overlapping contacts of one foot");
+}
+
+TEST_F(HostileSet, ASchemaVersionThatIsNotAWholeNumber) {
+  for (const char* version : {"3 ", "3abc", "99999999999"}) {
+    SCOPED_TRACE(version);
+    SetUp();
+    corrupt("UPDATE meta SET value = '" + std::string(version) + "' WHERE key = 'schema_version'");
+    expect_open_refused("its schema_version '" + std::string(version) + "' is not a whole number");
+    TearDown();
+  }
+}
+
+// Valid rows, but an example of two frames whose keyframes lie outside it:
+// export wrote it anyway, and run played it.
+TEST_F(HostileSet, ExportRefusesWhatValidateRefuses) {
+  corrupt("UPDATE example SET first_frame = 5, last_frame = 6 WHERE name = 'walk'");
+  const test::CommandResult validate = run_penmime("set validate '" + set_ + "'");
+  EXPECT_EQ(validate.exit_code, 1) << validate.out;
+  const std::string package = (dir_ / "out.pmpkg").string();
+  test::expect_refused(run_penmime("export '" + set_ + "' -o '" + package + "'"),
+                       set_ + ": not exported: walk: frame ");
+  EXPECT_FALSE(fs::exists(package));
+}
+
+// A set that says version 2 but has version 3's borrowed table: migrating it
+// failed with SQLite's "table borrowed already exists".
+TEST_F(HostileSet, SqlitesOwnWordsNeverReachTheUser) {
+  corrupt("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  const test::CommandResult r = run_penmime("set config '" + set_ + "' speed_gain 0.5");
+  test::expect_refused(r, set_ + ": its tables are not those of a penmime set");
+  EXPECT_EQ(r.err.find("borrowed"), std::string::npos) << r.err;
+}
+
 TEST_F(HostileSet, TranslationsBeyondThePackagesBoundsAndNonUnitRotations) {
   corrupt_first_float(0x4f000000);  // w = 2^31: not a unit quaternion
   expect_every_read_refused("a rotation that is not a unit quaternion");
   SetUp();
   corrupt_first_float(0x7f7fffff, 4);  // translation x = 3.4e38 m
-  expect_every_read_refused("a translation of 3.40282e+38 m, beyond ±10000 m, at frame 0");
+  expect_every_read_refused("a translation of 3.402823e+38 m, beyond ±10000 m, at frame 0");
 }
 
 // `set param` and `set config` refuse the values a recipe may not hold either.

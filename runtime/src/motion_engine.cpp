@@ -61,14 +61,20 @@ bool layer_holds_posture(const Module& m) {
   return m.kind == ModuleKind::standing;
 }
 
+// The least spread of a posture dimension over a module's examples (tilt,
+// bend-stretch degrees; duck metres) that makes it deliberate: a capture
+// whose run leans 7 degrees by the way cannot lean a walk 20 degrees.
+constexpr std::array<float, 3> kDeliberateSpread{10, 10, 0.05f};
+
 // 1 where the posture layer does a dimension for this module: its examples
-// do not vary in it (scale 0), or it is not one of the module's parameters.
+// do not vary in it deliberately, or it is not one of the module's parameters.
 std::array<float, 3> layer_coverage(const Module& m) {
   std::array<float, 3> out{1, 1, 1};
   if (layer_holds_posture(m)) return out;
-  for (size_t k = 0; k < m.parameters.size(); ++k)
+  for (size_t k = 0; k < m.parameters.size() && k < m.basis.scale.size(); ++k)
     for (size_t d = 0; d < kPosture.size(); ++d)
-      if (m.parameters[k] == kPosture[d] && k < m.basis.scale.size() && m.basis.scale[k] != 0)
+      if (m.parameters[k] == kPosture[d] && m.basis.scale[k] != 0 &&
+          m.basis.scale[k] * kDeliberateSpread[d] <= 1)  // a spread of 1 / scale
         out[d] = 0;
   return out;
 }
@@ -166,11 +172,13 @@ float MotionEngine::State::time_scale() const {
 void MotionEngine::State::update_weights(float dt) {
   const ParameterValues& p = blend_parameters();
   float q[kMaxBlendDims];
-  const bool upright = layer_holds_posture(*module);
+  // Where the posture layer does a dimension, the blend stays upright in it.
+  const std::array<float, 3> layer = layer_coverage(*module);
   for (size_t k = 0; k < module->parameters.size(); ++k) {
     const Parameter d = module->parameters[k];
-    const bool posture = std::find(kPosture.begin(), kPosture.end(), d) != kPosture.end();
-    q[k] = upright && posture ? 0.0f : p[static_cast<int>(d)];
+    const auto posture = std::find(kPosture.begin(), kPosture.end(), d);
+    const bool layered = posture != kPosture.end() && layer[posture - kPosture.begin()] == 1;
+    q[k] = layered ? 0.0f : p[static_cast<int>(d)];
   }
   blend_weights(module->basis, q, target.data());
   const int n = static_cast<int>(module->examples.size());

@@ -17,6 +17,7 @@
 #include "penmime/blend_weights.h"
 #include "penmime/character_frame.h"
 #include "penmime/motion_engine.h"
+#include "penmime/pipeline/blend_basis_fit.h"
 #include "penmime/pose_blend.h"
 #include "penmime/timewarp.h"
 #include "test_support.h"
@@ -586,7 +587,11 @@ TEST_F(BandaiEngine, MidCycleSpeedChangeMovesNoJointFasterThanTheMotion) {
         worst = std::max(worst, moved / normal[j]);
         const bool knee = j == set_->legs[0].knee || j == set_->legs[1].knee;
         const bool hip = j == set_->legs[0].hip || j == set_->legs[1].hip;
-        EXPECT_LE(moved, (knee ? 1.13f : hip ? 1.03f : 1.0f) * normal[j] + 1e-3f)
+        EXPECT_LE(moved, (knee  ? 1.13f
+                          : hip ? 1.03f
+                                : 1.0f) *
+                                 normal[j] +
+                             1e-3f)
             << set_->skeleton.names[j] << " frame " << k << " after a change at phase " << at;
       }
       previous = engine.local_pose();
@@ -594,6 +599,55 @@ TEST_F(BandaiEngine, MidCycleSpeedChangeMovesNoJointFasterThanTheMotion) {
   }
   std::cout << "largest per-frame joint motion after the change: " << worst
             << " x the joint's normal largest\n";
+}
+
+// Captured walks lean sideways only by the way (a few degrees; no tilted
+// walks): the posture layer leans the walk the pen asks, the blend staying
+// upright, rather than the blend extrapolating its examples' tilt.
+TEST_F(BandaiEngine, APenTiltLeansAWalkWhoseExamplesBarelyLean) {
+  MotionSet set = *set_;
+  Module& m = *const_cast<Module*>(set.find(ModuleKind::locomotion));
+  const auto tilt = std::find(m.parameters.begin(), m.parameters.end(), Parameter::tilt);
+  ASSERT_NE(tilt, m.parameters.end());
+  std::vector<std::vector<float>> points;
+  for (size_t i = 0; i < m.examples.size(); ++i) {  // leaning ±3 degrees by the way
+    m.examples[i].parameters[tilt - m.parameters.begin()] = i % 2 ? 3.0f : -3.0f;
+    points.push_back(m.examples[i].parameters);
+  }
+  m.basis = fit_blend_basis(points);
+  const auto head = std::find(set.skeleton.names.begin(), set.skeleton.names.end(), "Head");
+  ASSERT_NE(head, set.skeleton.names.end());
+  const int top = static_cast<int>(head - set.skeleton.names.begin());
+  struct Walk {
+    double lean = 0;  // degrees to the figure's right, pelvis to head, mean
+    std::vector<float> weights;
+  };
+  const auto walk_tilted = [&](float degrees) {
+    MotionEngine engine = walking(set);
+    ParameterValues p = locomotion(1.2f);
+    p[static_cast<int>(Parameter::tilt)] = degrees;
+    engine.set_parameters(p);
+    Walk w;
+    int n = 0;
+    for (int k = 0; k < 240; ++k) {
+      engine.advance(1.0f / 60);
+      if (k < 60) continue;  // a second to settle
+      const auto world = engine.world_transforms();
+      const Eigen::Vector3f trunk = world[top].translation() - world[set.pelvis].translation();
+      const float yaw = engine.character_frame().yaw;
+      const Eigen::Vector3f right(-std::cos(yaw), 0, std::sin(yaw));
+      w.lean += std::atan2(trunk.dot(right), trunk.y()) * kDegrees;
+      ++n;
+    }
+    w.lean /= n;
+    w.weights.assign(engine.weights().begin(), engine.weights().end());
+    return w;
+  };
+  const Walk upright = walk_tilted(0), right = walk_tilted(20), left = walk_tilted(-20);
+  EXPECT_GT(right.lean - upright.lean, 6);
+  EXPECT_LT(left.lean - upright.lean, -6);
+  for (size_t i = 0; i < upright.weights.size(); ++i)
+    EXPECT_NEAR(right.weights[i], upright.weights[i], 1e-4f) << m.examples[i].name;
 }
 
 TEST_F(BandaiEngine, NoNaNOverRandomParametersCommandsAndSteps) {

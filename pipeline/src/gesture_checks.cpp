@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "penmime/figure.h"
+#include "penmime/pipeline/joint_roles.h"
 
 namespace penmime::gestures {
 namespace {
@@ -328,7 +329,16 @@ struct Judge {
 };
 
 // The figure's highest joint at rest: the top of the trunk for the lean.
-int top_joint(std::span<const Eigen::Affine3f> world) {
+// The top of the trunk: the head (neck, chest) by its role, else the highest
+// joint of the first pose. Not simply the highest: a standing example that
+// waves (Bandai's `bye`) raises a hand above the head.
+int trunk_top(const Figure& figure) {
+  const auto world = figure.world_transforms();
+  std::vector<Eigen::Vector3f> standing;
+  for (const Eigen::Affine3f& w : world) standing.push_back(w.translation());
+  const RoleMap roles = find_roles(figure.motion_set().skeleton, standing);
+  for (int j : {roles.head, roles.neck, roles.chest})
+    if (j >= 0) return j;
   int top = 0;
   for (int j = 1; j < int(world.size()); ++j)
     if (world[j].translation().y() > world[top].translation().y()) top = j;
@@ -356,7 +366,7 @@ FigureState state_of(const Figure& figure, int top) {
 
 GestureRun run_gesture(const MotionSet& set, std::span<const PenSample> samples, double settle) {
   Figure figure(set);
-  const int top = top_joint(figure.world_transforms());
+  const int top = trunk_top(figure);
   const double dt = 1 / kGestureFps;
   const double end = samples.empty() ? 0 : samples.back().t;
   const int frames = int(std::ceil((end + settle) * kGestureFps));

@@ -26,7 +26,7 @@ struct FigureState {
   Eigen::Vector3f pelvis = Eigen::Vector3f::Zero();  // world position
   Eigen::Vector2f ground = Eigen::Vector2f::Zero();  // the character frame's (x, z)
   float yaw = 0;                                     // the character frame's, radians
-  // The trunk (pelvis to the top of the figure) from the vertical, degrees:
+  // The trunk (pelvis to head) from the vertical, degrees:
   // toward the facing, and to the figure's right.
   float lean_forward = 0, lean_right = 0;
 };

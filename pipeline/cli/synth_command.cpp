@@ -2,8 +2,6 @@
 // (centimetres, +Y up, facing +Z, 60 fps), one file per example, for
 // motionsets/studio/recipe.json to build the default motion set from.
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -22,27 +20,25 @@ namespace {
 void write_clips_whole(const std::vector<std::pair<std::string, const Clip*>>& files,
                        const std::string& folder) {
   namespace fs = std::filesystem;
-  const fs::path target = fs::absolute(folder).lexically_normal();
-  const fs::path temp =
-      target.parent_path() / (target.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  std::error_code ignored;
+  fs::path target = fs::absolute(folder).lexically_normal();
+  // "out/" names the folder out: its temporary goes beside it, not inside.
+  if (!target.has_filename()) target = target.parent_path();
   try {
     fs::create_directories(target.parent_path());
-    fs::remove_all(temp, ignored);
-    fs::create_directory(temp);
-    for (const auto& [file, clip] : files) write_bvh(*clip, (temp / file).string());
+    Temporary temp(target.string(), Temporary::Kind::folder);
+    for (const auto& [file, clip] : files) try {
+        write_bvh(*clip, temp.path() + "/" + file);
+      } catch (const FileWriteError& e) {
+        throw FileWriteError(naming_output(e.what(), temp.path(), target.string()));
+      }
     if (!fs::exists(target)) {
-      fs::rename(temp, target);
+      fs::rename(temp.path(), target);
+      temp.moved_into_place();
       return;
     }
-    for (const auto& [file, clip] : files) fs::rename(temp / file, target / file);
-    fs::remove(temp);
+    for (const auto& [file, clip] : files) fs::rename(temp.path() + "/" + file, target / file);
   } catch (const fs::filesystem_error& e) {
-    fs::remove_all(temp, ignored);
     throw FileWriteError(folder + ": cannot write the clips: " + e.code().message());
-  } catch (...) {
-    fs::remove_all(temp, ignored);
-    throw;
   }
 }
 

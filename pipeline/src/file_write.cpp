@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -14,65 +15,98 @@
 namespace penmime {
 namespace {
 
+namespace fs = std::filesystem;
+
+constexpr std::string_view kTemporaryPrefix = ".penmime-";
+
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw FileWriteError(path + ": " + what + ": " + std::strerror(errno));
 }
 
-std::filesystem::path folder_of(const std::string& path) {
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+fs::path folder_of(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
   return parent.empty() ? "." : parent;
 }
 
-// A writer killed between creating its temporary file and renaming it leaves
-// `path.tmp-PID` behind. Those of processes that are gone are removed; one of
-// a live process may still be written.
-void remove_stale_temporaries(const std::string& path) {
-  const std::string prefix = std::filesystem::path(path).filename().string() + ".tmp-";
+mode_t current_umask() {
+  const mode_t mask = ::umask(0);  // reading it means setting it
+  ::umask(mask);
+  return mask;
+}
+
+// A writer killed (SIGKILL, a crash) between making its temporary and
+// renaming it leaves `.penmime-PID-XXXXXX` behind. Those of processes that are
+// gone are removed; one of a live process may still be written.
+void remove_stale_temporaries(const fs::path& folder) {
   std::error_code ec;
-  for (std::filesystem::directory_iterator it(folder_of(path), ec), end; !ec && it != end;
-       it.increment(ec)) {
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    if (!name.starts_with(prefix)) continue;
+    if (!name.starts_with(kTemporaryPrefix)) continue;
     pid_t pid = 0;
-    const char* digits = name.data() + prefix.size();
+    const char* digits = name.data() + kTemporaryPrefix.size();
     const auto [rest, error] = std::from_chars(digits, name.data() + name.size(), pid);
-    if (error != std::errc() || rest != name.data() + name.size() || pid <= 0) continue;
+    if (error != std::errc() || *rest != '-' || pid <= 0) continue;
     std::error_code ignored;
-    if (::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove(it->path(), ignored);
+    if (::kill(pid, 0) != 0 && errno == ESRCH) fs::remove_all(it->path(), ignored);
   }
 }
 
 }  // namespace
 
+Temporary::Temporary(const std::string& output, Kind kind) {
+  const fs::path folder = folder_of(output);
+  remove_stale_temporaries(folder);
+  std::string name =
+      (folder / (std::string(kTemporaryPrefix) + std::to_string(::getpid()) + "-XXXXXX")).string();
+  // mkstemp and mkdtemp create exclusively (O_EXCL: never through a link),
+  // but private to the user; an output gets the mode of any new file.
+  const mode_t mode = (kind == Kind::file ? 0666 : 0777) & ~current_umask();
+  if (kind == Kind::file) {
+    fd_ = ::mkostemp(name.data(), O_CLOEXEC);
+    if (fd_ < 0 || ::fchmod(fd_, mode) != 0) fail(output, "cannot create temporary file");
+  } else if (::mkdtemp(name.data()) == nullptr || ::chmod(name.c_str(), mode) != 0) {
+    fail(output, "cannot create temporary folder");
+  }
+  path_ = std::move(name);
+}
+
+Temporary::~Temporary() {
+  if (fd_ >= 0) ::close(fd_);
+  if (path_.empty()) return;
+  std::error_code ignored;
+  fs::remove_all(path_, ignored);
+}
+
+int Temporary::close_file() {
+  const int result = ::close(fd_);
+  fd_ = -1;
+  return result;
+}
+
+void Temporary::moved_into_place() {
+  path_.clear();
+}
+
+std::string naming_output(std::string message, const std::string& temp, const std::string& output) {
+  for (size_t at = message.find(temp); at != std::string::npos;
+       at = message.find(temp, at + output.size()))
+    message.replace(at, temp.size(), output);
+  return message;
+}
+
 void write_file_atomically(const std::string& path, std::string_view contents) {
-  const std::string temp = path + ".tmp-" + std::to_string(::getpid());
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(path, "cannot create temporary file");
+  Temporary temp(path, Temporary::Kind::file);
   size_t done = 0;
   while (done < contents.size()) {
-    const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
+    const ssize_t n = ::write(temp.fd(), contents.data() + done, contents.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int saved = errno;
-      ::close(fd);
-      ::unlink(temp.c_str());
-      errno = saved;
-      fail(path, "cannot write");
-    }
+    if (n <= 0) fail(path, "cannot write");
     done += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int saved = errno;
-    ::unlink(temp.c_str());
-    errno = saved;
-    fail(path, "cannot flush");
-  }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    const int saved = errno;
-    ::unlink(temp.c_str());
-    errno = saved;
+  if (::fsync(temp.fd()) != 0 || temp.close_file() != 0) fail(path, "cannot flush");
+  if (::rename(temp.path().c_str(), path.c_str()) != 0)
     fail(path, "cannot rename temporary file into place");
-  }
+  temp.moved_into_place();
   // The rename itself reaches the disk with the folder. The file is in place
   // whatever this returns, so a folder that cannot be synced is no failure.
   if (const int dir = ::open(folder_of(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -80,7 +114,6 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
     ::fsync(dir);
     ::close(dir);
   }
-  remove_stale_temporaries(path);
 }
 
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs) {

@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 using test::ChildOptions;
 using test::file_contents;
 using test::kNobody;
+using test::temporary_files;
 
 struct ChildResult {
   int exit_code = -1;  // -1 when killed
@@ -97,14 +98,6 @@ class Failure : public ::testing::Test {
 
  protected:
   // Files in `folder` whose name holds the writer's temporary suffix.
-  std::vector<std::string> temporary_files(const fs::path& folder) const {
-    std::vector<std::string> found;
-    for (const auto& entry : fs::directory_iterator(folder))
-      if (entry.path().filename().string().find(".tmp") != std::string::npos)
-        found.push_back(entry.path().filename().string());
-    return found;
-  }
-
   fs::path dir_;
   std::string set_;
 };

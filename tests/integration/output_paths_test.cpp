@@ -10,6 +10,7 @@
 #include <iterator>
 #include <string>
 
+#include "penmime/pipeline/file_write.h"
 #include "test_support.h"
 
 namespace penmime {
@@ -120,6 +121,53 @@ TEST(OutputPaths, SideFilesBorrowedSetsAndTwoOutputsAreRefused) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--log and -o name the same file"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// A temporary name planted beforehand (a link to an outside file) is never
+// written through: temporaries are made exclusively under names of their own.
+TEST(OutputPaths, APlantedTemporaryNameIsNeverFollowed) {
+  Inputs in;
+  const fs::path outside = in.dir / "outside.txt", out = in.dir / "o.pmpkg";
+  test::write_text(outside, "secret");
+  // `exec` keeps the script's pid, the one the old temporary name held.
+  const fs::path plant = in.dir / "plant.sh";
+  test::write_text(plant, "ln -s " + q(outside) + " " + q(out) + ".tmp-$$\nln " + q(outside) + " " +
+                              q(in.dir) + "/.penmime-$$-\nexec '" PENMIME_CLI "' export " +
+                              q(in.set) + " -o " + q(out) + " >/dev/null\n");
+  ASSERT_EQ(std::system(("sh " + q(plant)).c_str()), 0);
+  EXPECT_EQ(test::file_contents(outside), "secret");
+  EXPECT_FALSE(fs::is_symlink(out));
+  EXPECT_EQ(test::file_contents(out).substr(0, 5), "PMPKG");
+}
+
+// Made with mkstemp's O_EXCL, readable like any new file (umask), under a
+// short name whatever the output's.
+TEST(OutputPaths, ATemporaryIsANewFileWithTheUsualModeAndAShortName) {
+  Inputs in;
+  const mode_t mask = ::umask(022);
+  {
+    const Temporary temp((in.dir / std::string(255, 'L')).string(), Temporary::Kind::file);
+    struct stat st {};
+    ASSERT_EQ(::lstat(temp.path().c_str(), &st), 0);
+    EXPECT_TRUE(S_ISREG(st.st_mode));
+    EXPECT_EQ(st.st_mode & 0777, 0644u);
+    EXPECT_EQ(fs::path(temp.path()).parent_path(), in.dir);
+    EXPECT_TRUE(fs::path(temp.path()).filename().string().starts_with(".penmime-"));
+  }
+  ::umask(mask);
+  EXPECT_EQ(test::temporary_files(in.dir), std::vector<std::string>{}) << "removed when done";
+}
+
+// Found by the third adversarial pass: the temporary name once added to the
+// output's, so a legal name of 255 bytes could not be written.
+TEST(OutputPaths, OutputNamesOf255BytesAreWritten) {
+  Inputs in;
+  const fs::path package = in.dir / (std::string(249, 'L') + ".pmpkg");
+  ASSERT_EQ(package.filename().string().size(), 255u);
+  const auto exported = run_penmime("export " + q(in.set) + " -o " + q(package));
+  EXPECT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_TRUE(fs::is_regular_file(package));
+  EXPECT_EQ(test::temporary_files(in.dir), std::vector<std::string>{});
 }
 
 // The rule refuses only what it must: a new output next to its inputs is written.

@@ -80,6 +80,15 @@ int run_penmime_child(const std::vector<std::string>& args, const ChildOptions& 
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+std::vector<std::string> temporary_files(const std::filesystem::path& folder) {
+  std::vector<std::string> found;
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
+    if (const std::string name = entry.path().filename().string();
+        name.starts_with(".penmime-") || name.find(".tmp") != std::string::npos)
+      found.push_back(name);
+  return found;
+}
+
 std::vector<uint8_t> read_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

@@ -57,6 +57,10 @@ void expect_refused(const CommandResult& r, const std::string& part,
 std::string with_bvh_frames(const std::string& bvh,
                             const std::function<std::string(const std::string&)>& change);
 
+// The names of the temporary files and folders penmime left in `folder`
+// (`.penmime-*`, and the `*.tmp*` of earlier versions).
+std::vector<std::string> temporary_files(const std::filesystem::path& folder);
+
 // A whole file, as bytes or as a string (empty when it cannot be read).
 std::vector<uint8_t> read_bytes(const std::filesystem::path& path);
 std::string file_contents(const std::filesystem::path& path);

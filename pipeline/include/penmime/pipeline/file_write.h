@@ -17,9 +17,38 @@ class FileWriteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A new file or folder beside an output, to be renamed onto it once whole.
+// It is made exclusively (a name that exists, a planted link included, is
+// never opened) under a short hidden name, `.penmime-PID-XXXXXX`, which fits
+// whatever the output's own name, with the mode a new file or folder gets
+// (umask). It is removed when destroyed, unless moved into place. Making one
+// first removes the temporaries that killed writers (PIDs that are gone) left
+// in the folder.
+class Temporary {
+ public:
+  enum class Kind { file, folder };
+  // Throws FileWriteError("output: reason").
+  Temporary(const std::string& output, Kind kind);
+  Temporary(const Temporary&) = delete;
+  Temporary& operator=(const Temporary&) = delete;
+  ~Temporary();
+
+  const std::string& path() const { return path_; }
+  int fd() const { return fd_; }  // the open file (Kind::file)
+  int close_file();               // ::close's result
+  void moved_into_place();        // renamed onto the output: no longer removed
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+// `message` with the temporary's path spelled as the output it stands for,
+// the name the user gave.
+std::string naming_output(std::string message, const std::string& temp, const std::string& output);
+
 // Throws FileWriteError("path: reason") when the file cannot be written; the
-// previous file at `path`, if any, is then left untouched. Temporary files
-// that killed writers left beside `path` are removed once it is written.
+// previous file at `path`, if any, is then left untouched.
 void write_file_atomically(const std::string& path, std::string_view contents);
 
 // An output must be a new file or a regular one, and none of the command's

@@ -41,6 +41,7 @@ add_library(penmime_pipeline
   src/set_validation.cpp
   src/example_checks.cpp
   src/recipe.cpp
+  src/set_output.cpp
   src/set_borrow.cpp
   src/studio_set.cpp
   src/gltf_writer.cpp

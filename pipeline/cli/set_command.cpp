@@ -10,6 +10,7 @@
 #include "command.h"
 #include "penmime/pipeline/set_borrow.h"
 #include "penmime/pipeline/set_edits.h"
+#include "penmime/pipeline/set_output.h"
 #include "penmime/pipeline/set_validation.h"
 #include "progress_bar.h"
 
@@ -221,7 +222,8 @@ void add_new(CLI::App& set_cmd, CommandBody& body) {
   cmd->add_option("--name", a->name, "the set's name")->required();
   cmd->callback([a, &body] {
     body = [a] {
-      MotionSetDb::create(a->set, a->name);
+      write_set_atomically(a->set, false,
+                           [&](const std::string& temp) { MotionSetDb::create(temp, a->name); });
       std::printf("created %s ('%s')\n", a->set.c_str(), a->name.c_str());
       return 0;
     };

@@ -8,6 +8,7 @@
 #include "penmime/input_limits.h"
 #include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/set_borrow.h"
+#include "penmime/pipeline/set_output.h"
 #include "penmime/pipeline/studio_set.h"
 
 namespace penmime {
@@ -222,33 +223,25 @@ void check_data_file(const std::string& data_dir, const std::string& file) {
 }
 
 // The recipe's borrowed modules; the studio set, when one comes from it, is
-// built once beside the set being built and removed afterwards.
+// built once beside the set being built, in the temporary folder that goes
+// with the build (set_output.h).
 void borrow_modules(MotionSetDb& set, const Recipe& recipe, const std::string& data_dir,
                     const std::string& temp) {
   namespace fs = std::filesystem;
   const std::string studio = temp + "-studio.pmset.sqlite";
-  const auto remove_studio = [&] {
-    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(studio + suffix);
-  };
-  try {
-    for (size_t i = 0; i < recipe.borrows.size(); ++i) {
-      const RecipeBorrow& b = recipe.borrows[i];
-      std::string from = (fs::path(data_dir) / b.from).string();
-      if (b.from != "studio") check_data_file(data_dir, b.from);
-      if (b.from == "studio") {
-        if (!fs::exists(studio)) build_studio_set(studio);
-        from = studio;
-      }
-      const MapOverride map =
-          b.map.empty() ? MapOverride{}
-                        : parse_map_override(b.map, "borrow[" + std::to_string(i) + "].map");
-      borrow_module(set, from, b.module, map, b.from == "studio" ? "studio (built in)" : b.from);
+  for (size_t i = 0; i < recipe.borrows.size(); ++i) {
+    const RecipeBorrow& b = recipe.borrows[i];
+    std::string from = (fs::path(data_dir) / b.from).string();
+    if (b.from != "studio") check_data_file(data_dir, b.from);
+    if (b.from == "studio") {
+      if (!fs::exists(studio)) build_studio_set(studio);
+      from = studio;
     }
-  } catch (...) {
-    remove_studio();
-    throw;
+    const MapOverride map =
+        b.map.empty() ? MapOverride{}
+                      : parse_map_override(b.map, "borrow[" + std::to_string(i) + "].map");
+    borrow_module(set, from, b.module, map, b.from == "studio" ? "studio (built in)" : b.from);
   }
-  remove_studio();
 }
 
 }  // namespace
@@ -295,33 +288,23 @@ std::vector<std::string> build_set(const Recipe& recipe, const std::string& data
     throw SetEditError(output + ": already exists (give --force to replace it)");
   for (const RecipeExample& e : recipe.examples) check_data_file(data_dir, e.file);
   std::vector<std::string> warnings;
-  const std::string temp = output + ".tmp-build";
-  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(temp + suffix);
-  try {
-    {
-      MotionSetDb set = MotionSetDb::create(temp, recipe.name);
-      for (size_t i = 0; i < recipe.examples.size(); ++i) {
-        const RecipeExample& e = recipe.examples[i];
-        if (progress) progress(i, recipe.examples.size(), e.file);
-        AddRequest add = e.add;
-        add.files = {(fs::path(data_dir) / e.file).string()};
-        const AddReport report = add_to_set(set, add);
-        for (const std::string& w : report.warnings) warnings.push_back(e.file + ": " + w);
-        for (const std::string& example : report.examples_added)
-          for (const auto& [name, value] : e.parameters)
-            set_manual_parameter(set, example, name, value);
-      }
-      for (const auto& [key, value] : recipe.config) set_config_value(set, key, value);
-      borrow_modules(set, recipe, data_dir, temp);
-      if (progress) progress(recipe.examples.size(), recipe.examples.size(), "");
+  write_set_atomically(output, replace, [&](const std::string& temp) {
+    MotionSetDb set = MotionSetDb::create(temp, recipe.name);
+    for (size_t i = 0; i < recipe.examples.size(); ++i) {
+      const RecipeExample& e = recipe.examples[i];
+      if (progress) progress(i, recipe.examples.size(), e.file);
+      AddRequest add = e.add;
+      add.files = {(fs::path(data_dir) / e.file).string()};
+      const AddReport report = add_to_set(set, add);
+      for (const std::string& w : report.warnings) warnings.push_back(e.file + ": " + w);
+      for (const std::string& example : report.examples_added)
+        for (const auto& [name, value] : e.parameters)
+          set_manual_parameter(set, example, name, value);
     }
-    // The old set's WAL must not outlive it: it would be replayed into the new file.
-    for (const char* suffix : {"-wal", "-shm"}) fs::remove(output + suffix);
-    fs::rename(temp, output);
-  } catch (...) {
-    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(temp + suffix);
-    throw;
-  }
+    for (const auto& [key, value] : recipe.config) set_config_value(set, key, value);
+    borrow_modules(set, recipe, data_dir, temp);
+    if (progress) progress(recipe.examples.size(), recipe.examples.size(), "");
+  });
   return warnings;
 }
 

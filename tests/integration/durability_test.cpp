@@ -1,17 +1,20 @@
 // Nothing lost (DESIGN §4): `penmime set add` and `set analyze` killed with
 // SIGKILL at random moments leave the set as it was before or as it is after,
-// never in between; a reader working beside a writer never sees half an edit.
+// never in between; a reader working beside a writer never sees half an edit;
+// concurrent writers of one output each leave a whole set or fail.
 
 #include <signal.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <functional>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "test_support.h"
@@ -197,6 +200,39 @@ TEST_F(Durability, ReaderBesideAWriterNeverSeesHalfAnEdit) {
   writing = false;
   reader.join();
   EXPECT_GT(reads, 0);
+}
+
+// Found by the third adversarial pass: builds and `set new` of one output
+// shared a fixed temporary name, so one could exit 0 with a clip missing.
+// Each now works in a temporary of its own: every build leaves a whole set,
+// and of two `set new` one makes the set and the other says it exists.
+TEST(ConcurrentWriters, EachLeavesAWholeSetOrFailsCleanly) {
+  const fs::path dir = test::fresh_test_dir("concurrent");
+  fs::copy_file(test::fixture("stick_figure.bvh"), dir / "stick.bvh");
+  const std::string recipe = (dir / "r.json").string(), set = (dir / "o.pmset.sqlite").string();
+  test::write_text(recipe,
+                   R"({"name": "c", "examples": [{"file": "stick.bvh", "module": "standing"}]})");
+  const auto at_once = [](const std::vector<std::string>& args) {
+    std::array<std::atomic<int>, 3> codes{};
+    std::vector<std::thread> runs;
+    for (std::atomic<int>& code : codes)
+      runs.emplace_back([&] { code = test::run_penmime_child(args); });
+    for (std::thread& t : runs) t.join();
+    std::multiset<int> out;
+    for (const std::atomic<int>& code : codes) out.insert(code);
+    return out;
+  };
+  EXPECT_EQ(at_once({"build", recipe, "--data", dir.string(), "-o", set, "--force"}),
+            (std::multiset<int>{0, 0, 0}));
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(set.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  EXPECT_EQ(query(db, "SELECT count(*) FROM clip"), "1");
+  sqlite3_close(db);
+  const std::string fresh = (dir / "n.pmset.sqlite").string();
+  EXPECT_EQ(at_once({"set", "new", fresh, "--name", "n"}), (std::multiset<int>{0, 2, 2}));
+  EXPECT_EQ(test::run_penmime_child({"set", "info", fresh}), 0);
+  EXPECT_EQ(test::temporary_files(dir), std::vector<std::string>{});
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -163,10 +163,15 @@ TEST(OutputPaths, ATemporaryIsANewFileWithTheUsualModeAndAShortName) {
 TEST(OutputPaths, OutputNamesOf255BytesAreWritten) {
   Inputs in;
   const fs::path package = in.dir / (std::string(249, 'L') + ".pmpkg");
+  const fs::path set = in.dir / (std::string(242, 'L') + ".pmset.sqlite");
   ASSERT_EQ(package.filename().string().size(), 255u);
+  ASSERT_EQ(set.filename().string().size(), 255u);
   const auto exported = run_penmime("export " + q(in.set) + " -o " + q(package));
   EXPECT_EQ(exported.exit_code, 0) << exported.err;
+  const auto created = run_penmime("set new " + q(set) + " --name long");
+  EXPECT_EQ(created.exit_code, 0) << created.err;
   EXPECT_TRUE(fs::is_regular_file(package));
+  EXPECT_TRUE(fs::is_regular_file(set));
   EXPECT_EQ(test::temporary_files(in.dir), std::vector<std::string>{});
 }
 

@@ -72,13 +72,10 @@ int run(const RunArgs& a) {
   const std::string ext = std::filesystem::path(a.output).extension().string();
   if (!a.output.empty() && ext != ".bvh" && ext != ".glb")
     throw UsageError("-o: expected a .bvh or .glb file, got '" + a.output + "'");
-  if (!a.log.empty()) check_output_path(a.log, {a.package, a.pen});
-  if (!a.output.empty()) check_output_path(a.output, {a.package, a.pen, a.log});
-  std::error_code ec;
-  if (!a.log.empty() && !a.output.empty() &&
-      std::filesystem::weakly_canonical(a.log, ec) ==
-          std::filesystem::weakly_canonical(a.output, ec))
+  if (same_file(a.log, a.output))
     throw UsageError("--log and -o name the same file '" + a.log + "'");
+  if (!a.log.empty()) check_output_path(a.log, {a.package, a.pen});
+  if (!a.output.empty()) check_output_path(a.output, {a.package, a.pen});
   const std::vector<PenSample> samples = read_pen_input(a.pen, a.max_duration);
   const MotionSet set = load_package_input(a.package);
 

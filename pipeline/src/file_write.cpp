@@ -51,6 +51,16 @@ void remove_stale_temporaries(const fs::path& folder) {
   }
 }
 
+// The file a path names however spelled, whether it exists or not: a
+// relative path is made absolute first, since weakly_canonical leaves one
+// whose first part does not exist as it is.
+fs::path resolved(const std::string& path) {
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec);
+  const fs::path canonical = fs::weakly_canonical(absolute, ec);
+  return ec ? absolute.lexically_normal() : canonical;
+}
+
 }  // namespace
 
 Temporary::Temporary(const std::string& output, Kind kind) {
@@ -116,33 +126,28 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
   }
 }
 
+bool same_file(const std::string& a, const std::string& b) {
+  if (a.empty() || b.empty()) return false;
+  if (resolved(a) == resolved(b)) return true;
+  struct stat x {};
+  struct stat y {};
+  return ::stat(a.c_str(), &x) == 0 && ::stat(b.c_str(), &y) == 0 && x.st_dev == y.st_dev &&
+         x.st_ino == y.st_ino;
+}
+
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs) {
   if (output.empty()) throw FileWriteError("an output path is empty; name a file");
-  // A set's -wal and -shm belong to it even before SQLite makes them.
-  std::error_code ec;
-  const std::filesystem::path wanted = std::filesystem::weakly_canonical(output, ec);
-  for (const std::string& input : inputs)
-    for (const char* side : {"-wal", "-shm"})
-      if (!input.empty() && !ec && std::filesystem::weakly_canonical(input + side, ec) == wanted &&
-          !ec)
-        throw FileWriteError(output + ": is the " + side + " file of the input " + input +
-                             "; choose another output");
   struct stat out {};
-  if (::stat(output.c_str(), &out) != 0)
-    return;  // a new file (or one that cannot be made: said when written)
-  if (!S_ISREG(out.st_mode))
+  if (::stat(output.c_str(), &out) == 0 && !S_ISREG(out.st_mode))
     throw FileWriteError(output + ": not a regular file; an output is written only as a file");
   for (const std::string& input : inputs)
-    // A motion set's write-ahead log and shared memory are part of it.
-    for (const std::string& part : {input, input + "-wal", input + "-shm"}) {
-      struct stat in {};
-      if (input.empty() || ::stat(part.c_str(), &in) != 0 || in.st_dev != out.st_dev ||
-          in.st_ino != out.st_ino)
-        continue;
-      throw FileWriteError(output +
-                           (part == output ? ": is also an input of this command"
-                                           : ": is the same file as the input " + part) +
-                           "; choose another output");
+    // A motion set's side files are part of it, even before SQLite makes them.
+    for (const std::string side : {"", "-wal", "-shm", "-journal"}) {
+      if (input.empty() || !same_file(output, input + side)) continue;
+      const std::string which = !side.empty()     ? "is the " + side + " file of the input " + input
+                                : input == output ? "is also an input of this command"
+                                                  : "is the same file as the input " + input;
+      throw FileWriteError(output + ": " + which + "; choose another output");
     }
 }
 

@@ -123,6 +123,24 @@ TEST(OutputPaths, SideFilesBorrowedSetsAndTwoOutputsAreRefused) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Found by the third adversarial pass: ".." and "./" spell the same file.
+TEST(OutputPaths, OtherSpellingsOfSideFilesAndOfTheLogAreRefused) {
+  Inputs in;
+  fs::create_directory(in.dir / "x");
+  for (const std::string side : {"-wal", "-shm", "-journal"}) {
+    const fs::path spelled = in.dir / "x" / ".." / ("studio.pmset.sqlite" + side);
+    expect_refused("export " + q(in.set) + " -o " + q(spelled), in.set,
+                   "is the " + side + " file of the input");
+    EXPECT_FALSE(fs::exists(in.dir / ("studio.pmset.sqlite" + side)));
+  }
+  const std::string run = "run " + q(in.package) + " --pen " + q(in.trace);
+  const fs::path out = in.dir / "o.bvh";
+  for (const fs::path& log : {in.dir / "." / "o.bvh", in.dir / "x" / ".." / "o.bvh"})
+    test::expect_refused(run_penmime(run + " --log " + q(log) + " -o " + q(out)),
+                         "--log and -o name the same file");
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // A temporary name planted beforehand (a link to an outside file) is never
 // written through: temporaries are made exclusively under names of their own.
 TEST(OutputPaths, APlantedTemporaryNameIsNeverFollowed) {

@@ -51,9 +51,13 @@ std::string naming_output(std::string message, const std::string& temp, const st
 // previous file at `path`, if any, is then left untouched.
 void write_file_atomically(const std::string& path, std::string_view contents);
 
+// Whether two paths name one file however spelled: ".." and links resolved,
+// whether the file exists yet or not, and by device and inode when it does
+// (hard links).
+bool same_file(const std::string& a, const std::string& b);
+
 // An output must be a new file or a regular one, and none of the command's
-// inputs nor their SQLite -wal/-shm files (the same file by device and
-// inode, however spelled or linked):
+// inputs nor their SQLite -wal, -shm or -journal files (same_file):
 // throws FileWriteError("output: reason") before anything is written.
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs);
 

@@ -1,6 +1,7 @@
 // `penmime`: the command line of the pipeline (DESIGN §8). Exit 0 on success,
 // 1 when the work fails, 2 on bad usage or bad input, with one line on stderr.
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -43,6 +44,9 @@ void print_error(const std::string& message) {
 
 int main(int argc, char** argv) {
   using namespace penmime::cli;
+  // Beyond `ulimit -f`, write() then fails with EFBIG ("File too large"),
+  // which every writer reports and cleans up after, instead of killing it.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"penmime: pen-controlled, example-based character motion"};
   app.require_subcommand(1);
   CommandBody body;

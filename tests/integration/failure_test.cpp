@@ -178,11 +178,13 @@ TEST_F(Failure, ExportOnAFullDiskKeepsTheOldPackage) {
   const fs::path out = dir_ / "out.pmpkg";
   ASSERT_EQ(run({"export", set_, "-o", out.string()}).exit_code, 0);
   const std::string old_bytes = file_contents(out);
-  // Room for a quarter of the package: the write fails with EFBIG part way.
+  // Room for a quarter of the package: the write fails with EFBIG part way
+  // (penmime ignores SIGXFSZ, which once killed it and left the temporary).
   const ChildResult r = run({"export", set_, "-o", out.string()},
                             {.file_size_limit = old_bytes.size() / 4, .source_date_epoch = "2"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   expect_one_line_about(r.err, out.string());
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
   EXPECT_EQ(file_contents(out), old_bytes);
   EXPECT_EQ(temporary_files(dir_), std::vector<std::string>{});
 }

@@ -61,8 +61,8 @@ int run_penmime_child(const std::vector<std::string>& args, const ChildOptions& 
     if (!options.source_date_epoch.empty())
       setenv("SOURCE_DATE_EPOCH", options.source_date_epoch.c_str(), 1);
     if (options.file_size_limit != RLIM_INFINITY) {
-      // write() past the limit then fails with EFBIG instead of killing the process.
-      signal(SIGXFSZ, SIG_IGN);
+      // SIGXFSZ keeps its default here: penmime itself ignores it, so that
+      // write() past the limit fails with EFBIG instead of killing it.
       const rlimit limit{options.file_size_limit, options.file_size_limit};
       if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(126);
     }

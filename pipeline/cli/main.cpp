@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   // Beyond `ulimit -f`, write() then fails with EFBIG ("File too large"),
   // which every writer reports and cleans up after, instead of killing it.
   std::signal(SIGXFSZ, SIG_IGN);
+  penmime::Temporary::remove_on_signals();
   CLI::App app{"penmime: pen-controlled, example-based character motion"};
   app.require_subcommand(1);
   CommandBody body;

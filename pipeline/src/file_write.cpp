@@ -1,11 +1,14 @@
 #include "penmime/pipeline/file_write.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <array>
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -18,6 +21,11 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::string_view kTemporaryPrefix = ".penmime-";
+
+// The temporaries a signal handler removes: fixed slots, since the handler
+// may neither allocate nor lock. A few are alive at once (synth: its folder
+// and the file being written in it).
+std::array<std::atomic<const Temporary*>, 32> g_registered{};
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw FileWriteError(path + ": " + what + ": " + std::strerror(errno));
@@ -51,6 +59,37 @@ void remove_stale_temporaries(const fs::path& folder) {
   }
 }
 
+bool is_dot_or_dot_dot(const char* name) {
+  return name[0] == '.' && (name[1] == '\0' || (name[1] == '.' && name[2] == '\0'));
+}
+
+// What the open folder `dir` holds, folders too, with only calls a signal
+// handler may make. Entries removed while reading may shift the listing, so
+// it is read again until nothing more is removed.
+void remove_contents(int dir) {
+  alignas(dirent64) char buffer[4096];
+  for (bool removed = true; removed && ::lseek(dir, 0, SEEK_SET) == 0;) {
+    removed = false;
+    for (ssize_t n; (n = ::getdents64(dir, buffer, sizeof buffer)) > 0;)
+      for (ssize_t at = 0; at < n;) {
+        const auto* entry = reinterpret_cast<const dirent64*>(buffer + at);
+        at += entry->d_reclen;
+        if (is_dot_or_dot_dot(entry->d_name)) continue;
+        if (::unlinkat(dir, entry->d_name, 0) == 0) {
+          removed = true;
+        } else if (errno == EISDIR) {
+          const int sub =
+              ::openat(dir, entry->d_name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+          if (sub >= 0) {
+            remove_contents(sub);
+            ::close(sub);
+          }
+          removed |= ::unlinkat(dir, entry->d_name, AT_REMOVEDIR) == 0;
+        }
+      }
+  }
+}
+
 // The file a path names however spelled, whether it exists or not: a
 // relative path is made absolute first, since weakly_canonical leaves one
 // whose first part does not exist as it is.
@@ -63,7 +102,7 @@ fs::path resolved(const std::string& path) {
 
 }  // namespace
 
-Temporary::Temporary(const std::string& output, Kind kind) {
+Temporary::Temporary(const std::string& output, Kind kind) : kind_(kind) {
   const fs::path folder = folder_of(output);
   remove_stale_temporaries(folder);
   std::string name =
@@ -78,11 +117,16 @@ Temporary::Temporary(const std::string& output, Kind kind) {
     fail(output, "cannot create temporary folder");
   }
   path_ = std::move(name);
+  for (size_t i = 0; i < g_registered.size() && slot_ < 0; ++i) {
+    const Temporary* none = nullptr;
+    if (g_registered[i].compare_exchange_strong(none, this)) slot_ = static_cast<int>(i);
+  }
 }
 
 Temporary::~Temporary() {
   if (fd_ >= 0) ::close(fd_);
   if (path_.empty()) return;
+  forget();
   std::error_code ignored;
   fs::remove_all(path_, ignored);
 }
@@ -94,7 +138,43 @@ int Temporary::close_file() {
 }
 
 void Temporary::moved_into_place() {
+  forget();
   path_.clear();
+}
+
+void Temporary::forget() {
+  if (slot_ >= 0) g_registered[slot_].store(nullptr);
+  slot_ = -1;
+}
+
+void Temporary::on_signal(int signal) {
+  for (const std::atomic<const Temporary*>& slot : g_registered) {
+    const Temporary* t = slot.load();
+    if (t == nullptr) continue;
+    if (t->kind_ == Kind::folder) {
+      if (const int dir = ::open(t->path_.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+          dir >= 0) {
+        remove_contents(dir);
+        ::close(dir);
+      }
+      ::rmdir(t->path_.c_str());
+    } else {
+      ::unlink(t->path_.c_str());
+    }
+  }
+  ::raise(signal);  // SA_RESETHAND restored the default: the process dies of it when this returns
+}
+
+void Temporary::remove_on_signals() {
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction action {};
+    // A signal ignored when penmime started (nohup) stays ignored.
+    if (::sigaction(signal, nullptr, &action) != 0 || action.sa_handler == SIG_IGN) continue;
+    action.sa_handler = on_signal;
+    action.sa_flags = SA_RESETHAND;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(signal, &action, nullptr);
+  }
 }
 
 std::string naming_output(std::string message, const std::string& temp, const std::string& output) {

@@ -1,10 +1,12 @@
 // Nothing lost (DESIGN §4): `penmime set add` and `set analyze` killed with
 // SIGKILL at random moments leave the set as it was before or as it is after,
 // never in between; a reader working beside a writer never sees half an edit;
-// concurrent writers of one output each leave a whole set or fail.
+// concurrent writers of one output each leave a whole set or fail; SIGINT,
+// SIGTERM and SIGHUP leave no temporary behind.
 
 #include <signal.h>
 #include <sqlite3.h>
+#include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -232,6 +234,22 @@ TEST(ConcurrentWriters, EachLeavesAWholeSetOrFailsCleanly) {
   EXPECT_EQ(at_once({"set", "new", fresh, "--name", "n"}), (std::multiset<int>{0, 2, 2}));
   EXPECT_EQ(test::run_penmime_child({"set", "info", fresh}), 0);
   EXPECT_EQ(test::temporary_files(dir), std::vector<std::string>{});
+  fs::remove_all(dir);
+}
+
+// Found by the third adversarial pass: SIGTERM and SIGHUP left the
+// temporaries behind; like SIGINT, they now remove them (a folder with its
+// files, and the file being written in it) before the process dies.
+TEST(StoppedWriters, SignalsLeaveNoTemporaries) {
+  const fs::path dir = test::fresh_test_dir("signals");
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP}) {
+    SCOPED_TRACE(strsignal(signal));
+    const int code = test::run_penmime_child({"synth", "-o", (dir / "clips").string()},
+                                             {.kill_after_us = 100'000, .kill_signal = signal});
+    EXPECT_EQ(code, -1) << "synth ended before the signal";
+    EXPECT_FALSE(fs::exists(dir / "clips"));
+    EXPECT_EQ(test::temporary_files(dir), std::vector<std::string>{});
+  }
   fs::remove_all(dir);
 }
 

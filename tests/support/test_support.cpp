@@ -73,7 +73,7 @@ int run_penmime_child(const std::vector<std::string>& args, const ChildOptions& 
   }
   if (options.kill_after_us >= 0) {
     std::this_thread::sleep_for(std::chrono::microseconds(options.kill_after_us));
-    kill(pid, SIGKILL);
+    kill(pid, options.kill_signal);
   }
   int status = 0;
   waitpid(pid, &status, 0);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/resource.h>
 
 #include <cstdint>
@@ -32,7 +33,8 @@ CommandResult run_penmime(const std::string& args);
 
 // How run_penmime_child runs the command.
 struct ChildOptions {
-  long kill_after_us = -1;  // SIGKILL after this long; never when negative
+  long kill_after_us = -1;  // kill_signal after this long; never when negative
+  int kill_signal = SIGKILL;
   rlim_t file_size_limit = RLIM_INFINITY;
   bool unprivileged = false;      // as nobody when the test runs as root (root ignores modes)
   std::string source_date_epoch;  // SOURCE_DATE_EPOCH in the child's environment, unless empty

@@ -21,9 +21,9 @@ class FileWriteError : public std::runtime_error {
 // It is made exclusively (a name that exists, a planted link included, is
 // never opened) under a short hidden name, `.penmime-PID-XXXXXX`, which fits
 // whatever the output's own name, with the mode a new file or folder gets
-// (umask). It is removed when destroyed, unless moved into place. Making one
-// first removes the temporaries that killed writers (PIDs that are gone) left
-// in the folder.
+// (umask). It is removed when destroyed, unless moved into place, and when
+// SIGINT, SIGTERM or SIGHUP stops the process. Making one first removes the
+// temporaries that killed writers (PIDs that are gone) left in the folder.
 class Temporary {
  public:
   enum class Kind { file, folder };
@@ -38,9 +38,18 @@ class Temporary {
   int close_file();               // ::close's result
   void moved_into_place();        // renamed onto the output: no longer removed
 
+  // Main calls it once: removes the registered temporaries on SIGINT,
+  // SIGTERM and SIGHUP, then dies of the signal as before.
+  static void remove_on_signals();
+
  private:
+  static void on_signal(int signal);
+  void forget();
+
   std::string path_;
+  Kind kind_;
   int fd_ = -1;
+  int slot_ = -1;
 };
 
 // `message` with the temporary's path spelled as the output it stands for,

@@ -7,6 +7,7 @@
 #include "penmime/input_file.h"
 #include "penmime/input_limits.h"
 #include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/json_input.h"
 #include "penmime/pipeline/set_borrow.h"
 #include "penmime/pipeline/set_output.h"
 #include "penmime/pipeline/studio_set.h"
@@ -195,17 +196,6 @@ struct RecipeReader {
   }
 };
 
-// "path:line: reason" from nlohmann's parse error, whose byte offset locates it.
-[[noreturn]] void throw_syntax_error(const std::string& path, std::string_view text,
-                                     const json::parse_error& e) {
-  const size_t end = std::min<size_t>(e.byte, text.size());
-  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + end, '\n'));
-  std::string reason = e.what();
-  const size_t colon = reason.find(": ", reason.find("parse error"));
-  if (colon != std::string::npos) reason = reason.substr(colon + 2);
-  throw_import_error(path, line, reason);
-}
-
 // `file` must be a regular file inside `data_dir` once links are followed: a
 // link inside --data that points elsewhere is refused like "../".
 void check_data_file(const std::string& data_dir, const std::string& file) {
@@ -251,15 +241,7 @@ Recipe read_recipe(const std::string& path) {
 }
 
 Recipe parse_recipe(std::string_view text, const std::string& path) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw_syntax_error(path, text, e);
-  } catch (const json::exception& e) {  // a number beyond double range: out_of_range 406
-    const std::string what = e.what();
-    throw ImportError(path + ": " + what.substr(what.find("] ") + 2));
-  }
+  json root = parse_json_input(text, path);
   const RecipeReader reader{path};
   reader.only_keys(root, "recipe", {"name", "config", "examples", "borrow"});
   Recipe recipe;

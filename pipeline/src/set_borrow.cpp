@@ -1,12 +1,13 @@
 #include "penmime/pipeline/set_borrow.h"
 
 #include <algorithm>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
+#include "penmime/input_file.h"
 #include "penmime/pipeline/example_parameters.h"
 #include "penmime/pipeline/foot_contacts.h"
+#include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/json_input.h"
 #include "penmime/pipeline/keyframes.h"
 #include "penmime/pipeline/set_edits.h"
 
@@ -33,15 +34,10 @@ struct Planned {
 
 }  // namespace
 
-MapOverride parse_map_override(const std::string& text, const std::string& origin) {
+MapOverride parse_map_override(std::string_view text, const std::string& origin) {
   MapOverride m;
   m.origin = origin;
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw SetEditError(origin + ": not JSON: " + e.what());
-  }
+  const nlohmann::json j = parse_json_input(text, origin);
   if (!j.is_object())
     throw SetEditError(origin + ": expected {\"source\": {...}, \"target\": {...}}");
   for (const auto& [key, value] : j.items()) {
@@ -55,11 +51,7 @@ MapOverride parse_map_override(const std::string& text, const std::string& origi
 }
 
 MapOverride read_map_override(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SetEditError(path + ": cannot open the map");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_map_override(text.str(), path);
+  return parse_map_override(without_bom(read_import_file(path)), path);
 }
 
 RetargetProfile set_profile(MotionSetDb& set, const std::string& override_json,

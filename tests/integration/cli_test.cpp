@@ -1,7 +1,9 @@
 // The `penmime` command as a user runs it: output formats of DESIGN §8 and exit codes.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -114,6 +116,34 @@ TEST(Cli, HelpExitsZero) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("inspect"), std::string::npos);
   EXPECT_NE(r.out.find("fk"), std::string::npos);
+}
+
+// Found by the third adversarial pass: the --map of retarget and set borrow
+// is read like every input (a FIFO once blocked, /dev/zero was read whole)
+// and its errors are one line of penmime's own, exit 2.
+TEST(Cli, JointMapsAreReadLikeEveryInput) {
+  namespace fs = std::filesystem;
+  const fs::path dir = test::fresh_test_dir("map");
+  const std::string bvh = test::in_quotes(test::fixture("stick_figure.bvh"));
+  const fs::path out = dir / "o.bvh";
+  ASSERT_EQ(::mkfifo((dir / "fifo.json").c_str(), 0644), 0);
+  fs::create_symlink("/dev/zero", dir / "zero.json");
+  fs::create_directory(dir / "folder.json");
+  test::write_text(dir / "lfs.json", "version https://git-lfs.github.com/spec/v1\noid sha256:0\n");
+  test::write_text(dir / "bad.json", "{\"source\": {}}\n}");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"fifo.json", "fifo.json: not a regular file"},
+      {"zero.json", "zero.json: not a regular file"},
+      {"folder.json", "folder.json: is a folder, not a file"},
+      {"lfs.json", "lfs.json: a Git LFS pointer"},
+      {"bad.json", "bad.json:2: syntax error"}};
+  for (const auto& [map, message] : cases) {
+    const auto r = run_penmime("retarget " + bvh + " --to " + bvh + " -o " + test::in_quotes(out) +
+                               " --map " + test::in_quotes(dir / map));
+    test::expect_refused(r, message, map);
+    EXPECT_EQ(r.err.find("json.exception"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace

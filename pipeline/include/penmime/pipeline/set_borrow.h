@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "penmime/pipeline/motion_set_db.h"
@@ -21,8 +22,10 @@ struct MapOverride {
   std::string source, target;  // JSON objects, or ""
   std::string origin;          // names the map in messages
 };
-// Throws SetEditError naming `origin` when the text is not such an object.
-MapOverride parse_map_override(const std::string& text, const std::string& origin);
+// Throws ImportError or SetEditError naming `origin` when the text is not such an object.
+MapOverride parse_map_override(std::string_view text, const std::string& origin);
+// The map file's text is read like every input (import_error.h: a regular
+// file, at most 1 GiB, not a Git LFS pointer).
 MapOverride read_map_override(const std::string& path);
 
 // The profile of a set's skeleton, from its first standing example's clip

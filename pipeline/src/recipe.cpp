@@ -7,7 +7,9 @@
 #include "penmime/input_file.h"
 #include "penmime/input_limits.h"
 #include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/json_input.h"
 #include "penmime/pipeline/set_borrow.h"
+#include "penmime/pipeline/set_output.h"
 #include "penmime/pipeline/studio_set.h"
 
 namespace penmime {
@@ -194,17 +196,6 @@ struct RecipeReader {
   }
 };
 
-// "path:line: reason" from nlohmann's parse error, whose byte offset locates it.
-[[noreturn]] void throw_syntax_error(const std::string& path, std::string_view text,
-                                     const json::parse_error& e) {
-  const size_t end = std::min<size_t>(e.byte, text.size());
-  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + end, '\n'));
-  std::string reason = e.what();
-  const size_t colon = reason.find(": ", reason.find("parse error"));
-  if (colon != std::string::npos) reason = reason.substr(colon + 2);
-  throw_import_error(path, line, reason);
-}
-
 // `file` must be a regular file inside `data_dir` once links are followed: a
 // link inside --data that points elsewhere is refused like "../".
 void check_data_file(const std::string& data_dir, const std::string& file) {
@@ -222,33 +213,25 @@ void check_data_file(const std::string& data_dir, const std::string& file) {
 }
 
 // The recipe's borrowed modules; the studio set, when one comes from it, is
-// built once beside the set being built and removed afterwards.
+// built once beside the set being built, in the temporary folder that goes
+// with the build (set_output.h).
 void borrow_modules(MotionSetDb& set, const Recipe& recipe, const std::string& data_dir,
                     const std::string& temp) {
   namespace fs = std::filesystem;
   const std::string studio = temp + "-studio.pmset.sqlite";
-  const auto remove_studio = [&] {
-    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(studio + suffix);
-  };
-  try {
-    for (size_t i = 0; i < recipe.borrows.size(); ++i) {
-      const RecipeBorrow& b = recipe.borrows[i];
-      std::string from = (fs::path(data_dir) / b.from).string();
-      if (b.from != "studio") check_data_file(data_dir, b.from);
-      if (b.from == "studio") {
-        if (!fs::exists(studio)) build_studio_set(studio);
-        from = studio;
-      }
-      const MapOverride map =
-          b.map.empty() ? MapOverride{}
-                        : parse_map_override(b.map, "borrow[" + std::to_string(i) + "].map");
-      borrow_module(set, from, b.module, map, b.from == "studio" ? "studio (built in)" : b.from);
+  for (size_t i = 0; i < recipe.borrows.size(); ++i) {
+    const RecipeBorrow& b = recipe.borrows[i];
+    std::string from = (fs::path(data_dir) / b.from).string();
+    if (b.from != "studio") check_data_file(data_dir, b.from);
+    if (b.from == "studio") {
+      if (!fs::exists(studio)) build_studio_set(studio);
+      from = studio;
     }
-  } catch (...) {
-    remove_studio();
-    throw;
+    const MapOverride map =
+        b.map.empty() ? MapOverride{}
+                      : parse_map_override(b.map, "borrow[" + std::to_string(i) + "].map");
+    borrow_module(set, from, b.module, map, b.from == "studio" ? "studio (built in)" : b.from);
   }
-  remove_studio();
 }
 
 }  // namespace
@@ -258,15 +241,7 @@ Recipe read_recipe(const std::string& path) {
 }
 
 Recipe parse_recipe(std::string_view text, const std::string& path) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw_syntax_error(path, text, e);
-  } catch (const json::exception& e) {  // a number beyond double range: out_of_range 406
-    const std::string what = e.what();
-    throw ImportError(path + ": " + what.substr(what.find("] ") + 2));
-  }
+  json root = parse_json_input(text, path);
   const RecipeReader reader{path};
   reader.only_keys(root, "recipe", {"name", "config", "examples", "borrow"});
   Recipe recipe;
@@ -295,33 +270,23 @@ std::vector<std::string> build_set(const Recipe& recipe, const std::string& data
     throw SetEditError(output + ": already exists (give --force to replace it)");
   for (const RecipeExample& e : recipe.examples) check_data_file(data_dir, e.file);
   std::vector<std::string> warnings;
-  const std::string temp = output + ".tmp-build";
-  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(temp + suffix);
-  try {
-    {
-      MotionSetDb set = MotionSetDb::create(temp, recipe.name);
-      for (size_t i = 0; i < recipe.examples.size(); ++i) {
-        const RecipeExample& e = recipe.examples[i];
-        if (progress) progress(i, recipe.examples.size(), e.file);
-        AddRequest add = e.add;
-        add.files = {(fs::path(data_dir) / e.file).string()};
-        const AddReport report = add_to_set(set, add);
-        for (const std::string& w : report.warnings) warnings.push_back(e.file + ": " + w);
-        for (const std::string& example : report.examples_added)
-          for (const auto& [name, value] : e.parameters)
-            set_manual_parameter(set, example, name, value);
-      }
-      for (const auto& [key, value] : recipe.config) set_config_value(set, key, value);
-      borrow_modules(set, recipe, data_dir, temp);
-      if (progress) progress(recipe.examples.size(), recipe.examples.size(), "");
+  write_set_atomically(output, replace, [&](const std::string& temp) {
+    MotionSetDb set = MotionSetDb::create(temp, recipe.name);
+    for (size_t i = 0; i < recipe.examples.size(); ++i) {
+      const RecipeExample& e = recipe.examples[i];
+      if (progress) progress(i, recipe.examples.size(), e.file);
+      AddRequest add = e.add;
+      add.files = {(fs::path(data_dir) / e.file).string()};
+      const AddReport report = add_to_set(set, add);
+      for (const std::string& w : report.warnings) warnings.push_back(e.file + ": " + w);
+      for (const std::string& example : report.examples_added)
+        for (const auto& [name, value] : e.parameters)
+          set_manual_parameter(set, example, name, value);
     }
-    // The old set's WAL must not outlive it: it would be replayed into the new file.
-    for (const char* suffix : {"-wal", "-shm"}) fs::remove(output + suffix);
-    fs::rename(temp, output);
-  } catch (...) {
-    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(temp + suffix);
-    throw;
-  }
+    for (const auto& [key, value] : recipe.config) set_config_value(set, key, value);
+    borrow_modules(set, recipe, data_dir, temp);
+    if (progress) progress(recipe.examples.size(), recipe.examples.size(), "");
+  });
   return warnings;
 }
 

@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 using test::ChildOptions;
 using test::file_contents;
 using test::kNobody;
+using test::temporary_files;
 
 struct ChildResult {
   int exit_code = -1;  // -1 when killed
@@ -97,14 +98,6 @@ class Failure : public ::testing::Test {
 
  protected:
   // Files in `folder` whose name holds the writer's temporary suffix.
-  std::vector<std::string> temporary_files(const fs::path& folder) const {
-    std::vector<std::string> found;
-    for (const auto& entry : fs::directory_iterator(folder))
-      if (entry.path().filename().string().find(".tmp") != std::string::npos)
-        found.push_back(entry.path().filename().string());
-    return found;
-  }
-
   fs::path dir_;
   std::string set_;
 };
@@ -185,11 +178,13 @@ TEST_F(Failure, ExportOnAFullDiskKeepsTheOldPackage) {
   const fs::path out = dir_ / "out.pmpkg";
   ASSERT_EQ(run({"export", set_, "-o", out.string()}).exit_code, 0);
   const std::string old_bytes = file_contents(out);
-  // Room for a quarter of the package: the write fails with EFBIG part way.
+  // Room for a quarter of the package: the write fails with EFBIG part way
+  // (penmime ignores SIGXFSZ, which once killed it and left the temporary).
   const ChildResult r = run({"export", set_, "-o", out.string()},
                             {.file_size_limit = old_bytes.size() / 4, .source_date_epoch = "2"});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   expect_one_line_about(r.err, out.string());
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
   EXPECT_EQ(file_contents(out), old_bytes);
   EXPECT_EQ(temporary_files(dir_), std::vector<std::string>{});
 }
@@ -369,15 +364,16 @@ TEST_F(Failure, SetNewPastTheFileSizeLimitLeavesNothing) {
   EXPECT_EQ(temporary_files(dir_), std::vector<std::string>{});
 }
 
-// A synth killed before its rename leaves DIR.tmp-PID (the second adversarial
-// pass, S13): the next synth removes it once PID runs no more, and keeps the
-// folder of a writer that still runs.
+// A synth killed before its rename leaves its temporary folder,
+// .penmime-PID-XXXXXX (the second adversarial pass, S13): the next synth
+// removes it once PID runs no more, and keeps the folder of a writer that
+// still runs.
 TEST_F(Failure, SynthRemovesTheFoldersOfKilledSynths) {
   const pid_t gone = fork();
   if (gone == 0) _exit(0);
   ASSERT_EQ(waitpid(gone, nullptr, 0), gone);
-  const fs::path stale = dir_ / ("clips.tmp-" + std::to_string(gone));
-  const fs::path running = dir_ / ("clips.tmp-" + std::to_string(getpid()));
+  const fs::path stale = dir_ / (".penmime-" + std::to_string(gone) + "-a1b2c3");
+  const fs::path running = dir_ / (".penmime-" + std::to_string(getpid()) + "-a1b2c3");
   fs::create_directories(stale);
   test::write_text(stale / "walk.bvh", "HIERARCHY\n");
   fs::create_directories(running);

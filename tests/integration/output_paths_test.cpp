@@ -10,6 +10,7 @@
 #include <iterator>
 #include <string>
 
+#include "penmime/pipeline/file_write.h"
 #include "test_support.h"
 
 namespace penmime {
@@ -120,6 +121,76 @@ TEST(OutputPaths, SideFilesBorrowedSetsAndTwoOutputsAreRefused) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--log and -o name the same file"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// Found by the third adversarial pass: ".." and "./" spell the same file.
+TEST(OutputPaths, OtherSpellingsOfSideFilesAndOfTheLogAreRefused) {
+  Inputs in;
+  fs::create_directory(in.dir / "x");
+  for (const std::string side : {"-wal", "-shm", "-journal"}) {
+    const fs::path spelled = in.dir / "x" / ".." / ("studio.pmset.sqlite" + side);
+    expect_refused("export " + q(in.set) + " -o " + q(spelled), in.set,
+                   "is the " + side + " file of the input");
+    EXPECT_FALSE(fs::exists(in.dir / ("studio.pmset.sqlite" + side)));
+  }
+  const std::string run = "run " + q(in.package) + " --pen " + q(in.trace);
+  const fs::path out = in.dir / "o.bvh";
+  for (const fs::path& log : {in.dir / "." / "o.bvh", in.dir / "x" / ".." / "o.bvh"})
+    test::expect_refused(run_penmime(run + " --log " + q(log) + " -o " + q(out)),
+                         "--log and -o name the same file");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// A temporary name planted beforehand (a link to an outside file) is never
+// written through: temporaries are made exclusively under names of their own.
+TEST(OutputPaths, APlantedTemporaryNameIsNeverFollowed) {
+  Inputs in;
+  const fs::path outside = in.dir / "outside.txt", out = in.dir / "o.pmpkg";
+  test::write_text(outside, "secret");
+  // `exec` keeps the script's pid, the one the old temporary name held.
+  const fs::path plant = in.dir / "plant.sh";
+  test::write_text(plant, "ln -s " + q(outside) + " " + q(out) + ".tmp-$$\nln " + q(outside) + " " +
+                              q(in.dir) + "/.penmime-$$-\nexec '" PENMIME_CLI "' export " +
+                              q(in.set) + " -o " + q(out) + " >/dev/null\n");
+  ASSERT_EQ(std::system(("sh " + q(plant)).c_str()), 0);
+  EXPECT_EQ(test::file_contents(outside), "secret");
+  EXPECT_FALSE(fs::is_symlink(out));
+  EXPECT_EQ(test::file_contents(out).substr(0, 5), "PMPKG");
+}
+
+// Made with mkstemp's O_EXCL, readable like any new file (umask), under a
+// short name whatever the output's.
+TEST(OutputPaths, ATemporaryIsANewFileWithTheUsualModeAndAShortName) {
+  Inputs in;
+  const mode_t mask = ::umask(022);
+  {
+    const Temporary temp((in.dir / std::string(255, 'L')).string(), Temporary::Kind::file);
+    struct stat st {};
+    ASSERT_EQ(::lstat(temp.path().c_str(), &st), 0);
+    EXPECT_TRUE(S_ISREG(st.st_mode));
+    EXPECT_EQ(st.st_mode & 0777, 0644u);
+    EXPECT_EQ(fs::path(temp.path()).parent_path(), in.dir);
+    EXPECT_TRUE(fs::path(temp.path()).filename().string().starts_with(".penmime-"));
+  }
+  ::umask(mask);
+  EXPECT_EQ(test::temporary_files(in.dir), std::vector<std::string>{}) << "removed when done";
+}
+
+// Found by the third adversarial pass: the temporary name once added to the
+// output's, so a legal name of 255 bytes could not be written.
+TEST(OutputPaths, OutputNamesOf255BytesAreWritten) {
+  Inputs in;
+  const fs::path package = in.dir / (std::string(249, 'L') + ".pmpkg");
+  const fs::path set = in.dir / (std::string(242, 'L') + ".pmset.sqlite");
+  ASSERT_EQ(package.filename().string().size(), 255u);
+  ASSERT_EQ(set.filename().string().size(), 255u);
+  const auto exported = run_penmime("export " + q(in.set) + " -o " + q(package));
+  EXPECT_EQ(exported.exit_code, 0) << exported.err;
+  const auto created = run_penmime("set new " + q(set) + " --name long");
+  EXPECT_EQ(created.exit_code, 0) << created.err;
+  EXPECT_TRUE(fs::is_regular_file(package));
+  EXPECT_TRUE(fs::is_regular_file(set));
+  EXPECT_EQ(test::temporary_files(in.dir), std::vector<std::string>{});
 }
 
 // The rule refuses only what it must: a new output next to its inputs is written.

@@ -61,8 +61,8 @@ int run_penmime_child(const std::vector<std::string>& args, const ChildOptions& 
     if (!options.source_date_epoch.empty())
       setenv("SOURCE_DATE_EPOCH", options.source_date_epoch.c_str(), 1);
     if (options.file_size_limit != RLIM_INFINITY) {
-      // write() past the limit then fails with EFBIG instead of killing the process.
-      signal(SIGXFSZ, SIG_IGN);
+      // SIGXFSZ keeps its default here: penmime itself ignores it, so that
+      // write() past the limit fails with EFBIG instead of killing it.
       const rlimit limit{options.file_size_limit, options.file_size_limit};
       if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(126);
     }
@@ -73,11 +73,20 @@ int run_penmime_child(const std::vector<std::string>& args, const ChildOptions& 
   }
   if (options.kill_after_us >= 0) {
     std::this_thread::sleep_for(std::chrono::microseconds(options.kill_after_us));
-    kill(pid, SIGKILL);
+    kill(pid, options.kill_signal);
   }
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::vector<std::string> temporary_files(const std::filesystem::path& folder) {
+  std::vector<std::string> found;
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
+    if (const std::string name = entry.path().filename().string();
+        name.starts_with(".penmime-") || name.find(".tmp") != std::string::npos)
+      found.push_back(name);
+  return found;
 }
 
 std::vector<uint8_t> read_bytes(const std::filesystem::path& path) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/resource.h>
 
 #include <cstdint>
@@ -32,7 +33,8 @@ CommandResult run_penmime(const std::string& args);
 
 // How run_penmime_child runs the command.
 struct ChildOptions {
-  long kill_after_us = -1;  // SIGKILL after this long; never when negative
+  long kill_after_us = -1;  // kill_signal after this long; never when negative
+  int kill_signal = SIGKILL;
   rlim_t file_size_limit = RLIM_INFINITY;
   bool unprivileged = false;      // as nobody when the test runs as root (root ignores modes)
   std::string source_date_epoch;  // SOURCE_DATE_EPOCH in the child's environment, unless empty
@@ -56,6 +58,10 @@ void expect_refused(const CommandResult& r, const std::string& part,
 // The BVH text `bvh` with every frame line (after "Frame Time") passed through `change`.
 std::string with_bvh_frames(const std::string& bvh,
                             const std::function<std::string(const std::string&)>& change);
+
+// The names of the temporary files and folders penmime left in `folder`
+// (`.penmime-*`, and the `*.tmp*` of earlier versions).
+std::vector<std::string> temporary_files(const std::filesystem::path& folder);
 
 // A whole file, as bytes or as a string (empty when it cannot be read).
 std::vector<uint8_t> read_bytes(const std::filesystem::path& path);

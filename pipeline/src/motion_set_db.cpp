@@ -137,25 +137,59 @@ std::map<std::string, std::string> table_shapes(Database& db) {
   return out;
 }
 
-// The shapes the migrations make, from a set built in memory once.
-const std::map<std::string, std::string>& schema_shapes() {
-  static const std::map<std::string, std::string> shapes = [] {
-    Database db(":memory:", Database::Mode::create);
-    for (const char* migration : kMigrations) db.exec(migration);
-    return table_shapes(db);
-  }();
-  return shapes;
+// Every index, trigger and view but SQLite's own (the indices of UNIQUE and
+// PRIMARY KEY columns): its type, table and SQL.
+std::map<std::string, std::string> schema_objects(Database& db) {
+  std::map<std::string, std::string> out;
+  Statement s = db.prepare(
+      "SELECT name, type || ' on ' || tbl_name || ': ' || sql FROM sqlite_master WHERE type IN "
+      "('index', 'trigger', 'view') AND sql IS NOT NULL");
+  while (s.step()) out[s.text(0)] = s.text(1);
+  return out;
 }
 
-void check_tables(Database& db) {
+struct SchemaShape {
+  std::map<std::string, std::string> tables, objects;
+};
+
+// The shapes the migrations make, from a set built in memory once.
+const SchemaShape& schema_shape() {
+  static const SchemaShape shape = [] {
+    Database db(":memory:", Database::Mode::create);
+    for (const char* migration : kMigrations) db.exec(migration);
+    return SchemaShape{table_shapes(db), schema_objects(db)};
+  }();
+  return shape;
+}
+
+void check_tables(Database& db, const SchemaShape& schema) {
   const std::map<std::string, std::string> found = table_shapes(db);
-  for (const auto& [table, shape] : schema_shapes()) {
+  for (const auto& [table, shape] : schema.tables) {
     const auto it = found.find(table);
     if (it == found.end()) damaged(db.path(), "its table '" + table + "' is missing");
     if (it->second != shape)
       damaged(db.path(), "its table '" + table +
                              "' differs from the schema's (STRICT, its columns or their types)");
   }
+}
+
+// A trigger or view runs the file's own SQL when penmime writes, and an index
+// penmime does not make changes what a write does (a UNIQUE one turned `set
+// config`'s insert into an update of another key).
+void check_objects(Database& db, const SchemaShape& schema) {
+  for (const auto& [name, object] : schema_objects(db)) {
+    const auto it = schema.objects.find(name);
+    if (it != schema.objects.end() && it->second == object) continue;
+    damaged(db.path(),
+            "'" + name + "' is " +
+                (object.starts_with("index") ? "an index penmime does not make"
+                                             : "a trigger or view, which no penmime set holds"));
+  }
+}
+
+void check_schema_shape(Database& db, const SchemaShape& schema) {
+  check_tables(db, schema);
+  check_objects(db, schema);
 }
 
 }  // namespace
@@ -250,7 +284,7 @@ void MotionSetDb::check_schema(bool writable) {
     throw ImportError(path() + ": schema version " + std::to_string(version) +
                       " is newer than this penmime understands (" + std::to_string(kSchemaVersion) +
                       "); update penmime");
-  if (version == kSchemaVersion) return check_tables(*db_);
+  if (version == kSchemaVersion) return check_schema_shape(*db_, schema_shape());
   if (!writable)
     throw DatabaseError(path() + ": schema version " + std::to_string(version) +
                         " needs migrating; open it with a command that writes");
@@ -259,7 +293,7 @@ void MotionSetDb::check_schema(bool writable) {
   db_->prepare("UPDATE meta SET value = ? WHERE key = 'schema_version'")
       .bind(1, std::to_string(kSchemaVersion))
       .run();
-  check_tables(*db_);
+  check_schema_shape(*db_, schema_shape());
   t.commit();
 }
 
@@ -552,9 +586,10 @@ void MotionSetDb::set_parameter(int64_t example_id, Parameter name, double value
   const char* sql =
       manual
           ? "INSERT INTO parameter(example_id, name, value, source) VALUES (?, ?, ?, 'manual') "
-            "ON CONFLICT DO UPDATE SET value = excluded.value, source = 'manual'"
+            "ON CONFLICT(example_id, name) DO UPDATE SET value = excluded.value, source = 'manual'"
           : "INSERT INTO parameter(example_id, name, value, source) VALUES (?, ?, ?, 'computed') "
-            "ON CONFLICT DO UPDATE SET value = excluded.value WHERE source = 'computed'";
+            "ON CONFLICT(example_id, name) DO UPDATE SET value = excluded.value WHERE source = "
+            "'computed'";
   db_->prepare(sql).bind(1, example_id).bind(2, parameter_name(name)).bind(3, value).run();
 }
 
@@ -656,7 +691,7 @@ bool MotionSetDb::set_config(const std::string& key, double value) {
                    [&](const InterfaceConfigField& f) { return f.name == key; }))
     return false;
   db_->prepare(
-         "INSERT INTO config(key, value) VALUES (?, ?) ON CONFLICT DO UPDATE SET value = "
+         "INSERT INTO config(key, value) VALUES (?, ?) ON CONFLICT(key) DO UPDATE SET value = "
          "excluded.value")
       .bind(1, key)
       .bind(2, value)

@@ -68,9 +68,6 @@ void check_row_links(MotionSetDb& set) {
        "(a clip id) has overlapping contacts of one foot"},
       {"SELECT key FROM config WHERE key GLOB '*[^ -~]*'",
        "is a config key with a control character"},
-      // A trigger or view would run the file's own SQL when penmime writes.
-      {"SELECT name FROM sqlite_master WHERE type IN ('trigger', 'view')",
-       "is a trigger or view, which no penmime set holds"},
       {"SELECT CAST(b.clip_id AS TEXT) FROM borrowed b LEFT JOIN clip c ON c.id = b.clip_id "
        "WHERE c.id IS NULL",
        "(a clip id) is recorded as borrowed but has no clip row"},

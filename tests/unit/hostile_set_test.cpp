@@ -245,6 +245,15 @@ TEST_F(HostileSet, TablesThatAreNotTheSchemas) {
   }
 }
 
+// A UNIQUE index on config(value) made `set config` update the row of another
+// key whose value was the same, exit 0 and store nothing.
+TEST_F(HostileSet, AnIndexPenmimeDoesNotMake) {
+  corrupt(
+      "CREATE UNIQUE INDEX ux ON config(value); INSERT OR REPLACE INTO config VALUES ('turn_gain', 0.5); "
+      "DELETE FROM config WHERE key = 'speed_gain'");
+  expect_open_refused("'ux' is an index penmime does not make");
+}
+
 // A mesh of one triangle whose positions are NaN went into the package.
 TEST_F(HostileSet, AMeshWithPositionsThatAreNotFinite) {
   std::string nan_floats;

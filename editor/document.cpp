@@ -41,6 +41,15 @@ std::string make_working_copy(const std::string& path) {
   return working;
 }
 
+// `path` opened for writing with an older schema's migration committed at
+// once: MotionSetDb::open leaves it for the first edit, and the editor copies
+// whole tables between the file and its working copy.
+MotionSetDb open_migrated(const std::string& path) {
+  MotionSetDb set = MotionSetDb::open(path, true);
+  Transaction(set.db()).commit();
+  return set;
+}
+
 SetContents read_contents(MotionSetDb& set) {
   SetContents c;
   c.clips = set.clips();
@@ -74,7 +83,7 @@ std::string value_text(const Value& v) {
 Document::Document(const std::string& path)
     : path_(path),
       working_path_(make_working_copy(path)),
-      working_(MotionSetDb::open(working_path_, true)),
+      working_(open_migrated(working_path_)),
       contents_(read_contents(working_)),
       mesh_(read_mesh(working_)) {}
 
@@ -132,7 +141,7 @@ void Document::changed(bool clips) {
 void Document::save() {
   // The original receives the working copy's rows in one transaction: a crash
   // leaves it at the last save, never half-written.
-  MotionSetDb::open(path_, true);  // an older original is migrated first, to hold every table
+  open_migrated(path_);  // an older original is migrated first, to hold every table
   Database original(path_, Database::Mode::read_write);
   original.exec("ATTACH DATABASE " + sql_text(working_path_) + " AS working");
   {

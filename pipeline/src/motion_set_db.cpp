@@ -152,14 +152,18 @@ struct SchemaShape {
   std::map<std::string, std::string> tables, objects;
 };
 
-// The shapes the migrations make, from a set built in memory once.
-const SchemaShape& schema_shape() {
-  static const SchemaShape shape = [] {
+// The shapes the migrations up to `version` make, from a set built in memory once.
+const SchemaShape& schema_shape(int version = kSchemaVersion) {
+  static const std::vector<SchemaShape> shapes = [] {
+    std::vector<SchemaShape> out;
     Database db(":memory:", Database::Mode::create);
-    for (const char* migration : kMigrations) db.exec(migration);
-    return SchemaShape{table_shapes(db), schema_objects(db)};
+    for (const char* migration : kMigrations) {
+      db.exec(migration);
+      out.push_back({table_shapes(db), schema_objects(db)});
+    }
+    return out;
   }();
-  return shape;
+  return shapes[version - 1];
 }
 
 void check_tables(Database& db, const SchemaShape& schema) {
@@ -190,6 +194,18 @@ void check_objects(Database& db, const SchemaShape& schema) {
 void check_schema_shape(Database& db, const SchemaShape& schema) {
   check_tables(db, schema);
   check_objects(db, schema);
+}
+
+// Migrates a set of `version` inside a transaction left open: the command's
+// first edit commits it with the edit (a Transaction joins it), and a command
+// that refuses the set or edits nothing leaves the file as it was.
+void migrate(Database& db, int version) {
+  db.exec("BEGIN IMMEDIATE");
+  for (int v = version; v < kSchemaVersion; ++v) db.exec(kMigrations[v]);
+  db.prepare("UPDATE meta SET value = ? WHERE key = 'schema_version'")
+      .bind(1, std::to_string(kSchemaVersion))
+      .run();
+  check_schema_shape(db, schema_shape());
 }
 
 }  // namespace
@@ -284,17 +300,13 @@ void MotionSetDb::check_schema(bool writable) {
     throw ImportError(path() + ": schema version " + std::to_string(version) +
                       " is newer than this penmime understands (" + std::to_string(kSchemaVersion) +
                       "); update penmime");
-  if (version == kSchemaVersion) return check_schema_shape(*db_, schema_shape());
+  // Before anything is written: a trigger of the file's would run in the migration.
+  check_schema_shape(*db_, schema_shape(version));
+  if (version == kSchemaVersion) return;
   if (!writable)
     throw DatabaseError(path() + ": schema version " + std::to_string(version) +
                         " needs migrating; open it with a command that writes");
-  Transaction t(*db_);
-  for (int v = version; v < kSchemaVersion; ++v) db_->exec(kMigrations[v]);
-  db_->prepare("UPDATE meta SET value = ? WHERE key = 'schema_version'")
-      .bind(1, std::to_string(kSchemaVersion))
-      .run();
-  check_schema_shape(*db_, schema_shape());
-  t.commit();
+  migrate(*db_, version);
 }
 
 std::string MotionSetDb::name() {

@@ -208,9 +208,12 @@ int64_t Database::last_insert_id() const {
 int Database::changes() const {
   return sqlite3_changes(db_);
 }
+bool Database::in_transaction() const {
+  return sqlite3_get_autocommit(db_) == 0;
+}
 
 Transaction::Transaction(Database& db) : db_(db) {
-  db_.exec("BEGIN IMMEDIATE");
+  if (!db_.in_transaction()) db_.exec("BEGIN IMMEDIATE");
 }
 
 Transaction::~Transaction() {

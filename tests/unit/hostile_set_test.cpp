@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "penmime/pipeline/motion_set_db.h"
 #include "test_support.h"
 
 namespace penmime {
@@ -252,6 +253,33 @@ TEST_F(HostileSet, AnIndexPenmimeDoesNotMake) {
       "CREATE UNIQUE INDEX ux ON config(value); INSERT OR REPLACE INTO config VALUES ('turn_gain', 0.5); "
       "DELETE FROM config WHERE key = 'speed_gain'");
   expect_open_refused("'ux' is an index penmime does not make");
+}
+
+// An older set was migrated and committed before it was checked: a trigger
+// of its own emptied every clip during the migration, and a damaged set was
+// rewritten as version 3, then refused.
+TEST_F(HostileSet, AnOlderSetIsCheckedBeforeItIsMigrated) {
+  const std::string version_2 =
+      "DROP TABLE borrowed; UPDATE meta SET value = '2' WHERE key = 'schema_version'; ";
+  corrupt(version_2 + "CREATE TRIGGER tr AFTER UPDATE ON meta BEGIN DELETE FROM clip; END");
+  expect_open_refused("'tr' is a trigger or view, which no penmime set holds");
+  TearDown();
+  SetUp();
+  corrupt(version_2 + "INSERT INTO config VALUES ('speed_gain', 5)");
+  const std::string before = test::file_contents(set_);
+  test::expect_refused(run_penmime("set config '" + set_ + "' turn_gain 0.5"),
+                       set_ + ": the set is damaged: config: speed_gain: 5 is outside");
+  EXPECT_TRUE(test::file_contents(set_) == before) << "the set changed";
+}
+
+// The migration commits with the command's edit, and not without one.
+TEST_F(HostileSet, AnOlderSetIsMigratedWithTheEdit) {
+  corrupt("DROP TABLE borrowed; UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  const std::string before = test::file_contents(set_);
+  EXPECT_EQ(run_penmime("set config '" + set_ + "' no_such_key 0.5").exit_code, 2);
+  EXPECT_TRUE(test::file_contents(set_) == before) << "a refused edit migrated the set";
+  EXPECT_EQ(run_penmime("set config '" + set_ + "' speed_gain 0.5").exit_code, 0);
+  EXPECT_EQ(MotionSetDb::open(set_, false).config().speed_gain, 0.5f);
 }
 
 // A mesh of one triangle whose positions are NaN went into the package.

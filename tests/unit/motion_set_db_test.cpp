@@ -380,10 +380,8 @@ TEST_F(MotionSetCommands, VersionOneSetMigratesAndTakesAMesh) {
   const auto refused = run("set info " + in_quotes(set));
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_THAT(refused.err, ::testing::HasSubstr("needs migrating"));
-  {
-    MotionSetDb migrated = MotionSetDb::open(set, true);
-    EXPECT_FALSE(migrated.mesh());
-  }
+  EXPECT_FALSE(MotionSetDb::open(set, true).mesh());
+  EXPECT_EQ(run("set config " + in_quotes(set) + " speed_gain 0.5").exit_code, 0);  // migrates
   EXPECT_EQ(run("set info " + in_quotes(set)).exit_code, 0);
   // Bandai's skeleton is not the robot's: no mesh joins the set.
   EXPECT_EQ(run("set add " + in_quotes(set) + " " + in_quotes(robot)).exit_code, 2);

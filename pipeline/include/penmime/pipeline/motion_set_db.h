@@ -45,7 +45,7 @@ class MotionSetDb {
   // Creates a new, empty set; refuses to overwrite an existing file.
   static MotionSetDb create(const std::string& path, const std::string& name);
   // Opens an existing set: refuses files of a newer schema, migrates older
-  // ones forward when writable.
+  // ones forward when writable, in a transaction the first edit's commits.
   static MotionSetDb open(const std::string& path, bool writable);
 
   Database& db() { return *db_; }

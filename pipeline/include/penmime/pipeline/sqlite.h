@@ -63,6 +63,8 @@ class Database {
   int64_t last_insert_id() const;
   // Rows changed by the last statement.
   int changes() const;
+  // A transaction is open (BEGIN without its COMMIT or ROLLBACK yet).
+  bool in_transaction() const;
 
  private:
   sqlite3* db_ = nullptr;
@@ -71,6 +73,9 @@ class Database {
 
 // BEGIN IMMEDIATE ... COMMIT; rolls back when destroyed uncommitted (an
 // exception, a refused edit), so an edit is applied whole or not at all.
+// Begun while a transaction is open (an older set's migration, which
+// MotionSetDb::open leaves open), it joins that one: both commit together or
+// roll back together.
 class Transaction {
  public:
   explicit Transaction(Database& db);

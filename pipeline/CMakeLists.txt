@@ -36,7 +36,6 @@ add_library(penmime_pipeline
   src/skinned_mesh.cpp
   src/set_edits.cpp
   src/set_assembly.cpp
-  src/name_rules.cpp
   src/set_integrity.cpp
   src/set_validation.cpp
   src/example_checks.cpp

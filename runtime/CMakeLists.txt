@@ -8,6 +8,7 @@ add_library(penmime_runtime
   src/motion_set.cpp
   src/blend_weights.cpp
   src/package_reader.cpp
+  src/name_rules.cpp
   src/timewarp.cpp
   src/blend_tracks.cpp
   src/pose_blend.cpp

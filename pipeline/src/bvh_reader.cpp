@@ -12,9 +12,9 @@
 
 #include "penmime/input_file.h"
 #include "penmime/input_limits.h"
+#include "penmime/name_rules.h"
 #include "penmime/pipeline/bvh.h"
 #include "penmime/pipeline/import_error.h"
-#include "penmime/pipeline/name_rules.h"
 
 namespace penmime {
 namespace {

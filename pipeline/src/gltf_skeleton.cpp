@@ -13,7 +13,7 @@
 
 #include "gltf_reader_parts.h"
 #include "penmime/input_limits.h"
-#include "penmime/pipeline/name_rules.h"
+#include "penmime/name_rules.h"
 
 namespace penmime::gltf {
 

@@ -12,8 +12,8 @@
 #include <map>
 
 #include "penmime/input_limits.h"
+#include "penmime/name_rules.h"
 #include "penmime/pipeline/import_error.h"
-#include "penmime/pipeline/name_rules.h"
 #include "penmime/pipeline/set_integrity.h"
 #include "schema_sql.h"  // generated from pipeline/sql/schema.sql: kSchemaSql
 

@@ -8,13 +8,13 @@
 #include <nlohmann/json.hpp>
 
 #include "penmime/input_limits.h"
+#include "penmime/name_rules.h"
 #include "penmime/pipeline/example_parameters.h"
 #include "penmime/pipeline/foot_contacts.h"
 #include "penmime/pipeline/import.h"
 #include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/keyframes.h"
 #include "penmime/pipeline/leg_joints.h"
-#include "penmime/pipeline/name_rules.h"
 #include "penmime/pipeline/set_integrity.h"
 #include "penmime/pipeline/skinned_mesh.h"
 

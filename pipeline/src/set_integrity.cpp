@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "penmime/input_limits.h"
+#include "penmime/name_rules.h"
 #include "penmime/pipeline/import_error.h"
-#include "penmime/pipeline/name_rules.h"
 
 namespace penmime {
 namespace {

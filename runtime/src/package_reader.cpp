@@ -10,6 +10,7 @@
 
 #include "penmime/blend_weights.h"
 #include "penmime/input_limits.h"
+#include "penmime/name_rules.h"
 #include "penmime/package.h"
 #include "penmime/pose_blend.h"
 
@@ -106,6 +107,16 @@ class Reader {
     const uint8_t* p = take(n);
     return std::string(reinterpret_cast<const char*>(p), n);
   }
+  // A name of a joint, clip, example or set, under the rule the importers and
+  // the set reader apply: a control character or invalid UTF-8 reached the
+  // BVH that `run -o` writes, which `inspect` then refused.
+  std::string name(std::string_view what, bool may_be_empty = false) {
+    std::string text = string(std::string(what) + " bytes");
+    if (const std::string problem = name_problem(text);
+        !problem.empty() && !(may_be_empty && text.empty()))
+      fail_here(std::string(what) + " " + problem);
+    return text;
+  }
   // `n` floats straight into `out` (the caller reserved them with need()).
   void floats(float* out, size_t n) {
     const uint8_t* p = take(n * 4);
@@ -144,7 +155,7 @@ void read_provenance(Reader& in, Provenance& p) {
   p.source_hash = in.u64();
   p.build_time = in.i64();
   p.tool_version = in.string("tool version bytes");
-  p.set_name = in.string("set name bytes");
+  p.set_name = in.name("set name", true);  // a set without a name (an older one) has none
 }
 
 void read_skeleton(Reader& in, Skeleton& s) {
@@ -155,7 +166,7 @@ void read_skeleton(Reader& in, Skeleton& s) {
   s.parents.resize(joints);
   s.rest_offsets.resize(joints);
   for (uint32_t j = 0; j < joints; ++j) {
-    s.names[j] = in.string("joint name bytes");
+    s.names[j] = in.name("joint name");
     s.parents[j] = in.i32();
     const bool parent_ok = j == 0 ? s.parents[j] == -1 : s.parents[j] >= 0 && s.parents[j] < int(j);
     if (!parent_ok)
@@ -310,8 +321,8 @@ void check_times_in_clip(const Reader& in, const Example& e) {
 }
 
 void read_example(Reader& in, const Skeleton& skeleton, const Module& m, Example& e) {
-  e.name = in.string("example name bytes");
-  e.motion.name = in.string("clip name bytes");
+  e.name = in.name("example name");
+  e.motion.name = in.name("clip name");
   read_keyframes(in, e);
   if (e.keyframes.size() != m.keyframe_sequence.size())
     in.fail_here("example '" + e.name + "' has " + std::to_string(e.keyframes.size()) +

@@ -525,6 +525,33 @@ TEST(Package, RefusesAbsurdPositionsAndScales) {
 // What the engine indexes with or divides by, just past its bound or
 // inconsistent (the second adversarial pass, S7): the writer checks by
 // loading, so each is refused by the loader.
+// Names under the importers' rule: a joint named "Sp\nne" loaded, and `run -o`
+// then wrote a BVH that `inspect` refused.
+TEST(Package, RefusesNamesTheImportersRefuse) {
+  const struct {
+    PackageSection section;
+    const char* name;
+    size_t at;
+    char byte;
+    const char* part;
+  } cases[] = {
+      {PackageSection::skeleton, "Spine", 2, '\n', "joint name has a control character"},
+      {PackageSection::modules, "jump0", 3, '\xff', "example name is not valid UTF-8"},
+      {PackageSection::modules, "jump0_clip", 8, '\a', "clip name has a control character"},
+      {PackageSection::provenance, "test set", 4, '\x1b', "set name has a control character"},
+  };
+  const std::vector<uint8_t> bytes = write_package(small_set());
+  for (const auto& [section, name, at, byte, part] : cases) {
+    SCOPED_TRACE(part);
+    std::vector<uint8_t> b = bytes;
+    b[find_bytes(b, section, name, std::strlen(name)) + at] = uint8_t(byte);
+    reseal(b);
+    const PackageLoadResult r = load(b);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error.find(part), std::string::npos) << r.error;
+  }
+}
+
 TEST(Package, RefusesInconsistentRigsAndValuesJustPastTheirBounds) {
   const struct {
     std::function<void(MotionSet&)> change;

@@ -1,4 +1,4 @@
-#include "penmime/pipeline/name_rules.h"
+#include "penmime/name_rules.h"
 
 #include <cstdint>
 

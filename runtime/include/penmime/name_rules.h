@@ -1,6 +1,7 @@
 #pragma once
 // What a name (of a joint, clip, example or set) may be: names reach
-// terminals, JSON and packages, so they hold text and nothing else.
+// terminals, JSON, BVH files and packages, so they hold text and nothing else.
+// One rule for the importers, the set reader and the package loader.
 
 #include <string>
 #include <string_view>

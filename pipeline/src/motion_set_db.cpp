@@ -208,6 +208,19 @@ void migrate(Database& db, int version) {
   check_schema_shape(db, schema_shape());
 }
 
+// SQLite opens a set's -wal, -shm and -journal by name: it writes through a
+// link, blocks on or deletes a FIFO, and fails on a folder in its own words.
+// Only a regular file, or none, is left to it, and nothing is removed.
+void check_side_files(const std::string& path) {
+  for (const char* suffix : {"-wal", "-shm", "-journal"}) {
+    std::error_code error;
+    const std::filesystem::file_status side = std::filesystem::symlink_status(path + suffix, error);
+    if (std::filesystem::exists(side) && !std::filesystem::is_regular_file(side))
+      throw ImportError(path + ": its side file " + path + suffix +
+                        " is not a regular file (a link, folder or FIFO); remove it");
+  }
+}
+
 }  // namespace
 
 void check_writable_location(const std::string& path) {
@@ -276,6 +289,7 @@ MotionSetDb MotionSetDb::open(const std::string& path, bool writable) {
   if (!std::filesystem::is_regular_file(path))
     throw ImportError(
         path + (std::filesystem::exists(path) ? ": not a regular file" : ": no such motion set"));
+  check_side_files(path);
   if (writable) check_writable_location(path);
   MotionSetDb set(std::make_unique<Database>(
       path, writable ? Database::Mode::read_write : Database::Mode::read_only));

@@ -5,9 +5,11 @@
 // a copy of the studio set with SQL, checks switched off where needed.
 
 #include <sqlite3.h>
+#include <sys/stat.h>
 
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -250,7 +252,8 @@ TEST_F(HostileSet, TablesThatAreNotTheSchemas) {
 // key whose value was the same, exit 0 and store nothing.
 TEST_F(HostileSet, AnIndexPenmimeDoesNotMake) {
   corrupt(
-      "CREATE UNIQUE INDEX ux ON config(value); INSERT OR REPLACE INTO config VALUES ('turn_gain', 0.5); "
+      "CREATE UNIQUE INDEX ux ON config(value); INSERT OR REPLACE INTO config VALUES ('turn_gain', "
+      "0.5); "
       "DELETE FROM config WHERE key = 'speed_gain'");
   expect_open_refused("'ux' is an index penmime does not make");
 }
@@ -280,6 +283,38 @@ TEST_F(HostileSet, AnOlderSetIsMigratedWithTheEdit) {
   EXPECT_TRUE(test::file_contents(set_) == before) << "a refused edit migrated the set";
   EXPECT_EQ(run_penmime("set config '" + set_ + "' speed_gain 0.5").exit_code, 0);
   EXPECT_EQ(MotionSetDb::open(set_, false).config().speed_gain, 0.5f);
+}
+
+// A -wal or -shm that was a link or folder gave SQLite's "unable to open
+// database file", and a FIFO -wal gave "disk I/O error" and was deleted.
+TEST_F(HostileSet, SideFilesThatAreNotRegularFiles) {
+  const fs::path outside = dir_ / "outside";
+  test::write_text(outside, "x");
+  const std::string before = test::file_contents(set_);
+  const struct {
+    const char* suffix;
+    std::function<void(const fs::path&)> make;
+    const char* command;
+  } cases[] = {
+      {"-wal", [&](const fs::path& p) { fs::create_symlink(outside, p); }, "set config"},
+      {"-wal", [](const fs::path& p) { fs::create_symlink("gone", p); }, "set config"},
+      {"-wal", [](const fs::path& p) { ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0); }, "set config"},
+      {"-shm", [](const fs::path& p) { fs::create_directory(p); }, "set config"},
+      {"-shm", [&](const fs::path& p) { fs::create_symlink(outside, p); }, "set info"},
+      {"-journal", [](const fs::path& p) { ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0); }, "set info"},
+  };
+  for (const auto& [suffix, make, command] : cases) {
+    const fs::path side = set_ + suffix;
+    SCOPED_TRACE(std::string(command) + " " + suffix);
+    make(side);
+    const std::string args = command == std::string("set info") ? "" : " speed_gain 0.5";
+    test::expect_refused(run_penmime(std::string(command) + " '" + set_ + "'" + args),
+                         set_ + ": its side file " + side.string() + " is not a regular file");
+    EXPECT_TRUE(fs::exists(fs::symlink_status(side))) << "the side file was removed";
+    fs::remove(side);
+  }
+  EXPECT_TRUE(test::file_contents(set_) == before) << "the set changed";
+  EXPECT_EQ(test::file_contents(outside), "x");
 }
 
 // A mesh of one triangle whose positions are NaN went into the package.

@@ -12,8 +12,8 @@
 #include <map>
 
 #include "penmime/input_limits.h"
+#include "penmime/name_rules.h"
 #include "penmime/pipeline/import_error.h"
-#include "penmime/pipeline/name_rules.h"
 #include "penmime/pipeline/set_integrity.h"
 #include "schema_sql.h"  // generated from pipeline/sql/schema.sql: kSchemaSql
 
@@ -137,24 +137,87 @@ std::map<std::string, std::string> table_shapes(Database& db) {
   return out;
 }
 
-// The shapes the migrations make, from a set built in memory once.
-const std::map<std::string, std::string>& schema_shapes() {
-  static const std::map<std::string, std::string> shapes = [] {
-    Database db(":memory:", Database::Mode::create);
-    for (const char* migration : kMigrations) db.exec(migration);
-    return table_shapes(db);
-  }();
-  return shapes;
+// Every index, trigger and view but SQLite's own (the indices of UNIQUE and
+// PRIMARY KEY columns): its type, table and SQL.
+std::map<std::string, std::string> schema_objects(Database& db) {
+  std::map<std::string, std::string> out;
+  Statement s = db.prepare(
+      "SELECT name, type || ' on ' || tbl_name || ': ' || sql FROM sqlite_master WHERE type IN "
+      "('index', 'trigger', 'view') AND sql IS NOT NULL");
+  while (s.step()) out[s.text(0)] = s.text(1);
+  return out;
 }
 
-void check_tables(Database& db) {
+struct SchemaShape {
+  std::map<std::string, std::string> tables, objects;
+};
+
+// The shapes the migrations up to `version` make, from a set built in memory once.
+const SchemaShape& schema_shape(int version = kSchemaVersion) {
+  static const std::vector<SchemaShape> shapes = [] {
+    std::vector<SchemaShape> out;
+    Database db(":memory:", Database::Mode::create);
+    for (const char* migration : kMigrations) {
+      db.exec(migration);
+      out.push_back({table_shapes(db), schema_objects(db)});
+    }
+    return out;
+  }();
+  return shapes[version - 1];
+}
+
+void check_tables(Database& db, const SchemaShape& schema) {
   const std::map<std::string, std::string> found = table_shapes(db);
-  for (const auto& [table, shape] : schema_shapes()) {
+  for (const auto& [table, shape] : schema.tables) {
     const auto it = found.find(table);
     if (it == found.end()) damaged(db.path(), "its table '" + table + "' is missing");
     if (it->second != shape)
       damaged(db.path(), "its table '" + table +
                              "' differs from the schema's (STRICT, its columns or their types)");
+  }
+}
+
+// A trigger or view runs the file's own SQL when penmime writes, and an index
+// penmime does not make changes what a write does (a UNIQUE one turned `set
+// config`'s insert into an update of another key).
+void check_objects(Database& db, const SchemaShape& schema) {
+  for (const auto& [name, object] : schema_objects(db)) {
+    const auto it = schema.objects.find(name);
+    if (it != schema.objects.end() && it->second == object) continue;
+    damaged(db.path(),
+            "'" + name + "' is " +
+                (object.starts_with("index") ? "an index penmime does not make"
+                                             : "a trigger or view, which no penmime set holds"));
+  }
+}
+
+void check_schema_shape(Database& db, const SchemaShape& schema) {
+  check_tables(db, schema);
+  check_objects(db, schema);
+}
+
+// Migrates a set of `version` inside a transaction left open: the command's
+// first edit commits it with the edit (a Transaction joins it), and a command
+// that refuses the set or edits nothing leaves the file as it was.
+void migrate(Database& db, int version) {
+  db.exec("BEGIN IMMEDIATE");
+  for (int v = version; v < kSchemaVersion; ++v) db.exec(kMigrations[v]);
+  db.prepare("UPDATE meta SET value = ? WHERE key = 'schema_version'")
+      .bind(1, std::to_string(kSchemaVersion))
+      .run();
+  check_schema_shape(db, schema_shape());
+}
+
+// SQLite opens a set's -wal, -shm and -journal by name: it writes through a
+// link, blocks on or deletes a FIFO, and fails on a folder in its own words.
+// Only a regular file, or none, is left to it, and nothing is removed.
+void check_side_files(const std::string& path) {
+  for (const char* suffix : {"-wal", "-shm", "-journal"}) {
+    std::error_code error;
+    const std::filesystem::file_status side = std::filesystem::symlink_status(path + suffix, error);
+    if (std::filesystem::exists(side) && !std::filesystem::is_regular_file(side))
+      throw ImportError(path + ": its side file " + path + suffix +
+                        " is not a regular file (a link, folder or FIFO); remove it");
   }
 }
 
@@ -226,6 +289,7 @@ MotionSetDb MotionSetDb::open(const std::string& path, bool writable) {
   if (!std::filesystem::is_regular_file(path))
     throw ImportError(
         path + (std::filesystem::exists(path) ? ": not a regular file" : ": no such motion set"));
+  check_side_files(path);
   if (writable) check_writable_location(path);
   MotionSetDb set(std::make_unique<Database>(
       path, writable ? Database::Mode::read_write : Database::Mode::read_only));
@@ -250,17 +314,13 @@ void MotionSetDb::check_schema(bool writable) {
     throw ImportError(path() + ": schema version " + std::to_string(version) +
                       " is newer than this penmime understands (" + std::to_string(kSchemaVersion) +
                       "); update penmime");
-  if (version == kSchemaVersion) return check_tables(*db_);
+  // Before anything is written: a trigger of the file's would run in the migration.
+  check_schema_shape(*db_, schema_shape(version));
+  if (version == kSchemaVersion) return;
   if (!writable)
     throw DatabaseError(path() + ": schema version " + std::to_string(version) +
                         " needs migrating; open it with a command that writes");
-  Transaction t(*db_);
-  for (int v = version; v < kSchemaVersion; ++v) db_->exec(kMigrations[v]);
-  db_->prepare("UPDATE meta SET value = ? WHERE key = 'schema_version'")
-      .bind(1, std::to_string(kSchemaVersion))
-      .run();
-  check_tables(*db_);
-  t.commit();
+  migrate(*db_, version);
 }
 
 std::string MotionSetDb::name() {
@@ -552,9 +612,10 @@ void MotionSetDb::set_parameter(int64_t example_id, Parameter name, double value
   const char* sql =
       manual
           ? "INSERT INTO parameter(example_id, name, value, source) VALUES (?, ?, ?, 'manual') "
-            "ON CONFLICT DO UPDATE SET value = excluded.value, source = 'manual'"
+            "ON CONFLICT(example_id, name) DO UPDATE SET value = excluded.value, source = 'manual'"
           : "INSERT INTO parameter(example_id, name, value, source) VALUES (?, ?, ?, 'computed') "
-            "ON CONFLICT DO UPDATE SET value = excluded.value WHERE source = 'computed'";
+            "ON CONFLICT(example_id, name) DO UPDATE SET value = excluded.value WHERE source = "
+            "'computed'";
   db_->prepare(sql).bind(1, example_id).bind(2, parameter_name(name)).bind(3, value).run();
 }
 
@@ -656,7 +717,7 @@ bool MotionSetDb::set_config(const std::string& key, double value) {
                    [&](const InterfaceConfigField& f) { return f.name == key; }))
     return false;
   db_->prepare(
-         "INSERT INTO config(key, value) VALUES (?, ?) ON CONFLICT DO UPDATE SET value = "
+         "INSERT INTO config(key, value) VALUES (?, ?) ON CONFLICT(key) DO UPDATE SET value = "
          "excluded.value")
       .bind(1, key)
       .bind(2, value)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "penmime/pen_interface.h"
 #include "penmime/pen_trace.h"
@@ -54,10 +55,11 @@ struct Stroke {
   Stroke& hold(double seconds, float pressure = 0) { return move(0, 0, seconds, pressure); }
 };
 
-// Feeds a stroke to an interface tick by tick, with the figure standing at
-// the origin facing +Z; returns the intents after each frame.
-std::vector<PenIntent> replay(const Stroke& s, const InterfaceConfig& config = {},
-                              ModuleKind current = ModuleKind::standing) {
+// Feeds a stroke to an interface tick by tick, with the figure at the
+// origin facing +Z doing `current_at(now)`; returns the intents after each frame.
+std::vector<PenIntent> replay_doing(const Stroke& s,
+                                    const std::function<ModuleKind(double)>& current_at,
+                                    const InterfaceConfig& config = {}) {
   PenInterface pen(config);
   std::vector<PenIntent> out;
   size_t next = 0;
@@ -65,9 +67,22 @@ std::vector<PenIntent> replay(const Stroke& s, const InterfaceConfig& config = {
     const size_t first = next;
     while (next < s.samples.size() && s.samples[next].t <= now) ++next;
     pen.push(std::span(s.samples).subspan(first, next - first));
-    out.push_back(pen.update(now, CharacterFrame{}, current));
+    out.push_back(pen.update(now, CharacterFrame{}, current_at(now)));
   }
   return out;
+}
+
+std::vector<PenIntent> replay(const Stroke& s, const InterfaceConfig& config = {},
+                              ModuleKind current = ModuleKind::standing) {
+  return replay_doing(
+      s, [current](double) { return current; }, config);
+}
+
+// The figure walking until `walks_until`, standing after.
+std::vector<PenIntent> replay_walking_until(const Stroke& s, double walks_until) {
+  return replay_doing(s, [walks_until](double now) {
+    return now < walks_until ? ModuleKind::locomotion : ModuleKind::standing;
+  });
 }
 
 TEST(PenInterface, StrokeAwayFromTheUserWalksForwardAtTheGain) {
@@ -111,21 +126,6 @@ TEST(PenInterface, StrokeAgainstTheFacingWhileWalkingTurnsAround) {
   Stroke s;
   s.hold(0.2).move(0, 65, 1.0);  // toward the user: opposite to the facing
   EXPECT_EQ(replay(s, {}, ModuleKind::locomotion)[int(1.0 / kDt)].module, ModuleKind::turn_left);
-}
-
-// As replay, with the figure walking until `walks_until` and standing after.
-std::vector<PenIntent> replay_walking_until(const Stroke& s, double walks_until) {
-  PenInterface pen(InterfaceConfig{});
-  std::vector<PenIntent> out;
-  size_t next = 0;
-  for (double now = 0; now <= s.t + 0.5; now += kDt) {
-    const size_t first = next;
-    while (next < s.samples.size() && s.samples[next].t <= now) ++next;
-    pen.push(std::span(s.samples).subspan(first, next - first));
-    const ModuleKind current = now < walks_until ? ModuleKind::locomotion : ModuleKind::standing;
-    out.push_back(pen.update(now, CharacterFrame{}, current));
-  }
-  return out;
 }
 
 TEST(PenInterface, ThePenComingToRestStopsTheWalkWithinATenthOfASecond) {

@@ -15,9 +15,9 @@ constexpr float kFlickSpeed = 0.3f;      // x move_threshold: the pen moves (a f
 constexpr float kFlickMinimum = 1;       // mm: less forward than this is no flick (tremor, drift)
 constexpr float kMaxTurnRate = 180;      // deg/s
 constexpr int kMaxCatchUpTicks = int(kPenTickRate);  // 1 s: more than kInputTimeout
-constexpr float kSideways = 45;          // degrees from the facing: beyond, sideways
-constexpr float kBackward = 135;         // degrees from the facing: beyond, backward
-constexpr float kAim = 5;                // mm of sideways travel a turn in place is aimed by
+constexpr float kSideways = 45;                      // degrees from the facing: beyond, sideways
+constexpr float kBackward = 135;                     // degrees from the facing: beyond, backward
+constexpr float kAim = 5;  // mm of sideways travel a turn in place is aimed by
 
 bool is_turn(ModuleKind m) {
   return m == ModuleKind::turn_left || m == ModuleKind::turn_right;
@@ -188,11 +188,12 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
 float PenInterface::recent_speed(const PenSample& pen) {
   constexpr int n = kStopTicks + 1;
   if (!pen.in_range) recent_count_ = 0;
-  recent_[recent_count_ % n] = pen_position_;
-  ++recent_count_;
-  const int back = std::min(kStopTicks, recent_count_ - 1);
+  recent_newest_ = (recent_newest_ + 1) % n;
+  recent_[recent_newest_] = pen_position_;
+  recent_count_ = std::min(recent_count_ + 1, n);
+  const int back = recent_count_ - 1;
   if (back == 0) return 0;
-  const Eigen::Vector2f& then = recent_[(recent_count_ - 1 - back) % n];
+  const Eigen::Vector2f& then = recent_[(recent_newest_ + n - back) % n];
   return (pen_position_ - then).norm() * float(kPenTickRate) / float(back);
 }
 

@@ -93,11 +93,12 @@ class PenInterface {
   float turn_target_ = 0;
   bool turn_follows_pen_ = false;
   double walked_until_ = -std::numeric_limits<double>::infinity();  // the last tick it walked at
-  // The pen at the last kStopTicks + 1 ticks (tablet mm), newest at
-  // recent_count_ - 1: its travel over them tells a stop within 0.1 s.
+  // The pen at the last kStopTicks + 1 ticks (tablet mm), a ring whose
+  // newest is at recent_newest_, recent_count_ of them filled: its travel
+  // over them tells a stop within 0.1 s.
   static constexpr int kStopTicks = 6;
   std::array<Eigen::Vector2f, kStopTicks + 1> recent_{};
-  int recent_count_ = 0;
+  int recent_newest_ = 0, recent_count_ = 0;
   // The pen where a sideways motion after a flick began (tablet mm): the
   // turn is aimed along the pen's own travel from there, once it is long
   // enough that tremor cannot mislead it.

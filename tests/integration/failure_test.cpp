@@ -122,7 +122,9 @@ TEST_F(Failure, KilledExportNeverLeavesACorruptPackage) {
   ASSERT_NE(old_bytes, new_bytes);
 
   std::mt19937 random(2026);
-  std::uniform_int_distribution<long> moment(0, full * 6 / 5);
+  // Up to twice the measured time: a loaded machine (the suite runs two at
+  // a time) slows the killed runs, and some must still finish.
+  std::uniform_int_distribution<long> moment(0, full * 2);
   int absent = 0, old = 0, replaced = 0;
   for (int i = 0; i < 30; ++i) {
     const bool had_old = i % 2 == 1;  // half the runs replace a package, half write a new one

@@ -190,10 +190,14 @@ bool unsaved_changes_dialog(EditorState& state) {
     save(state);
     quit = !state.document->dirty();
   }
+  name_item(state.widgets, "Unsaved/Save and quit");
   ImGui::SameLine();
   if (ImGui::Button("Quit without saving")) quit = true;
+  name_item(state.widgets, "Unsaved/Quit without saving");
   ImGui::SameLine();
-  if (ImGui::Button("Cancel") || quit) ImGui::CloseCurrentPopup();
+  const bool cancel = ImGui::Button("Cancel");
+  name_item(state.widgets, "Unsaved/Cancel");
+  if (cancel || quit) ImGui::CloseCurrentPopup();
   ImGui::EndPopup();
   return quit;
 }

@@ -291,6 +291,60 @@ TEST_F(EditorClicks, FileMenuExportsThePackage) {
   EXPECT_EQ(examples, r.at.at("exported")["document"]["examples"].size());
 }
 
+// File > Save writes the set; File > Quit with unsaved edits asks first:
+// Cancel keeps the editor running, Save and quit writes and quits.
+TEST_F(EditorClicks, FileMenuSavesAndQuitAsksBeforeLosingEdits) {
+  click(3, "Viewport/Clips");
+  click(5, row("Examples/example walk_slow"));
+  type_into(8, "Examples/parameter speed", "0.65");
+  click(16, "Menu/File");
+  click(20, "File/Save");
+  state(24, "saved");
+  type_into(26, "Examples/parameter speed", "0.7");
+  click(34, "Menu/File");
+  click(38, "File/Quit");
+  state(42, "asked");
+  click(44, "Unsaved/Cancel");
+  state(48, "cancelled");
+  click(50, "Menu/File");
+  click(54, "File/Quit");
+  click(58, "Unsaved/Save and quit");
+  state(70, "after quitting");  // never reached: the editor has quit
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(r.at.count("saved") && r.at.count("asked") && r.at.count("cancelled")) << r.output;
+  EXPECT_FALSE(r.at.at("saved")["document"]["dirty"].get<bool>());
+  EXPECT_TRUE(r.at.at("asked")["document"]["dirty"].get<bool>());
+  EXPECT_TRUE(r.at.at("cancelled")["document"]["dirty"].get<bool>()) << "Cancel keeps the edit";
+  EXPECT_EQ(r.at.count("after quitting"), 0u) << "the editor went on after Save and quit";
+  MotionSetDb saved = MotionSetDb::open(set_, false);
+  const std::optional<ExampleRecord> e = saved.find_example("walk_slow");
+  ASSERT_TRUE(e.has_value());
+  double speed = NAN;
+  for (const ParameterRecord& p : saved.parameters(e->id))
+    if (p.name == Parameter::speed) speed = p.value;
+  EXPECT_DOUBLE_EQ(speed, 0.7) << "Save and quit wrote the last edit";
+}
+
+// Quit without saving leaves the set on disk as it was.
+TEST_F(EditorClicks, QuitWithoutSavingLeavesTheSetAsItWas) {
+  const std::string before = test::file_contents(set_);
+  click(3, "Viewport/Clips");
+  click(5, row("Examples/example walk_slow"));
+  type_into(8, "Examples/parameter speed", "0.65");
+  state(15, "edited");
+  click(17, "Menu/File");
+  click(21, "File/Quit");
+  click(25, "Unsaved/Quit without saving");
+  state(40, "after quitting");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(r.at.count("edited")) << r.output;
+  EXPECT_TRUE(r.at.at("edited")["document"]["dirty"].get<bool>()) << r.at.at("edited")["status"];
+  EXPECT_EQ(r.at.count("after quitting"), 0u);
+  EXPECT_EQ(test::file_contents(set_), before);
+}
+
 TEST_F(EditorClicks, AMouseStrokeInTheViewportWalksTheFigureAndRecords) {
   // The viewport's default camera looks along +Z: up the screen is forward.
   // 60 % of the view's height in 100 frames (~190 px/s at 0.25 mm/px: 47 mm/s) is a walk.

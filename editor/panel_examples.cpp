@@ -2,6 +2,7 @@
 // error, the selected example's module, range and parameter table, new
 // examples from the current clip, and validation messages that jump to their frame.
 
+#include <algorithm>
 #include <cmath>
 
 #include "panels.h"
@@ -131,11 +132,22 @@ void new_example_form(EditorState& state) {
   const ClipRecord* clip = current_clip(state);
   if (!clip) return;
   NewExampleForm& form = state.new_example;
-  ImGui::SetNextItemWidth(120);
+  // The name and the module share what the buttons of the line (this
+  // form's and Analyze) leave: at fixed widths the line ran past the left
+  // column's 380 px and its last button could not be clicked.
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const auto button = [&](const char* label) {
+    return ImGui::CalcTextSize(label).x + 2 * style.FramePadding.x + style.ItemSpacing.x;
+  };
+  const float field = std::clamp(
+      (ImGui::GetContentRegionAvail().x - button("Add from here") - button("Analyze")) / 2 -
+          style.ItemSpacing.x,
+      60.0f, 120.0f);
+  ImGui::SetNextItemWidth(field);
   ImGui::InputTextWithHint("##name", "new example", form.name, sizeof form.name);
   name_item(state.widgets, "Examples/new name");
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(120);
+  ImGui::SetNextItemWidth(field);
   const std::string modules = module_names();
   combo(state.widgets, "Examples/new module", "##newmodule", &form.module, modules.c_str());
   ImGui::SameLine();

@@ -291,6 +291,44 @@ TEST_F(EditorClicks, FileMenuExportsThePackage) {
   EXPECT_EQ(examples, r.at.at("exported")["document"]["examples"].size());
 }
 
+// The selected example's own controls: first = here, the range field, the
+// module combo; and Analyze, over the whole set. Each is one undoable edit.
+TEST_F(EditorClicks, TheExampleControlsEditTheSelectedExample) {
+  // walk_slow: 53 frames, its example 5..43.
+  click(3, "Viewport/Clips");
+  click(5, row("Examples/example walk_slow"));
+  state(8, "selected");
+  for (int k = 0; k < 3; ++k) click(10 + 2 * k, "Timeline/forward");
+  click(17, "Examples/first = here");
+  state(20, "first");
+  // The range field holds first and last: aimed at the first.
+  click(22, {{"widget", "Examples/range"}, {"at", {0.2, 0.5}}});
+  at(24, {{"key", "ctrl+a"}});
+  at(26, {{"text", "6"}});
+  at(27, {{"key", "enter"}});
+  state(30, "range");
+  click(32, "Examples/Analyze");
+  state(36, "analyzed");
+  click(38, "Examples/module");
+  click(42, "Examples/module/step_left");
+  state(46, "module");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.at.size(), 5u) << r.output;
+  const auto example = [&](const std::string& report) -> json {
+    for (const json& e : r.at.at(report)["document"]["examples"])
+      if (e["name"] == "walk_slow") return e;
+    return nullptr;
+  };
+  const double here = r.at.at("selected")["current_frame"].get<double>() + 3;
+  EXPECT_EQ(example("first")["first_frame"], std::lround(here)) << r.at.at("first")["status"];
+  EXPECT_EQ(example("first")["last_frame"], 43);
+  EXPECT_EQ(example("range")["first_frame"], 6) << r.at.at("range")["status"];
+  EXPECT_EQ(example("module")["module"], "step_left") << r.at.at("module")["status"];
+  EXPECT_EQ(r.at.at("analyzed")["status"], "done: analyze");
+  EXPECT_TRUE(r.at.at("analyzed")["document"]["dirty"].get<bool>());
+}
+
 // File > Save writes the set; File > Quit with unsaved edits asks first:
 // Cancel keeps the editor running, Save and quit writes and quits.
 TEST_F(EditorClicks, FileMenuSavesAndQuitAsksBeforeLosingEdits) {
@@ -437,8 +475,10 @@ TEST_F(EditorClicks, TheSplittersResizeThePanelsAndSmallWindowsFit) {
   ASSERT_NEAR(start[2] - start[0], 568, 1) << "the layout this test aims at";
   EXPECT_NEAR(dragged[0] - start[0], 50, 2) << "the viewport's left edge moved with the drag";
   EXPECT_NEAR(dragged[2], start[2], 1) << "its right edge stayed";
-  EXPECT_NEAR(widget(r.at.at("dragged"), "Examples/Analyze")[0],
-              widget(r.at.at("start"), "Examples/Analyze")[0], 1);
+  // The left column's last button on the new-example line stays inside it
+  // (left of the viewport), however wide the column is.
+  EXPECT_LE(widget(r.at.at("start"), "Examples/Analyze")[2], start[0]);
+  EXPECT_LE(widget(r.at.at("dragged"), "Examples/Analyze")[2], dragged[0]);
   // The smallest window the editor is made for: every control inside it.
   script_.clear();
   click(3, "Viewport/Clips");

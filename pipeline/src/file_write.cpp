@@ -221,9 +221,12 @@ void check_output_path(const std::string& output, const std::vector<std::string>
   if (::stat(output.c_str(), &out) == 0 && !S_ISREG(out.st_mode))
     throw FileWriteError(output + ": not a regular file; an output is written only as a file");
   for (const std::string& input : inputs)
-    // A motion set's side files are part of it, even before SQLite makes them.
+    // A motion set's side files are part of it, even before SQLite makes
+    // them; beside the file a link names, too, where SQLite puts them.
     for (const std::string side : {"", "-wal", "-shm", "-journal"}) {
-      if (input.empty() || !same_file(output, input + side)) continue;
+      if (input.empty()) continue;
+      const std::string beside_target = resolved(input).string() + side;
+      if (!same_file(output, input + side) && !same_file(output, beside_target)) continue;
       const std::string which = !side.empty()     ? "is the " + side + " file of the input " + input
                                 : input == output ? "is also an input of this command"
                                                   : "is the same file as the input " + input;

@@ -141,6 +141,20 @@ TEST(OutputPaths, OtherSpellingsOfSideFilesAndOfTheLogAreRefused) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A set named through a link keeps its side files beside the file the link
+// names, where SQLite makes them: those are its side files too.
+TEST(OutputPaths, TheSideFilesOfASetNamedThroughALinkAreRefused) {
+  Inputs in;
+  const fs::path link = in.dir / "linked.pmset.sqlite";
+  fs::create_symlink(in.set, link);
+  for (const std::string side : {"-wal", "-shm", "-journal"}) {
+    const std::string real_side = in.set.string() + side;
+    expect_refused("export " + q(link) + " -o " + q(real_side), link.string(),
+                   "is the " + side + " file of the input");
+    EXPECT_FALSE(fs::exists(real_side));
+  }
+}
+
 // A temporary name planted beforehand (a link to an outside file) is never
 // written through: temporaries are made exclusively under names of their own.
 TEST(OutputPaths, APlantedTemporaryNameIsNeverFollowed) {

@@ -1,5 +1,7 @@
 #include "gltf_external_files.h"
 
+#include "penmime/pipeline/json_input.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -95,24 +97,8 @@ std::string_view json_text(std::span<const unsigned char> bytes, bool glb) {
 }
 
 void check_json_depth(std::string_view json) {
-  int depth = 0;
-  bool in_string = false;
-  for (size_t i = 0; i < json.size(); ++i) {
-    const char c = json[i];
-    if (in_string) {
-      if (c == '\\')
-        ++i;
-      else if (c == '"')
-        in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonDepth)
-        refuse("the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
+  if (too_deep_at(json) != std::string_view::npos)
+    refuse("the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels");
 }
 
 nlohmann::json parse_json_document(std::string_view json) {

@@ -15,10 +15,9 @@
 #include <string_view>
 #include <vector>
 
-namespace penmime::gltf {
+#include "penmime/pipeline/json_input.h"
 
-// Deeper JSON is refused before parsing: tinygltf recurses once per level.
-inline constexpr int kMaxJsonDepth = 64;
+namespace penmime::gltf {
 
 // The JSON text of a .gltf (the whole file) or of a .glb whose container has
 // been checked (its first chunk).

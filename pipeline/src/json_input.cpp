@@ -8,10 +8,14 @@ namespace penmime {
 namespace {
 
 // "path:line: reason" from nlohmann's parse error, whose byte offset locates it.
+int line_at(std::string_view text, size_t offset) {
+  const size_t end = std::min(offset, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + end, '\n'));
+}
+
 [[noreturn]] void throw_syntax_error(const std::string& path, std::string_view text,
                                      const nlohmann::json::parse_error& e) {
-  const size_t end = std::min<size_t>(e.byte, text.size());
-  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + end, '\n'));
+  const int line = line_at(text, e.byte);
   std::string reason = e.what();
   const size_t colon = reason.find(": ", reason.find("parse error"));
   if (colon != std::string::npos) reason = reason.substr(colon + 2);
@@ -20,7 +24,31 @@ namespace {
 
 }  // namespace
 
+size_t too_deep_at(std::string_view json) {
+  int depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) return i;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return std::string_view::npos;
+}
+
 nlohmann::json parse_json_input(std::string_view text, const std::string& path) {
+  if (const size_t at = too_deep_at(text); at != std::string_view::npos)
+    throw_import_error(path, line_at(text, at),
+                       "the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {

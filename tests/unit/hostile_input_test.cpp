@@ -375,6 +375,21 @@ TEST(HostileRecipe, RangesBeyondTheFrameLimitAreRefused) {
   EXPECT_EQ(recipe_error(recipe_with(R"(, "range": [0, 9999999])")), "");
 }
 
+// A borrow's joint map 60,000 levels deep crashed the build (freeing it
+// recursed once per level): JSON deeper than 64 levels is refused before it
+// is parsed, with its line; a few levels are read as before.
+TEST(HostileRecipe, JsonNestedPastTheDepthLimitIsRefusedBeforeParsing) {
+  for (int levels : {65, 60000}) {
+    const std::string deep = std::string(levels, '[') + std::string(levels, ']');
+    const std::string why = recipe_error(recipe_with(
+        "", R"("borrow": [{"from": "studio", "module": "jump", "map": {"a":)" + deep + "}}],\n"));
+    EXPECT_EQ(why, "hostile.json:1: the JSON nests deeper than 64 levels") << levels;
+  }
+  const std::string shallow = std::string(60, '[') + std::string(60, ']');
+  EXPECT_EQ(recipe_error(recipe_with("", R"("x": )" + shallow + ", ")).find("nests deeper"),
+            std::string::npos);
+}
+
 TEST(HostileRecipe, ParameterAndConfigValuesOutOfBoundsAreRefused) {
   const std::string param = recipe_error(recipe_with(R"(, "parameters": {"speed": 1e308})"));
   EXPECT_NE(param.find("hostile.json: examples[0].parameters.speed: a parameter value must be"),

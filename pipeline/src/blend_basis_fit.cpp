@@ -32,6 +32,11 @@ void check_input(const std::vector<std::vector<float>>& vectors) {
   }
 }
 
+// Examples that differ in a parameter by less than this (degrees, m/s,
+// metres) do not vary in it: two straight walks' angles differ by 1e-7
+// from float noise, and 1 / that would be a scale no package may hold.
+constexpr float kNoVariation = 1e-4f;
+
 void fit_normalisation(const std::vector<std::vector<float>>& vectors, BlendBasis& basis) {
   basis.offset.assign(basis.dims, 0.0f);
   basis.scale.assign(basis.dims, 0.0f);
@@ -39,7 +44,7 @@ void fit_normalisation(const std::vector<std::vector<float>>& vectors, BlendBasi
     float lo = vectors[0][k], hi = lo;
     for (const auto& v : vectors) lo = std::min(lo, v[k]), hi = std::max(hi, v[k]);
     basis.offset[k] = 0.5f * (lo + hi);
-    if (hi > lo) basis.scale[k] = 1.0f / (hi - lo);
+    if (hi - lo > kNoVariation) basis.scale[k] = 1.0f / (hi - lo);
   }
 }
 

@@ -610,6 +610,15 @@ std::vector<std::vector<float>> scattered_2d() {
   return {{0.5f, 10}, {1.5f, 12}, {1.0f, 30}, {3.0f, 5}, {2.2f, 25}, {2.8f, 40}, {0.7f, 45}};
 }
 
+// Two straight walks whose angles differ by float noise (1e-7 degrees) do
+// not vary in angle: the fit gives it scale 0 (the posture layer's mark, a
+// package's bound), not 1e7.
+TEST(BlendWeights, FloatNoiseIsNoVariation) {
+  const BlendBasis b = fit_blend_basis({{-5.3e-8f, 1.2f}, {-1.46e-7f, 2.5f}});
+  EXPECT_EQ(b.scale[0], 0.0f);
+  EXPECT_NEAR(b.scale[1], 1 / 1.3f, 1e-6f);
+}
+
 TEST(BlendWeights, ReproduceEachExampleExactly) {
   const auto params = scattered_2d();
   const BlendBasis basis = fit_blend_basis(params);

@@ -46,6 +46,11 @@ size_t too_deep_at(std::string_view json) {
 }
 
 nlohmann::json parse_json_input(std::string_view text, const std::string& path) {
+  // nlohmann stops at a NUL as at the end, and skips a byte-order mark: a
+  // reader has taken the file's own already (without_bom).
+  if (const size_t nul = text.find('\0'); nul != std::string_view::npos)
+    throw_import_error(path, line_at(text, nul), "a NUL byte, which JSON text never holds");
+  if (text.starts_with("\xEF\xBB\xBF")) throw_import_error(path, 1, "a second byte-order mark");
   if (const size_t at = too_deep_at(text); at != std::string_view::npos)
     throw_import_error(path, line_at(text, at),
                        "the JSON nests deeper than " + std::to_string(kMaxJsonDepth) + " levels");

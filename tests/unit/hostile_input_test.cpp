@@ -390,6 +390,16 @@ TEST(HostileRecipe, JsonNestedPastTheDepthLimitIsRefusedBeforeParsing) {
             std::string::npos);
 }
 
+// nlohmann reads up to a NUL as if the text ended there, and skips a
+// byte-order mark after the one the reader took off.
+TEST(HostileRecipe, ANulByteOrASecondByteOrderMarkIsRefused) {
+  using namespace std::string_literals;
+  EXPECT_EQ(recipe_error(recipe_with("") + "\n\0garbage"s),
+            "hostile.json:2: a NUL byte, which JSON text never holds");
+  EXPECT_EQ(recipe_error("\xEF\xBB\xBF" + recipe_with("")),
+            "hostile.json:1: a second byte-order mark");
+}
+
 TEST(HostileRecipe, ParameterAndConfigValuesOutOfBoundsAreRefused) {
   const std::string param = recipe_error(recipe_with(R"(, "parameters": {"speed": 1e308})"));
   EXPECT_NE(param.find("hostile.json: examples[0].parameters.speed: a parameter value must be"),

@@ -16,7 +16,8 @@ inline constexpr int kMaxJsonDepth = 64;
 // kMaxJsonDepth (strings skipped), or std::string_view::npos.
 size_t too_deep_at(std::string_view json);
 
-// Throws ImportError("path:line: reason") for text that is not JSON or
+// Throws ImportError("path:line: reason") for text that is not JSON, holds
+// a NUL byte or a byte-order mark (the file's own taken off already), or
 // nests deeper than kMaxJsonDepth.
 nlohmann::json parse_json_input(std::string_view text, const std::string& path);
 

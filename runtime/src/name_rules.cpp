@@ -25,6 +25,8 @@ std::string name_problem(std::string_view text) {
     constexpr uint32_t kShortest[] = {0, 0, 0x80, 0x800, 0x10000};
     if (code < kShortest[length] || code > 0x10ffff || (code >= 0xd800 && code < 0xe000))
       return "is not valid UTF-8";
+    // C1 controls (U+0080-U+009F): U+009B starts a terminal escape sequence.
+    if (code >= 0x80 && code < 0xa0) return "has a control character";
     k += length;
   }
   return "";

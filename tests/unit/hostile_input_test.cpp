@@ -128,7 +128,40 @@ TEST_F(HostileInput, ErrorLinesEscapeControlCharactersAndStayShort) {
   const auto r = run_penmime("inspect " + in_quotes(dir_ / "control.bvh"));
   expect_refused(r, "\\x1b[31mred\\x07");
   EXPECT_EQ(r.err.find('\x1b'), std::string::npos);
-  EXPECT_LE(r.err.size(), 420u);
+  EXPECT_LE(r.err.size(), 530u);  // 512 characters, "penmime: " and the newline
+}
+
+// C1 controls (U+0080-U+009F; U+009B starts a terminal escape sequence)
+// are control characters too: no name holds one, no error line shows one.
+TEST_F(HostileInput, C1ControlCharactersAreRefusedAndEscaped) {
+  std::string bvh = test::file_contents(test::fixture("stick_figure.bvh"));
+  const size_t joint = bvh.find("JOINT ") + 6;
+  bvh.insert(joint,
+             "Hi\xC2\x9B"
+             "31m");
+  write_text(dir_ / "c1.bvh", bvh);
+  const auto r = run_penmime("inspect " + in_quotes(dir_ / "c1.bvh"));
+  expect_refused(r, "name has a control character");
+  EXPECT_EQ(r.err.find("\xC2\x9B"), std::string::npos) << r.err;
+  // A message quoting one escapes it.
+  write_text(dir_ / "c1.pen.csv",
+             "t,x,y\n\xC2\x9B"
+             "1,2,3\n");
+  const auto trace = run_penmime("run " + in_quotes(PENMIME_STUDIO_PACKAGE) + " --pen " +
+                                 in_quotes(dir_ / "c1.pen.csv"));
+  EXPECT_EQ(trace.exit_code, 2) << trace.err;
+  EXPECT_EQ(trace.err.find("\xC2\x9B"), std::string::npos) << trace.err;
+}
+
+// A long path first, the reason last: a line cut to its length keeps the end.
+TEST_F(HostileInput, ALongPathKeepsTheErrorsReason) {
+  fs::path deep = dir_;
+  for (int k = 0; k < 40; ++k) deep /= std::string(50, 'e');
+  fs::create_directories(deep);
+  write_text(deep / "x.bvh", "HIERARCHY\nROOT\n");
+  const auto r = run_penmime("inspect " + in_quotes(deep / "x.bvh"));
+  expect_refused(r, "x.bvh:2: ROOT without a name");
+  EXPECT_LE(r.err.size(), 530u);  // 512 characters, "penmime: " and the newline
 }
 
 TEST_F(HostileInput, AGitLfsPointerSaysWhatItIs) {
@@ -497,7 +530,7 @@ TEST_F(HostileRun, APenTraceOfZerosIsRefusedWithOneCleanLine) {
       run_penmime("run '" PENMIME_STUDIO_PACKAGE "' --pen " + in_quotes(dir_ / "zeros.pen.csv"));
   expect_refused(r, "zeros.pen.csv:1: expected the header");
   EXPECT_EQ(r.err.find('\0'), std::string::npos);
-  EXPECT_LE(r.err.size(), 420u);
+  EXPECT_LE(r.err.size(), 530u);  // 512 characters, "penmime: " and the newline
 }
 
 // ---- item 11: non-regular inputs -----------------------------------------

@@ -141,6 +141,13 @@ json row(const std::string& name) {
   return {{"widget", name}, {"at", {0.15, 0.5}}};
 }
 
+// The example `name` in a report's document, or null.
+json example_in(const json& report, const std::string& name) {
+  for (const json& e : report.at("document").at("examples"))
+    if (e["name"] == name) return e;
+  return nullptr;
+}
+
 // The keyframes of the selected example in a report, as frames.
 std::vector<double> keyframe_frames(const json& report) {
   std::vector<double> out;
@@ -239,10 +246,8 @@ TEST_F(EditorClicks, ExamplesAreAddedTypedSavedAndDeletedWithUndo) {
   const EditorRun r = play();
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_EQ(r.at.size(), 7u) << r.output;
-  const auto example = [&](const std::string& report) -> json {
-    for (const json& e : r.at.at(report)["document"]["examples"])
-      if (e["name"] == "walk_turn_test") return e;
-    return nullptr;
+  const auto example = [&](const std::string& report) {
+    return example_in(r.at.at(report), "walk_turn_test");
   };
   const json added = example("added");
   ASSERT_FALSE(added.is_null()) << r.at.at("added")["status"];
@@ -315,10 +320,8 @@ TEST_F(EditorClicks, TheExampleControlsEditTheSelectedExample) {
   const EditorRun r = play();
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_EQ(r.at.size(), 5u) << r.output;
-  const auto example = [&](const std::string& report) -> json {
-    for (const json& e : r.at.at(report)["document"]["examples"])
-      if (e["name"] == "walk_slow") return e;
-    return nullptr;
+  const auto example = [&](const std::string& report) {
+    return example_in(r.at.at(report), "walk_slow");
   };
   const double here = r.at.at("selected")["current_frame"].get<double>() + 3;
   EXPECT_EQ(example("first")["first_frame"], std::lround(here)) << r.at.at("first")["status"];

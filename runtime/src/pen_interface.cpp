@@ -152,8 +152,7 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
   out.pressure = pressure;
   out.pressure_slow = pressure_slow_.value();
   out.pressure_fast = pressure_fast_.value();
-  const float angle = wrapped_degrees(
-      std::atan2(out.pen_direction_world.x(), out.pen_direction_world.y()) - figure.yaw);
+  const float angle = wrapped_degrees(pen_heading() - figure.yaw);
 
   // Pen tilt as a lean of the figure: toward its facing bends, sideways tilts.
   const Eigen::Vector2f lean(-pen.tilt_x, -pen.tilt_y);  // world (x, z), degrees

@@ -15,6 +15,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "penmime/pipeline/sqlite.h"
+
 namespace penmime {
 namespace {
 
@@ -223,7 +225,7 @@ void check_output_path(const std::string& output, const std::vector<std::string>
   for (const std::string& input : inputs)
     // A motion set's side files are part of it, even before SQLite makes
     // them; beside the file a link names, too, where SQLite puts them.
-    for (const std::string side : {"", "-wal", "-shm", "-journal"}) {
+    for (const std::string side : kDatabaseFileSuffixes) {
       if (input.empty()) continue;
       const std::string beside_target = resolved(input).string() + side;
       if (!same_file(output, input + side) && !same_file(output, beside_target)) continue;

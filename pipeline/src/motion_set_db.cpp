@@ -212,7 +212,7 @@ void migrate(Database& db, int version) {
 // link, blocks on or deletes a FIFO, and fails on a folder in its own words.
 // Only a regular file, or none, is left to it, and nothing is removed.
 void check_side_files(const std::string& path) {
-  for (const char* suffix : {"-wal", "-shm", "-journal"}) {
+  for (const char* suffix : kSideFileSuffixes) {
     std::error_code error;
     const std::filesystem::file_status side = std::filesystem::symlink_status(path + suffix, error);
     if (std::filesystem::exists(side) && !std::filesystem::is_regular_file(side))
@@ -253,7 +253,7 @@ MotionSetDb MotionSetDb::create(const std::string& path, const std::string& name
   const std::string temp = path + ".tmp-new";
   const auto remove_temporaries = [&] {
     std::error_code ignored;
-    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+    for (const char* suffix : kDatabaseFileSuffixes)
       std::filesystem::remove(temp + suffix, ignored);
   };
   remove_temporaries();

@@ -42,7 +42,7 @@ void place(const std::string& temp, const std::string& output, bool replace) {
   namespace fs = std::filesystem;
   if (replace) {
     // The old set's WAL must not outlive it: it would be replayed into the new file.
-    for (const char* side : {"-wal", "-shm", "-journal"}) fs::remove(output + side);
+    for (const char* side : kSideFileSuffixes) fs::remove(output + side);
     if (::rename(temp.c_str(), output.c_str()) == 0) return;
   } else if (::link(temp.c_str(), output.c_str()) == 0) {
     return;

@@ -3,8 +3,10 @@
 // transactions that roll back unless committed. Errors throw DatabaseError
 // with SQLite's message and the file name.
 
+#include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -14,6 +16,13 @@ struct sqlite3;
 struct sqlite3_stmt;
 
 namespace penmime {
+
+// What a database at a path is made of, as suffixes of that path: the file
+// itself, then the side files SQLite keeps beside it (and makes even when
+// only reading), which are part of it.
+inline constexpr std::array<const char*, 4> kDatabaseFileSuffixes{"", "-wal", "-shm", "-journal"};
+inline constexpr std::span<const char* const> kSideFileSuffixes =
+    std::span<const char* const>(kDatabaseFileSuffixes).subspan(1);
 
 class DatabaseError : public std::runtime_error {
  public:

@@ -37,7 +37,7 @@ std::string make_working_copy(const std::string& path) {
     // An older schema, which a read-only open does not migrate: the copy will be.
   }
   Database original(path, Database::Mode::read_only);
-  original.exec("VACUUM INTO " + sql_text(working));
+  original.copy_to(working);
   return working;
 }
 

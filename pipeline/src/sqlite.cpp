@@ -87,6 +87,17 @@ bool needs_immutable_open(const std::string& path) {
                       "-shm there); copy the set and its -wal file to a writable folder");
 }
 
+// A reader that cannot write leaves the -wal and -shm it created behind: only
+// a writing connection deletes them when it closes last. So a set with no
+// -wal and no -journal (nothing a crashed writer left to recover, which a
+// writing connection would apply to the file) is read through a writing
+// connection that refuses writes, and the side files go when it closes.
+bool reads_through_query_only_writer(const std::string& path) {
+  std::error_code ec;
+  return ::access(path.c_str(), W_OK) == 0 && !std::filesystem::exists(path + "-wal", ec) &&
+         !std::filesystem::exists(path + "-journal", ec);
+}
+
 }  // namespace
 
 Statement::Statement(sqlite3* db, std::string_view sql, const std::string& path)
@@ -175,6 +186,9 @@ Database::Database(const std::string& path, Mode mode) : path_(path) {
   if (mode == Mode::read_only && needs_immutable_open(path)) {
     name = file_uri(path) + "?immutable=1";
     flags |= SQLITE_OPEN_URI;
+  } else if (mode == Mode::read_only && reads_through_query_only_writer(path)) {
+    flags = SQLITE_OPEN_READWRITE;
+    query_only_ = true;
   }
   if (sqlite3_open_v2(name.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
     const std::string message = reason(db_);
@@ -183,6 +197,7 @@ Database::Database(const std::string& path, Mode mode) : path_(path) {
   }
   sqlite3_busy_timeout(db_, 10000);  // an editor and a command may share the file
   exec("PRAGMA foreign_keys = ON");
+  if (query_only_) exec("PRAGMA query_only = ON");
   if (mode != Mode::read_only) exec("PRAGMA journal_mode = WAL");
 }
 
@@ -210,6 +225,17 @@ int Database::changes() const {
 }
 bool Database::in_transaction() const {
   return sqlite3_get_autocommit(db_) == 0;
+}
+
+void Database::copy_to(const std::string& path) {
+  if (query_only_) exec("PRAGMA query_only = OFF");  // VACUUM INTO counts as a write
+  try {
+    prepare("VACUUM INTO ?").bind(1, std::string_view(path)).run();
+  } catch (...) {
+    if (query_only_) exec("PRAGMA query_only = ON");
+    throw;
+  }
+  if (query_only_) exec("PRAGMA query_only = ON");
 }
 
 Transaction::Transaction(Database& db) : db_(db) {

@@ -317,6 +317,36 @@ TEST_F(HostileSet, SideFilesThatAreNotRegularFiles) {
   EXPECT_EQ(test::file_contents(outside), "x");
 }
 
+// A reading command opened the set read-only, and SQLite left the -wal and
+// -shm it made for the read beside the set. A writer's side files, in use,
+// stay where they are.
+TEST_F(HostileSet, ReadingCommandsLeaveNoSideFiles) {
+  const std::string set = "'" + set_ + "'";
+  const std::string package = "'" + (dir_ / "out.pmpkg").string() + "'";
+  const std::string before = test::file_contents(set_);
+  for (const std::string& command :
+       {"set info " + set, "set info --json " + set, "set validate " + set,
+        "export " + set + " -o " + package, "set config " + set + " speed_gain 0.5"}) {
+    EXPECT_EQ(run_penmime(command).exit_code, 0) << command;
+    for (const char* suffix : {"-wal", "-shm", "-journal"})
+      EXPECT_FALSE(fs::exists(set_ + suffix)) << command << " left " << suffix;
+    if (!command.starts_with("set config"))
+      EXPECT_TRUE(test::file_contents(set_) == before) << command << " changed the set";
+  }
+  sqlite3* writer = nullptr;
+  ASSERT_EQ(sqlite3_open(set_.c_str(), &writer), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(writer, "PRAGMA journal_mode = WAL; SELECT count(*) FROM clip", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
+  ASSERT_TRUE(fs::exists(set_ + "-wal"));
+  EXPECT_EQ(run_penmime("set info " + set).exit_code, 0);
+  EXPECT_TRUE(fs::exists(set_ + "-wal")) << "a writer's -wal was removed";
+  EXPECT_TRUE(fs::exists(set_ + "-shm")) << "a writer's -shm was removed";
+  EXPECT_EQ(sqlite3_exec(writer, "SELECT count(*) FROM clip", nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(writer);
+}
+
 // A mesh of one triangle whose positions are NaN went into the package.
 TEST_F(HostileSet, AMeshWithPositionsThatAreNotFinite) {
   std::string nan_floats;

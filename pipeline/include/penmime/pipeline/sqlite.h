@@ -74,10 +74,14 @@ class Database {
   int changes() const;
   // A transaction is open (BEGIN without its COMMIT or ROLLBACK yet).
   bool in_transaction() const;
+  // A consistent copy of the database in the new file `path` (VACUUM INTO),
+  // from a read-only connection too: the copy is the only file written.
+  void copy_to(const std::string& path);
 
  private:
   sqlite3* db_ = nullptr;
   std::string path_;
+  bool query_only_ = false;  // a read through a writing connection (see the constructor)
 };
 
 // BEGIN IMMEDIATE ... COMMIT; rolls back when destroyed uncommitted (an

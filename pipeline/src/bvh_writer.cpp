@@ -2,10 +2,12 @@
 // channels only on the root and on joints whose translation is animated, so
 // read(write(clip)) reproduces the clip.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <unordered_set>
 
 #include "penmime/pipeline/bvh.h"
 #include "penmime/pipeline/file_write.h"
@@ -14,9 +16,39 @@
 namespace penmime {
 namespace {
 
+// The reader names an End Site after its parent ("Hand_end"): a leaf named so
+// is written as one.
 bool is_end_site(const Skeleton& s, int j) {
-  const std::string& n = s.names[j];
-  return j > 0 && n.size() > 4 && n.compare(n.size() - 4, 4, "_end") == 0 && s.child_count(j) == 0;
+  return j > 0 && s.child_count(j) == 0 && s.names[j] == s.names[s.parents[j]] + "_end";
+}
+
+// Joint names as BVH can hold them: a name is one token on its line, so a
+// space becomes '_', a name that is a brace gets a '_' before it, and a name
+// made equal to another by that gets "_2", "_3"... An End Site whose name,
+// from its parent's, would repeat another is written as a joint.
+struct BvhNames {
+  std::vector<std::string> names;
+  std::vector<bool> end_sites;
+};
+
+BvhNames bvh_names(const Skeleton& s) {
+  BvhNames out{std::vector<std::string>(s.joint_count()), std::vector<bool>(s.joint_count())};
+  std::unordered_set<std::string> used;
+  for (int j = 0; j < s.joint_count(); ++j) {
+    if (is_end_site(s, j) && !used.contains(out.names[s.parents[j]] + "_end")) {
+      out.names[j] = out.names[s.parents[j]] + "_end";
+      out.end_sites[j] = true;
+    } else {
+      std::string base = s.names[j];
+      std::replace(base.begin(), base.end(), ' ', '_');
+      if (base == "{" || base == "}") base = "_" + base;
+      std::string name = base;
+      for (int k = 2; used.contains(name); ++k) name = base + "_" + std::to_string(k);
+      out.names[j] = name;
+    }
+    used.insert(out.names[j]);
+  }
+  return out;
 }
 
 // True when joint j's translation differs from its rest offset in some frame.
@@ -50,24 +82,24 @@ void append(std::string& out, const char* fmt, auto... args) {
   out.append(buf, static_cast<size_t>(n));
 }
 
-void write_joint(const Clip& clip, int j, const std::vector<bool>& animated, int depth,
-                 std::string& out) {
+void write_joint(const Clip& clip, const BvhNames& bvh, int j, const std::vector<bool>& animated,
+                 int depth, std::string& out) {
   const Skeleton& s = clip.skeleton;
   const std::string indent(depth, '\t');
   const Eigen::Vector3f& o = s.rest_offsets[j];
-  if (is_end_site(s, j)) {
+  if (bvh.end_sites[j]) {
     out += indent + "End Site\n" + indent + "{\n";
     append(out, "%s\tOFFSET %.9g %.9g %.9g\n", indent.c_str(), o.x(), o.y(), o.z());
     out += indent + "}\n";
     return;
   }
-  out += indent + (j == 0 ? "ROOT " : "JOINT ") + s.names[j] + "\n" + indent + "{\n";
+  out += indent + (j == 0 ? "ROOT " : "JOINT ") + bvh.names[j] + "\n" + indent + "{\n";
   append(out, "%s\tOFFSET %.9g %.9g %.9g\n", indent.c_str(), o.x(), o.y(), o.z());
   out += indent +
          (animated[j] ? "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
                       : "\tCHANNELS 3 Zrotation Xrotation Yrotation\n");
   for (int c = j + 1; c < s.joint_count(); ++c)
-    if (s.parents[c] == j) write_joint(clip, c, animated, depth + 1, out);
+    if (s.parents[c] == j) write_joint(clip, bvh, c, animated, depth + 1, out);
   out += indent + "}\n";
 }
 
@@ -85,12 +117,13 @@ std::string format_bvh(const Clip& input) {
   std::vector<bool> animated(s.joint_count());
   for (int j = 0; j < s.joint_count(); ++j) animated[j] = translation_animated(clip, j);
 
+  const BvhNames bvh = bvh_names(s);
   std::string out = "HIERARCHY\n";
-  write_joint(clip, 0, animated, 0, out);
+  write_joint(clip, bvh, 0, animated, 0, out);
   append(out, "MOTION\nFrames: %d\nFrame Time: %.9g\n", clip.frame_count, clip.frame_time);
   for (int f = 0; f < clip.frame_count; ++f) {
     for (int j = 0; j < s.joint_count(); ++j) {
-      if (is_end_site(s, j)) continue;
+      if (bvh.end_sites[j]) continue;
       if (animated[j]) {
         const Eigen::Vector3f& t = clip.translation(f, j);
         append(out, "%.9g %.9g %.9g ", t.x(), t.y(), t.z());

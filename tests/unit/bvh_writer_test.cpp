@@ -55,6 +55,38 @@ TEST(BvhWriter, RoundTripsGimbalLockedRotations) {
   expect_same_clip(clip, parse_bvh(format_bvh(clip), "written.bvh").clips[0]);
 }
 
+// Joint names a glTF or a set may hold that a BVH token cannot: the reader
+// refused what the writer wrote ("unexpected 'Leg'").
+TEST(BvhWriter, NamesABvhTokenCannotHoldAreWrittenSoTheyReadBack) {
+  Clip clip;  // joints in the order the reader makes: depth first
+  clip.skeleton.names = {"Hips", "Left Leg", "Left Leg_end", "Left_Leg", "Tip_end",
+                         "{",    "Hips end", "Hips_end_2",   "Hips_end"};
+  clip.skeleton.parents = {-1, 0, 1, 0, 3, 0, 5, 0, 0};
+  for (int j = 0; j < 9; ++j)
+    clip.skeleton.rest_offsets.push_back(j == 0 ? Eigen::Vector3f(0, 1, 0)
+                                                : Eigen::Vector3f(0.1f * j, -0.05f, 0.02f));
+  clip.allocate(2, false);
+  for (int f = 0; f < 2; ++f)
+    for (int j = 0; j < 9; ++j) {
+      const size_t k = size_t(f) * 9 + j;
+      clip.rotations[k] = Eigen::AngleAxisf(0.1f * (j + 1) * (f + 1), Eigen::Vector3f::UnitY());
+      clip.translations[k] = clip.skeleton.rest_offsets[j];
+    }
+  const Clip again = parse_bvh(format_bvh(clip), "written.bvh").clips[0];
+  // "Left Leg_end", a leaf named after its parent, is an End Site named after
+  // its parent's new name. "Hips_end", a leaf named after its parent too, would
+  // repeat the name "Hips end" became, so it is a joint, the third of that name;
+  // "Tip_end" is not named after its parent, so it stays a joint.
+  const std::vector<std::string> expected{"Hips",       "Left_Leg",   "Left_Leg_end",
+                                          "Left_Leg_2", "Tip_end",    "_{",
+                                          "Hips_end",   "Hips_end_2", "Hips_end_3"};
+  ASSERT_EQ(again.skeleton.names, expected);
+  EXPECT_EQ(again.skeleton.parents, clip.skeleton.parents);
+  for (size_t k = 0; k < clip.rotations.size(); ++k)
+    if (k % 9 != 2)  // an End Site has no rotation
+      EXPECT_LT(clip.rotations[k].angularDistance(again.rotations[k]), 1e-5f) << k;
+}
+
 TEST(BvhWriter, WriteReplacesFileAtomically) {
   const Clip clip = read_bvh(test::fixture("channel_orders.bvh")).clips[0];
   const auto dir =

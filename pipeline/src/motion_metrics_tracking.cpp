@@ -99,33 +99,53 @@ class PosturePlane {
   std::vector<std::pair<Parameter, Eigen::Vector3d>> planes_;
 };
 
-// Holds `engine` in locomotion at `p` and measures it.
+// Where the figure is (unwrapped yaw, ground position) at a time.
+struct Travel {
+  double time = 0, yaw = 0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+};
+
+// The travel at fraction `a` of the step from `from` to `to`.
+Travel between(const Travel& from, const Travel& to, double a) {
+  return {from.time + a * (to.time - from.time), from.yaw + a * (to.yaw - from.yaw),
+          from.position + a * (to.position - from.position)};
+}
+
+// Holds `engine` in locomotion at `p` and measures whole cycles of it. A
+// cycle runs from one phase wrap to the next, each placed inside its frame
+// step by the phase: the pelvis's facing sways by 10-15 degrees in a cycle
+// of real capture, so a cycle cut at frame boundaries, a sixtieth of a second
+// off, turned by up to 1.5 deg/s more or less than the figure did.
 TrackingPoint hold(MotionEngine& engine, const MotionSet& set, const ParameterValues& p) {
   TrackingPoint out{p[static_cast<int>(Parameter::speed)], p[static_cast<int>(Parameter::angle)]};
   const float dt = static_cast<float>(1 / kMetricsFps);
   const auto root = [&] {
     return decompose_root(engine.world_transforms()[set.pelvis], set.facing_in_pelvis).frame;
   };
+  CharacterFrame last_frame = root();
+  Travel last{0, last_frame.yaw, last_frame.ground_position.cast<double>()}, cycle_start;
   int wraps = 0;
-  CharacterFrame last = root(), cycle_start = last;
-  double cycle_time = 0, yaw = 0, speed_sum = 0, turn_sum = 0;
-  for (double t = 0; t < kPointTimeout && wraps < kSettleCycles + kMeasureCycles; t += dt) {
+  double speed_sum = 0, turn_sum = 0;
+  while (last.time < kPointTimeout && wraps < kSettleCycles + kMeasureCycles) {
     const float phase = engine.phase();
     engine.request(ModuleKind::locomotion);
     engine.set_parameters(p);
     engine.advance(dt);
-    const CharacterFrame now = root();
-    yaw += wrap(now.yaw - last.yaw);
-    cycle_time += dt;
+    const CharacterFrame frame = root();
+    const Travel now{last.time + dt, last.yaw + wrap(frame.yaw - last_frame.yaw),
+                     frame.ground_position.cast<double>()};
+    const float next_phase = engine.phase();
+    const Travel previous = last;
     last = now;
-    if (engine.module() != ModuleKind::locomotion || !(engine.phase() < phase - 0.5f)) continue;
+    last_frame = frame;
+    if (engine.module() != ModuleKind::locomotion || !(next_phase < phase - 0.5f)) continue;
+    const Travel wrap_point = between(previous, now, (1 - phase) / (1 - phase + next_phase));
     if (++wraps > kSettleCycles) {
-      speed_sum += (now.ground_position - cycle_start.ground_position).norm() / cycle_time;
-      turn_sum += yaw * kDegrees / cycle_time;
+      const double cycle_time = wrap_point.time - cycle_start.time;
+      speed_sum += (wrap_point.position - cycle_start.position).norm() / cycle_time;
+      turn_sum += (wrap_point.yaw - cycle_start.yaw) * kDegrees / cycle_time;
     }
-    cycle_start = now;
-    cycle_time = 0;
-    yaw = 0;
+    cycle_start = wrap_point;
   }
   if (wraps == kSettleCycles + kMeasureCycles) {
     out.achieved_speed = speed_sum / kMeasureCycles;

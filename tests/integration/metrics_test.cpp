@@ -10,6 +10,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "../unit/engine_sets.h"
 #include "penmime/package.h"
 #include "penmime/pen_trace.h"
 #include "penmime/pipeline/blend_basis_fit.h"
@@ -85,6 +86,24 @@ TEST_F(StudioMetrics, LocomotionReachesTheRequestedSpeed) {
   EXPECT_LE(t.turn_rate.mean, 0.05);
   std::cout << "[ metrics ] speed error mean " << t.speed.mean << " max " << t.speed.max
             << ", turn-rate error mean " << t.turn_rate.mean << " max " << t.turn_rate.max << "\n";
+}
+
+// A pelvis that sways 12 degrees either way in a cycle turns at up to 75
+// deg/s within it: a cycle measured between whole frames, up to a sixtieth of
+// a second off, read up to 1.5 deg/s of turning the figure never did. Across
+// cycle lengths that fall between frames, the measure is the examples' own.
+TEST(TrackingMetric, MeasuresWholeCyclesOfASwayingPelvis) {
+  for (const float cycle : {0.93f, 1.07f, 1.21f}) {
+    SCOPED_TRACE("cycle " + std::to_string(cycle) + " s");
+    const MotionSet set = test::walker_set({{1.0f, -10, cycle, 12},
+                                            {1.0f, 10, cycle, 12},
+                                            {1.6f, -10, 0.8f * cycle, 12},
+                                            {1.6f, 10, 0.8f * cycle, 12}});
+    const TrackingErrors t = measure_tracking(set);
+    ASSERT_GE(t.points.size(), 4u);
+    for (const TrackingPoint& p : t.points)
+      EXPECT_NEAR(p.achieved_turn_rate, p.turn_rate, 0.1) << "at " << p.speed << " m/s";
+  }
 }
 
 // Examples labelled 1.5 times faster than they move: the grid asks for the

@@ -58,8 +58,10 @@ inline std::array<Leg, 2> walker_legs() {
 // One gait cycle walking at `speed` m/s (ground speed along the path) while
 // turning at `turn` degrees per second: right foot down at 0 and at the end,
 // left foot down half-way; legs swing sinusoidally.
+// `sway` degrees: the pelvis turns that far either way and back in a cycle,
+// as real capture's does (10-15 degrees in Bandai's walks).
 inline Example walker_cycle(const Skeleton& s, float speed, float turn, float cycle,
-                            const std::string& name) {
+                            const std::string& name, float sway = 0) {
   Example e;
   e.name = name;
   Clip& c = e.motion;
@@ -83,7 +85,8 @@ inline Example walker_cycle(const Skeleton& s, float speed, float turn, float cy
     auto rot = [&](int j) -> Eigen::Quaternionf& { return c.rotations[f * s.joint_count() + j]; };
     c.translations[f * s.joint_count()] = {ground.x(), 0.9f + 0.02f * std::cos(2 * phase),
                                            ground.y()};
-    rot(0) = Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitY());
+    rot(0) = Eigen::AngleAxisf(yaw + sway * std::numbers::pi_v<float> / 180 * std::sin(phase),
+                               Eigen::Vector3f::UnitY());
     const float swing = 0.25f + 0.1f * speed;
     for (int side = 0; side < 2; ++side) {
       const float p = phase + (side == 0 ? std::numbers::pi_v<float> : 0.0f);
@@ -105,7 +108,7 @@ inline Example walker_cycle(const Skeleton& s, float speed, float turn, float cy
 }
 
 struct WalkerSpec {
-  float speed, turn, cycle;
+  float speed, turn, cycle, sway = 0;
 };
 
 inline MotionSet walker_set(const std::vector<WalkerSpec>& specs, int joints = 12) {
@@ -122,7 +125,7 @@ inline MotionSet walker_set(const std::vector<WalkerSpec>& specs, int joints = 1
   std::vector<std::vector<float>> points;
   for (const WalkerSpec& w : specs) {
     m.examples.push_back(walker_cycle(set.skeleton, w.speed, w.turn, w.cycle,
-                                      "walk " + std::to_string(m.examples.size())));
+                                      "walk " + std::to_string(m.examples.size()), w.sway));
     points.push_back(m.examples.back().parameters);
   }
   m.basis = fit_blend_basis(points);

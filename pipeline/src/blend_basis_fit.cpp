@@ -1,12 +1,14 @@
 #include "penmime/pipeline/blend_basis_fit.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "penmime/blend_weights.h"
+#include "penmime/posture_layer.h"
 
 namespace penmime {
 namespace {
@@ -133,6 +135,54 @@ BlendBasis fit_blend_basis(const std::vector<std::vector<float>>& parameter_vect
   store(linear.transpose(), basis.linear);
   store(radial.transpose(), basis.radial);
   return basis;
+}
+
+namespace {
+
+// How far a posture dimension of the examples varies apart from their other
+// parameters: the spread of its residuals from the least-squares plane over
+// those (a run that leans more than a walk leans with its speed, not by
+// intent). Where the examples are no more than that plane needs, nothing is
+// left over.
+float spread_apart_from_others(const std::vector<std::vector<float>>& parameters,
+                               const std::vector<bool>& posture, size_t k) {
+  const size_t n = parameters.size();
+  size_t others = 0;
+  for (size_t c = 0; c < posture.size(); ++c) others += !posture[c];
+  Eigen::MatrixXd design(n, others + 1);
+  Eigen::VectorXd values(n);
+  for (size_t e = 0; e < n; ++e) {
+    int column = 0;
+    for (size_t c = 0; c < posture.size(); ++c)
+      if (!posture[c]) design(e, column++) = parameters[e][c];
+    design(e, column) = 1;
+    values(e) = parameters[e][k];
+  }
+  const Eigen::VectorXd residuals =
+      values - design * design.completeOrthogonalDecomposition().solve(values);
+  return static_cast<float>(residuals.maxCoeff() - residuals.minCoeff());
+}
+
+}  // namespace
+
+BlendBasis fit_module_basis(ModuleKind kind, const std::vector<std::vector<float>>& parameters) {
+  check_input(parameters);
+  const std::vector<Parameter>& names = module_parameters(kind);
+  std::vector<bool> posture(parameters.front().size(), false);
+  for (size_t k = 0; k < names.size() && k < posture.size(); ++k)
+    posture[k] = std::find(kPostureParameters.begin(), kPostureParameters.end(), names[k]) !=
+                 kPostureParameters.end();
+  std::vector<std::vector<float>> blended = parameters;
+  for (size_t k = 0; k < posture.size() && !layer_holds_posture(kind); ++k) {
+    if (!posture[k]) continue;
+    float lo = INFINITY, hi = -INFINITY;
+    for (const auto& v : parameters) lo = std::min(lo, v[k]), hi = std::max(hi, v[k]);
+    if (posture_spread_is_deliberate(names[k], hi - lo) &&
+        posture_spread_is_deliberate(names[k], spread_apart_from_others(parameters, posture, k)))
+      continue;
+    for (auto& v : blended) v[k] = 0.5f * (lo + hi);
+  }
+  return fit_blend_basis(blended);
 }
 
 }  // namespace penmime

@@ -131,7 +131,7 @@ class LeaveOneOut {
         others.push_back(e);
         parameters.push_back(module_.examples[e].parameters);
       }
-    const BlendBasis basis = fit_blend_basis(parameters);
+    const BlendBasis basis = fit_module_basis(module_.kind, parameters);
     std::vector<float> weights(others.size());
     blend_weights(basis, module_.examples[left_out].parameters.data(), weights.data());
     const int reference =

@@ -146,7 +146,7 @@ MotionSet assemble_motion_set(MotionSetDb& set, int64_t build_time) {
         !many.empty())
       throw SetEditError(many.front().message);
     try {
-      module.basis = fit_blend_basis(points);
+      module.basis = fit_module_basis(module.kind, points);
     } catch (const std::invalid_argument& e) {
       throw SetEditError("module " + std::string(module_name(module.kind)) + ": " + e.what());
     }

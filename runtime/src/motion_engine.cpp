@@ -29,8 +29,6 @@ constexpr int kMaxPieces = 64;
 // crosses them), and the rest renormalised. At an example's parameters every
 // other weight is 0, so the example is still reproduced exactly.
 constexpr float kDropWeight = 0.002f, kFullWeight = 0.01f;
-constexpr std::array<Parameter, 3> kPosture = {Parameter::tilt, Parameter::bend_stretch,
-                                               Parameter::duck};
 float sanitised(float value, float previous) {
   return std::isfinite(value) ? value : previous;
 }
@@ -54,27 +52,17 @@ bool has_blend_tracks(const Module& m, int joints) {
   return true;
 }
 
-// Standing holds a lean or a duck for as long as the pen does (DESIGN §7):
-// its examples lean in and out again within their loop, so the posture
-// layer does its posture over the upright blend.
-bool layer_holds_posture(const Module& m) {
-  return m.kind == ModuleKind::standing;
-}
-
-// The least spread of a posture dimension over a module's examples (tilt,
-// bend-stretch degrees; duck metres) that makes it deliberate: a capture
-// whose run leans 7 degrees by the way cannot lean a walk 20 degrees.
-constexpr std::array<float, 3> kDeliberateSpread{10, 10, 0.05f};
-
 // 1 where the posture layer does a dimension for this module: its examples
-// do not vary in it deliberately, or it is not one of the module's parameters.
+// do not vary in it deliberately (a spread of 1 / scale; a basis fitted by
+// the pipeline leaves such a dimension out with scale 0), or it is not one
+// of the module's parameters.
 std::array<float, 3> layer_coverage(const Module& m) {
   std::array<float, 3> out{1, 1, 1};
-  if (layer_holds_posture(m)) return out;
+  if (layer_holds_posture(m.kind)) return out;
   for (size_t k = 0; k < m.parameters.size() && k < m.basis.scale.size(); ++k)
-    for (size_t d = 0; d < kPosture.size(); ++d)
-      if (m.parameters[k] == kPosture[d] && m.basis.scale[k] != 0 &&
-          m.basis.scale[k] * kDeliberateSpread[d] <= 1)  // a spread of 1 / scale
+    for (size_t d = 0; d < kPostureParameters.size(); ++d)
+      if (m.parameters[k] == kPostureParameters[d] && m.basis.scale[k] != 0 &&
+          posture_spread_is_deliberate(kPostureParameters[d], 1 / m.basis.scale[k]))
         out[d] = 0;
   return out;
 }
@@ -176,8 +164,9 @@ void MotionEngine::State::update_weights(float dt) {
   const std::array<float, 3> layer = layer_coverage(*module);
   for (size_t k = 0; k < module->parameters.size(); ++k) {
     const Parameter d = module->parameters[k];
-    const auto posture = std::find(kPosture.begin(), kPosture.end(), d);
-    const bool layered = posture != kPosture.end() && layer[posture - kPosture.begin()] == 1;
+    const auto posture = std::find(kPostureParameters.begin(), kPostureParameters.end(), d);
+    const bool layered =
+        posture != kPostureParameters.end() && layer[posture - kPostureParameters.begin()] == 1;
     q[k] = layered ? 0.0f : p[static_cast<int>(d)];
   }
   blend_weights(module->basis, q, target.data());
@@ -342,7 +331,7 @@ PelvisBlend MotionEngine::State::blend_last_examples(Pose& out) {
 void MotionEngine::State::compose_output(float dt) {
   float duck = 0;
   if (options.posture_layer) {
-    const auto value = [&](int d) { return smoothed[static_cast<int>(kPosture[d])]; };
+    const auto value = [&](int d) { return smoothed[static_cast<int>(kPostureParameters[d])]; };
     const float tilt = current.layer[0] * std::clamp(value(0), -kMaxLeanDegrees, kMaxLeanDegrees);
     const float bend = current.layer[1] * std::clamp(value(1), -kMaxLeanDegrees, kMaxLeanDegrees);
     duck = current.layer[2] * std::clamp(value(2), 0.0f, kMaxDuckFraction * pelvis_height);

@@ -728,6 +728,48 @@ TEST(BlendWeights, IgnoresADimensionWithoutVariation) {
   EXPECT_EQ(a, b);
 }
 
+// Bandai's old-style walk, run and dash (speed, turning, tilt, bend, duck):
+// each leans and ducks as its speed goes, none by intent. The engine asks a
+// walk for posture 0 and leaves the lean to the posture layer; with those
+// dimensions in the basis, a walk asked for the dash's speed and turning
+// blended half the walk.
+TEST(BlendWeights, ModuleBasisLeavesOutPostureThatFollowsTheGait) {
+  const std::vector<std::vector<float>> examples{{0.569f, -1.105f, 7.621f, 22.777f, 0.043f},
+                                                 {2.044f, -0.543f, 14.360f, 17.617f, 0.057f},
+                                                 {3.553f, 3.862f, -3.358f, 27.913f, 0.063f}};
+  const BlendBasis basis = fit_module_basis(ModuleKind::locomotion, examples);
+  EXPECT_EQ(basis.scale[2], 0.0f);  // tilt spreads 17.7 degrees, all of it with speed and turning
+  EXPECT_EQ(basis.scale[3], 0.0f);
+  EXPECT_EQ(basis.scale[4], 0.0f);
+  for (size_t e = 0; e < examples.size(); ++e) {
+    const float upright[5] = {examples[e][0], examples[e][1], 0, 0, 0};
+    std::vector<float> w(examples.size());
+    blend_weights(basis, upright, w.data());
+    for (size_t i = 0; i < w.size(); ++i) EXPECT_NEAR(w[i], i == e ? 1.0f : 0.0f, 1e-4f) << e;
+  }
+  // Standing's posture is the layer's always, and its basis is left as it is.
+  EXPECT_NE(fit_module_basis(ModuleKind::standing, {{0, 0, 0}, {20, 0, 0}}).scale[0], 0.0f);
+}
+
+// A lean the examples choose, apart from their speed (walks leaning 20
+// degrees either way at one speed), stays in the basis; 5 degrees of lean
+// about a line through speed does not.
+TEST(BlendWeights, ModuleBasisKeepsPostureTheExamplesChoose) {
+  const BlendBasis chosen = fit_module_basis(
+      ModuleKind::locomotion,
+      {{1, 0, 0, 0, 0}, {2, 0, 0, 0, 0}, {1, 20, 0, 0, 0}, {1, 0, 20, 0, 0}, {1, 0, -20, 0, 0}});
+  EXPECT_NE(chosen.scale[2], 0.0f);
+  std::vector<std::vector<float>> by_the_way;
+  for (int i = 0; i < 8; ++i) {
+    const float speed = 0.5f + 0.4f * i;
+    by_the_way.push_back({speed, 0, 8 * speed + (i % 2 ? 2.5f : -2.5f), 0, 0.01f * i});
+  }
+  const BlendBasis incidental = fit_module_basis(ModuleKind::locomotion, by_the_way);
+  EXPECT_EQ(incidental.scale[2], 0.0f);  // 26 degrees overall, 5 apart from the speed
+  EXPECT_EQ(incidental.scale[4], 0.0f);  // 7 cm overall, all of it with the speed
+  EXPECT_NE(incidental.scale[0], 0.0f);
+}
+
 TEST(BlendWeights, RefusesDuplicateParameters) {
   try {
     fit_blend_basis({{0, 1}, {2, 3}, {4, 5}, {2, 3}});

@@ -7,9 +7,11 @@
 // blend put them.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <span>
 #include <vector>
 
+#include "penmime/motion_set.h"
 #include "penmime/pose.h"
 #include "penmime/skeleton.h"
 
@@ -18,6 +20,26 @@ namespace penmime {
 inline constexpr float kMaxLeanDegrees = 60.0f;  // requests beyond are clamped
 inline constexpr float kMaxDuckFraction = 0.5f;  // of the pelvis height, likewise
 inline constexpr int kMaxLeanJoints = 3;
+
+// The dimensions the layer can do, in the order the engine keeps them.
+inline constexpr std::array<Parameter, 3> kPostureParameters = {
+    Parameter::tilt, Parameter::bend_stretch, Parameter::duck};
+
+// Whether examples spread over `spread` in posture dimension `p` (tilt and
+// bend_stretch degrees, duck metres) vary in it deliberately: a capture whose
+// run leans 7 degrees by the way cannot lean a walk 20 degrees. Where they do
+// not, the posture layer does that dimension and the blend leaves it out.
+inline bool posture_spread_is_deliberate(Parameter p, float spread) {
+  constexpr float kDegrees = 10, kMetres = 0.05f;
+  return spread >= (p == Parameter::duck ? kMetres : kDegrees);
+}
+
+// Standing holds a lean or a duck for as long as the pen does (DESIGN §7):
+// its examples lean in and out again within their loop, so the posture
+// layer does its posture over the upright blend.
+inline bool layer_holds_posture(ModuleKind kind) {
+  return kind == ModuleKind::standing;
+}
 
 // The joints that lean: up to kMaxLeanJoints on the path from the pelvis to
 // the highest joint of `world` (a pose of the figure standing upright),

@@ -32,4 +32,14 @@ inline constexpr double kDuplicateDistance = 1e-6;
 // the exact fit impossible: the author removes one or changes a parameter.
 BlendBasis fit_blend_basis(const std::vector<std::vector<float>>& parameter_vectors);
 
+// The basis a module of `kind` blends its examples with: fit_blend_basis over
+// `parameters` (module_parameters(kind) order), with the posture dimensions
+// the posture layer does left out (posture_layer.h): those the examples do not
+// vary in deliberately, overall or apart from their other parameters (a run
+// that leans more than a walk). Kept in, a lean or a duck the examples happen
+// to have, which the engine asks for as 0, moved the weights of the other
+// dimensions: a Bandai walk asked for its dash's speed and turning blended
+// half the walk, and a walk asked to lean left blended the dash.
+BlendBasis fit_module_basis(ModuleKind kind, const std::vector<std::vector<float>>& parameters);
+
 }  // namespace penmime

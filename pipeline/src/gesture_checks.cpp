@@ -130,6 +130,7 @@ double along(const Eigen::Vector3f& from, const Eigen::Vector3f& to, const Eigen
 struct Judge {
   const GestureInstance& g;
   const Timeline& line;
+  const Timeline& untilted;  // the same trace with the pen held upright
   GestureOutcome out;
 
   void fail(std::string why) {
@@ -308,14 +309,17 @@ struct Judge {
              "did not stretch 3 degrees");
         break;
       case Family::lean_walk: {
+        // Against the same walk upright: a figure may walk leaning 15 degrees
+        // otherwise than it stands (Bandai's old style).
         const double side = g.tilt > 0 ? 1 : -1;
         const double from = g.event + 1.0, to = g.event_end;
         require(line.at(from).module == ModuleKind::locomotion, "not walking");
-        const double lean = line.spread(from, to,
-                                        [&](const FigureState& f) {
-                                          return side * (f.lean_right - rest.lean_right);
-                                        })
-                                .mean;
+        const double lean =
+            line.spread(from, to,
+                        [&](const FigureState& f) {
+                          return side * (f.lean_right - untilted.at(f.t).lean_right);
+                        })
+                .mean;
         require(lean >= 3, "did not lean while walking");
         break;
       }
@@ -384,10 +388,15 @@ GestureRun run_gesture(const MotionSet& set, std::span<const PenSample> samples,
   return run;
 }
 
-GestureOutcome judge_gesture(const GestureInstance& gesture, const GestureRun& run) {
+GestureOutcome judge_gesture(const MotionSet& set, const GestureInstance& gesture) {
+  const GestureRun run = run_gesture(set, gesture.samples);
   if (run.frames.empty()) return {false, "no frames", NAN};
-  const Timeline line(run);
-  Judge j{gesture, line, {}};
+  std::vector<PenSample> upright = gesture.samples;
+  for (PenSample& p : upright) p.tilt_x = p.tilt_y = 0;
+  const GestureRun untilted_run =
+      gesture.family == Family::lean_walk ? run_gesture(set, upright) : run;
+  const Timeline line(run), untilted(untilted_run);
+  Judge j{gesture, line, untilted, {}};
   j.judge();
   return j.out;
 }
@@ -407,7 +416,7 @@ std::vector<FamilyReport> run_families(const MotionSet& set, std::span<const Fam
     r.family = family;
     for (int i = 0; i < count; ++i) {
       const GestureInstance g = make_gesture(family, seed, i);
-      const GestureOutcome o = judge_gesture(g, run_gesture(set, g.samples));
+      const GestureOutcome o = judge_gesture(set, g);
       ++r.count;
       if (std::isfinite(o.latency)) r.latencies.push_back(o.latency);
       if (std::isfinite(o.height)) r.jump_heights.push_back({g.peak_pressure, o.height});

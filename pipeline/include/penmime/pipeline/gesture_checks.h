@@ -48,7 +48,9 @@ struct GestureOutcome {
   double height = NAN;   // a standing jump's: the pelvis's highest rise above rest, m
 };
 
-GestureOutcome judge_gesture(const GestureInstance& gesture, const GestureRun& run);
+// Replays the gesture on `set` (and, for a lean, the same trace with the pen
+// upright) and judges what the figure did.
+GestureOutcome judge_gesture(const MotionSet& set, const GestureInstance& gesture);
 
 struct FamilyReport {
   Family family = Family::start_walk;

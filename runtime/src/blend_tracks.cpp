@@ -15,6 +15,7 @@
 
 #include "cpu_clones.h"
 #include "penmime/root_correction.h"
+#include "penmime/timewarp.h"
 #include "quat_simd.h"
 
 namespace penmime {
@@ -208,7 +209,7 @@ void derive_example_frames(const Module& m, BlendTracks& tracks) {
     for (size_t f = 0; f < track.size(); f += 4) pelvis.add(track[f].pelvis_rotation);
   tracks.pelvis_reference = pelvis.result();
   tracks.frames.resize(tracks.roots.size());
-  tracks.mean_root.resize(tracks.roots.size());
+  tracks.segment_root.assign(tracks.roots.size(), std::vector<SegmentRoot>(segment_count(m)));
   for (size_t i = 0; i < tracks.roots.size(); ++i) {
     const std::vector<RootSample>& track = tracks.roots[i];
     const Example& e = m.examples[i];
@@ -224,7 +225,7 @@ void derive_example_frames(const Module& m, BlendTracks& tracks) {
       fill_row_root(tracks, e.motion, static_cast<int>(f), track[f],
                     &tracks.rows[i][f * tracks.layout.floats]);
     }
-    tracks.mean_root[i] = mean_root_motion(out, e.motion.duration());
+    tracks.segment_root[i] = segment_roots(m, e, out);
     // Each contact's frames: those near it (a frame's margin either way, in
     // double, so that no rounding leaves one out), each then tested exactly.
     const double last_frame = static_cast<double>(track.size()) - 1;
@@ -241,6 +242,7 @@ void derive_example_frames(const Module& m, BlendTracks& tracks) {
       }
     }
   }
+  tracks.fastest_speed = fastest_speed(tracks.segment_root);
 }
 
 BlendTracks make_blend_tracks(const MotionSet& set, const Module& m) {

@@ -37,7 +37,7 @@ bool has_blend_tracks(const Module& m, int joints) {
   const BlendTracks& t = m.blend_tracks;
   if (t.reference.size() != static_cast<size_t>(joints) || t.rows.size() != m.examples.size() ||
       t.roots.size() != m.examples.size() || t.frames.size() != m.examples.size() ||
-      t.mean_root.size() != m.examples.size() ||
+      t.segment_root.size() != m.examples.size() ||
       t.fixed_translation.size() != static_cast<size_t>(joints))
     return false;
   for (const JointRun& r : t.moving_translations)

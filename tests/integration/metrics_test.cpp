@@ -106,6 +106,26 @@ TEST(TrackingMetric, MeasuresWholeCyclesOfASwayingPelvis) {
   }
 }
 
+// Walks whose pelvis sways 12 degrees and whose second foot comes down at 40
+// or at 60 % of the cycle: a blend of them plays each half at the examples'
+// mean pace, so each example's half that turns one way counts longer than
+// its half that turns back. The correction that took the examples' means
+// over their whole cycles left the blend turning up to 1 deg/s off.
+TEST(TrackingMetric, TheRootCorrectionFollowsASwayingBlendPacedUnevenly) {
+  MotionSet set = test::walker_set(
+      {{1.0f, -10, 1.1f, 12}, {1.0f, 10, 1.1f, 12}, {1.6f, -10, 0.9f, 12}, {1.6f, 10, 0.9f, 12}});
+  Module& loco = set.modules.front();
+  for (size_t i = 0; i < loco.examples.size(); ++i) {
+    Example& e = loco.examples[i];
+    e.keyframes[1].time = static_cast<float>((i % 2 ? 0.4 : 0.6) * e.motion.duration());
+  }
+  prepare_blending(set);
+  const TrackingErrors t = measure_tracking(set);
+  ASSERT_GE(t.points.size(), 4u);
+  for (const TrackingPoint& p : t.points)
+    EXPECT_NEAR(p.achieved_turn_rate, p.turn_rate, 0.1) << "at " << p.speed << " m/s";
+}
+
 // Examples labelled 1.5 times faster than they move: the grid asks for the
 // labels; the blend alone moves at the real speeds, and the metric must say
 // so. The root correction takes the figure to the labels (within the

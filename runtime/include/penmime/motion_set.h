@@ -105,11 +105,13 @@ struct JointRun {
   int first = 0, count = 0;  // joints first .. first + count - 1
 };
 
-// An example's mean root motion over its whole clip, in its character frame
-// (x, z m/s; rad/s): what root_correction.h compares with a request.
-struct MeanRootMotion {
+// An example's root over one segment of its cycle (timewarp.h: knot s to
+// knot s + 1) at its own pace: its steps summed in its character frame over
+// the segment's duration (x, z m/s), its yaw change over it (rad/s), and the
+// duration (seconds). root_correction.h finds the blend's from these.
+struct SegmentRoot {
   Eigen::Vector2f velocity = Eigen::Vector2f::Zero();
-  float yaw_rate = 0;
+  float yaw_rate = 0, duration = 0;
 };
 
 // One frame of an example as an update reads it, besides its blend row:
@@ -150,7 +152,8 @@ struct BlendTracks {
   std::vector<std::vector<float>> rows;
   Eigen::Quaternionf pelvis_reference = Eigen::Quaternionf::Identity();  // in the character frame
   std::vector<std::vector<ExampleFrame>> frames;                         // per example: frame_count
-  std::vector<MeanRootMotion> mean_root;  // per example (root_correction.h)
+  std::vector<std::vector<SegmentRoot>> segment_root;                    // per example, per segment
+  float fastest_speed = 0;  // m/s: the fastest example's own mean speed over its cycle
 };
 
 struct Module {

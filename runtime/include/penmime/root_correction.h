@@ -2,11 +2,17 @@
 // Correcting the blend's root velocity toward what the module's parameters
 // ask (DESIGN §6, Root). A blend of real takes does not travel exactly at the
 // requested speed and turning rate: the examples' chords point different
-// ways, their posture differs from the request, weights leave their hull. Over
-// a cycle at fixed weights the blended root moves at the weighted mean of the
-// examples' own mean motions (MeanRootMotion), so the correction compares
-// that mean with the request and adjusts every step of the cycle alike: the
-// gait's own sway within the cycle is kept, its mean is moved.
+// ways, their posture differs from the request, weights leave their hull. In
+// a cycle at fixed weights the blend plays each segment s (timewarp.h) in
+// D_s = sum_i w_i d_is seconds, while example i moves at its own pace over
+// its d_is seconds of that segment (v_is, SegmentRoot): so the blended root
+// moves, per second of the cycle,
+//   sum_s D_s sum_i w_i v_is  /  sum_s D_s,
+// and the correction compares that mean with the request and adjusts every
+// step of the cycle alike: the gait's own sway within the cycle is kept, its
+// mean is moved. (A pelvis that sways 12 degrees either way turns 20 degrees
+// one way in one half-cycle and back in the other: a mean over the whole
+// cycle missed that the blend paces the halves apart, by up to 1 deg/s.)
 //   locomotion      velocity scaled to the requested speed (within 0.5-2x,
 //                   at most the fastest example's),
 //                   its mean turned straight ahead, the yaw rate offset to
@@ -24,8 +30,13 @@
 
 namespace penmime {
 
-// MeanRootMotion of an example's frames: its in-frame root steps summed, over its duration.
-MeanRootMotion mean_root_motion(std::span<const ExampleFrame> frames, double duration);
+// The SegmentRoot of each segment of `example` of `module`, from its frames:
+// its root steps from frame to frame, as an update adds them up.
+std::vector<SegmentRoot> segment_roots(const Module& module, const Example& example,
+                                       const std::vector<ExampleFrame>& frames);
+// The fastest example's own mean speed over its cycle (m/s), from every
+// example's segment_roots: locomotion is never corrected beyond it.
+float fastest_speed(const std::vector<std::vector<SegmentRoot>>& segment_root);
 
 struct RootCorrection {
   float speed_scale = 1;

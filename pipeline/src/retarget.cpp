@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "penmime/forward_kinematics.h"
@@ -38,8 +39,12 @@ int toe_tip(const Skeleton& s, int toe) {
   return end >= 0 && s.parents[end] == toe && s.rest_offsets[end].norm() > 1e-6f ? end : toe;
 }
 
-int contact_joint(const Leg& leg) {
-  return leg.toe >= 0 ? leg.toe : leg.ankle;
+// The point of foot `side` that leaves the ground last: the toe tip, or
+// for a foot without toes its ankle's point profile.toe_in_ankle.
+Eigen::Vector3f contact_point(const Transforms& world, const RetargetProfile& p, int side) {
+  const Leg& leg = p.legs[side];
+  return leg.toe >= 0 ? at(world, leg.toe)
+                      : Eigen::Vector3f(world[leg.ankle] * p.toe_in_ankle[side]);
 }
 
 // Sets `joint`'s local translation so that it sits at world point `p`.
@@ -106,6 +111,7 @@ void choose_base(const Clip& clip, RetargetProfile& p) {
   for (int f = 0; f < clip.frame_count; f += step) {
     frame_pose(clip, f, pose);
     fk(clip.skeleton, pose, world);
+    attach_ankles(p, pose, world);                         // as every retargeted frame has them
     const float score = standing_score(p, world) - 1e-3f;  // the rest pose wins a tie
     if (score > best) {
       best = score;
@@ -197,6 +203,17 @@ float percentile(std::vector<float> v, double q) {
   return v[k];
 }
 
+// The toe sits below the ankle as the standing base pose has it, so that
+// a flat foot is planted at heel and toe alike.
+void find_planted_contact(RetargetProfile& p) {
+  Transforms world;
+  fk(p.skeleton, p.base, world);
+  float drop = 0;
+  for (int side = 0; side < 2; ++side)
+    drop += 0.5f * (at(world, p.legs[side].ankle).y() - contact_point(world, p, side).y());
+  p.planted_contact = p.planted_ankle - drop;
+}
+
 void measure_planted_heights(const Clip& clip, RetargetProfile& p) {
   Pose pose;
   pose.resize(clip.joint_count(), clip.has_scales());
@@ -207,14 +224,35 @@ void measure_planted_heights(const Clip& clip, RetargetProfile& p) {
     fk(clip.skeleton, pose, world);
     for (const Leg& leg : p.legs) ankle.push_back(at(world, leg.ankle).y());
   }
-  // The toe sits below the ankle as the standing base pose has it, so that
-  // a flat foot is planted at heel and toe alike.
   p.planted_ankle = percentile(ankle, 0.05);
-  fk(p.skeleton, p.base, world);
-  float drop = 0;
-  for (const Leg& leg : p.legs)
-    drop += 0.5f * (at(world, leg.ankle).y() - at(world, contact_joint(leg)).y());
-  p.planted_contact = p.planted_ankle - drop;
+  find_planted_contact(p);
+}
+
+// The ground length of the feet, ankle to toe tip in the reference pose
+// (zero for feet without toes).
+float foot_length(const RetargetProfile& p) {
+  Transforms world;
+  fk(p.skeleton, p.reference, world);
+  float length = 0;
+  for (int side = 0; side < 2; ++side) {
+    const Eigen::Vector3f foot = contact_point(world, p, side) - at(world, p.legs[side].ankle);
+    length += 0.5f * std::hypot(foot.x(), foot.z());
+  }
+  return length;
+}
+
+// `to` with a toe for each foot that has none (the robot's): level with its
+// ankle in the reference pose, straight ahead, as far as the source's toes
+// are from its ankles, scaled. A foot that rolls onto its toes in the source
+// then rolls about that point, its ankle rising with the source's.
+RetargetProfile with_toes_of(RetargetProfile to, const RetargetProfile& from) {
+  const float length = to.leg_length / from.leg_length * foot_length(from);
+  for (int side = 0; side < 2; ++side)
+    if (to.legs[side].toe < 0)
+      to.toe_in_ankle[side] =
+          to.reference_world[to.legs[side].ankle].conjugate() * Eigen::Vector3f(0, 0, length);
+  find_planted_contact(to);
+  return to;
 }
 
 // Spine joint k of n on the chain pelvis (0) .. chest (n + 1) of the other map.
@@ -237,13 +275,14 @@ float planted_height(const RetargetProfile& p, Pivot pivot) {
   return pivot == Pivot::toe ? p.planted_contact : p.planted_ankle;
 }
 
-int pivot_joint(const Leg& leg, Pivot pivot) {
-  return pivot == Pivot::toe ? contact_joint(leg) : leg.ankle;
+Eigen::Vector3f pivot_point(const Transforms& world, const RetargetProfile& p, int side,
+                            Pivot pivot) {
+  return pivot == Pivot::toe ? contact_point(world, p, side) : at(world, p.legs[side].ankle);
 }
 
-Pivot pivot_of(const Transforms& world, const Leg& leg, const RetargetProfile& p) {
-  const float heel = at(world, leg.ankle).y() - p.planted_ankle;
-  const float toe = at(world, contact_joint(leg)).y() - p.planted_contact;
+Pivot pivot_of(const Transforms& world, const RetargetProfile& p, int side) {
+  const float heel = at(world, p.legs[side].ankle).y() - p.planted_ankle;
+  const float toe = contact_point(world, p, side).y() - p.planted_contact;
   // Flat on the ground, the heel: the toe carries the foot only once the heel is clearly up.
   return toe + kClearlyUp < heel ? Pivot::toe : Pivot::ankle;
 }
@@ -257,6 +296,19 @@ std::array<std::vector<bool>, 2> planted_frames(const Clip& clip, const Retarget
   return out;
 }
 
+Eigen::Vector3f hip_centre(const Transforms& world, const RetargetProfile& p) {
+  return 0.5f * (at(world, p.legs[0].hip) + at(world, p.legs[1].hip));
+}
+
+// A point of the source's figure on the target's: scaled by the leg ratio,
+// its height measured from the planted ankles of each.
+Eigen::Vector3f scaled(const Eigen::Vector3f& source, const RetargetProfile& from,
+                       const RetargetProfile& to, float ratio) {
+  Eigen::Vector3f out = ratio * source;
+  out.y() = ratio * (source.y() - from.planted_ankle) + to.planted_ankle;
+  return out;
+}
+
 // A foot's correction of the IK goal, carried from frame to frame.
 struct FootState {
   Eigen::Vector3f offset = Eigen::Vector3f::Zero();
@@ -266,6 +318,20 @@ struct FootState {
 
 // How long a foot's correction takes to fade once the foot lifts.
 constexpr double kFadeSeconds = 0.15;
+
+// The most the pelvis comes down for the planted feet, per leg length.
+constexpr float kMostDrop = 0.1f;
+
+// How far `leg`'s hip must come straight down for the ankle to reach `goal`
+// (a leg just short of straight, as far as the IK bends it); 0 when it does.
+float drop_to_reach(const Transforms& world, const Leg& leg, const Eigen::Vector3f& goal) {
+  const Eigen::Vector3f hip = at(world, leg.hip), knee = at(world, leg.knee);
+  const float reach = (1 - 1e-3f) * ((knee - hip).norm() + (at(world, leg.ankle) - knee).norm());
+  const Eigen::Vector3f v = hip - goal;
+  const float across = std::hypot(v.x(), v.z());
+  if (across >= reach) return v.y();
+  return std::max(0.0f, v.y() - std::sqrt(reach * reach - across * across));
+}
 
 }  // namespace
 
@@ -322,19 +388,143 @@ std::vector<std::pair<int, int>> mapped_joints(const RoleMap& to, const RoleMap&
   return out;
 }
 
-Clip retarget_clip(const Clip& source, const RetargetProfile& from, const RetargetProfile& to,
+namespace {
+
+// Where the ankle of a straight leg can be with its toe tip at `toe`: the
+// point of the circle where the sphere the leg reaches meets the sphere of the
+// foot's length about the toe nearest `near`; as near the toe as it gets
+// when they do not meet; none when the toe is too near the hip.
+std::optional<Eigen::Vector3f> ankle_on_toe(const Transforms& world, const RetargetProfile& p,
+                                            int side, const Eigen::Vector3f& toe,
+                                            const Eigen::Vector3f& near) {
+  const Leg& leg = p.legs[side];
+  const Eigen::Vector3f hip = at(world, leg.hip), knee = at(world, leg.knee),
+                        ankle = at(world, leg.ankle);
+  const float reach = (1 - 1e-3f) * ((knee - hip).norm() + (ankle - knee).norm());
+  const float foot = (contact_point(world, p, side) - ankle).norm();
+  const Eigen::Vector3f axis = toe - hip;
+  const float d = axis.norm();
+  if (d < 1e-6f || d < std::abs(reach - foot)) return std::nullopt;
+  if (d >= reach + foot) return hip + reach * axis / d;  // leg and foot in line, toward the toe
+  const Eigen::Vector3f n = axis / d;
+  const float a = (reach * reach - foot * foot + d * d) / (2 * d);
+  const Eigen::Vector3f centre = hip + a * n;
+  Eigen::Vector3f out = near - centre;
+  out -= out.dot(n) * n;
+  if (out.norm() < 1e-6f) return std::nullopt;
+  return centre + std::sqrt(std::max(0.0f, reach * reach - a * a)) * out.normalized();
+}
+
+// Turns foot `side` about its ankle until its toe tip points at `toe`.
+void turn_foot_onto(const Skeleton& s, const RetargetProfile& p, int side,
+                    const Eigen::Vector3f& toe, Pose& pose, Transforms& world) {
+  const int ankle = p.legs[side].ankle, parent = s.parents[ankle];
+  const Eigen::Vector3f a = at(world, ankle);
+  const Eigen::Quaternionf swing =
+      Eigen::Quaternionf::FromTwoVectors(contact_point(world, p, side) - a, toe - a);
+  const Eigen::Quaternionf now(world[ankle].linear());
+  const Eigen::Quaternionf above =
+      parent < 0 ? Eigen::Quaternionf::Identity() : Eigen::Quaternionf(world[parent].linear());
+  pose.rotations[ankle] = (above.conjugate() * swing * now).normalized();
+  fk(s, pose, world);
+  attach_ankles(p, pose, world);
+}
+
+// What the legs of every frame are solved with.
+struct Legs {
+  const RetargetProfile &from, &to;
+  float ratio;
+  std::array<std::vector<int>, 2> below_hip;
+  float fade;  // the share of a lifted foot's correction left after a frame
+};
+
+// Puts the target's ankles where the source's are, through the leg IK;
+// `planted` feet (as the source's are in this frame) keep their heel or toe
+// where the source's stays. Returns how far the pelvis must come down for the
+// planted legs to reach their goals (0: they do).
+float solve_legs(const Legs& legs, const Transforms& sw, const std::array<bool, 2>& planted,
+                 const Eigen::Vector3f& bend, std::array<FootState, 2>& feet, Pose& tp,
+                 Transforms& tw) {
+  const RetargetProfile &from = legs.from, &to = legs.to;
+  const Skeleton& ts = to.skeleton;
+  float drop = 0;
+  for (int side = 0; side < 2; ++side) {
+    const Leg& leg = to.legs[side];
+    // The ankle where the source's is from its own hip, scaled (hips far
+    // apart, like the robot's, keep their feet under them), at the scaled
+    // height above the ground.
+    const Leg& source_leg = from.legs[side];
+    Eigen::Vector3f goal =
+        at(tw, leg.hip) + legs.ratio * (at(sw, source_leg.ankle) - at(sw, source_leg.hip));
+    goal.y() = scaled(at(sw, source_leg.ankle), from, to, legs.ratio).y();
+    FootState& foot = feet[side];
+    const Eigen::Quaternionf ankle = tp.rotations[leg.ankle];
+    const auto solve = [&](const Eigen::Vector3f& target) {
+      solve_leg_ik(ts, leg, legs.below_hip[side], target, bend, tp, tw);
+      if (to.detached_ankle[side]) {  // its world rotation does not hang on the hip and knee
+        tp.rotations[leg.ankle] = ankle;
+        fk(ts, tp, tw);
+        attach_ankles(to, tp, tw);
+      }
+    };
+    solve(goal + foot.offset);
+    if (!planted[side]) {
+      foot.pivot = Pivot::none;
+      foot.offset *= legs.fade;
+      continue;
+    }
+    // The planted point of the source's foot (heel or toe) is where the
+    // target's must be: at its scaled height, and moving only as far as the
+    // source's (scaled) since the last frame.
+    const Pivot pivot = pivot_of(sw, from, side);
+    const Eigen::Vector3f source_point = pivot_point(sw, from, side, pivot),
+                          now = pivot_point(tw, to, side, pivot);
+    Eigen::Vector3f wanted = now;
+    if (foot.pivot == pivot)
+      wanted = foot.target_point + legs.ratio * (source_point - foot.source_point);
+    wanted.y() =
+        planted_height(to, pivot) + legs.ratio * (source_point.y() - planted_height(from, pivot));
+    foot.offset += wanted - now;
+    solve(goal + foot.offset);
+    if (pivot == Pivot::toe && drop_to_reach(tw, leg, goal + foot.offset) > 0) {
+      // The leg cannot reach the ankle the toe wants at the source's foot
+      // angle (another foot shape): the foot rises further onto its toe.
+      if (const std::optional<Eigen::Vector3f> ankle_at =
+              ankle_on_toe(tw, to, side, wanted, goal + foot.offset)) {
+        solve(*ankle_at);
+        turn_foot_onto(ts, to, side, wanted, tp, tw);
+        foot.offset = *ankle_at - goal;
+      }
+    }
+    foot.pivot = pivot;
+    foot.target_point = wanted;
+    foot.source_point = source_point;
+    // A toe out of reach follows the leg (it leaves the ground a frame early,
+    // as the source's push-off ends); a heel out of reach brings the pelvis down.
+    if (pivot == Pivot::ankle) drop = std::max(drop, drop_to_reach(tw, leg, goal + foot.offset));
+  }
+  return std::min(drop, kMostDrop * to.leg_length);
+}
+
+}  // namespace
+
+Clip retarget_clip(const Clip& source, const RetargetProfile& from, const RetargetProfile& target,
                    bool keep_contacts) {
+  const RetargetProfile to = with_toes_of(target, from);
   const Skeleton& ts = to.skeleton;
   Clip out;
   out.name = source.name;
   out.skeleton = ts;
   out.frame_time = source.frame_time;
   out.allocate(source.frame_count, !to.base.scales.empty());
-  const float ratio = to.leg_length / from.leg_length;
+  Legs legs{from,
+            to,
+            to.leg_length / from.leg_length,
+            {},
+            std::max(0.0f, 1.0f - float(source.frame_time / kFadeSeconds))};
   std::vector<int> partner(ts.joint_count(), -1);
   for (const auto& [t, s] : mapped_joints(to.roles, from.roles)) partner[t] = s;
-  std::array<std::vector<int>, 2> below_hip;
-  for (int side = 0; side < 2; ++side) below_hip[side] = descendants(ts, to.legs[side].hip);
+  for (int side = 0; side < 2; ++side) legs.below_hip[side] = descendants(ts, to.legs[side].hip);
 
   const std::array<std::vector<bool>, 2> planted = planted_frames(source, from);
   std::array<FootState, 2> feet;
@@ -359,7 +549,11 @@ Clip retarget_clip(const Clip& source, const RetargetProfile& from, const Retarg
       tp.rotations[j] = (above.conjugate() * tq[j]).normalized();
     }
     fk(ts, tp, tw);
-    place(ts, to.roles.pelvis, ratio * at(sw, from.roles.pelvis), tp, tw);
+    // The legs carry the body at the hips: the point between them goes where
+    // the source's does, scaled; the pelvis sits where the target's skeleton
+    // has it relative to them (the robot's 10 cm above, the studio's 6 cm below).
+    const Eigen::Vector3f hips = scaled(hip_centre(sw, from), from, to, legs.ratio);
+    place(ts, to.roles.pelvis, at(tw, to.roles.pelvis) + hips - hip_centre(tw, to), tp, tw);
     fk(ts, tp, tw);
     attach_ankles(to, tp, tw);
 
@@ -368,43 +562,22 @@ Clip retarget_clip(const Clip& source, const RetargetProfile& from, const Retarg
     Eigen::Vector3f facing = turn * Eigen::Vector3f::UnitZ();
     facing.y() = 0;
     const Eigen::Vector3f bend = facing.normalized().cross(Eigen::Vector3f::UnitY());
-    for (int side = 0; side < 2; ++side) {
-      const Leg& leg = to.legs[side];
-      const Eigen::Vector3f a = at(sw, from.legs[side].ankle);
-      Eigen::Vector3f goal = ratio * a;
-      goal.y() = ratio * (a.y() - from.planted_ankle) + to.planted_ankle;
-      FootState& foot = feet[side];
-      const Eigen::Quaternionf ankle = tp.rotations[leg.ankle];
-      const auto solve = [&](const Eigen::Vector3f& target) {
-        solve_leg_ik(ts, leg, below_hip[side], target, bend, tp, tw);
-        if (to.detached_ankle[side]) {  // its world rotation does not hang on the hip and knee
-          tp.rotations[leg.ankle] = ankle;
-          fk(ts, tp, tw);
-          attach_ankles(to, tp, tw);
-        }
-      };
-      solve(goal + foot.offset);
-      if (!keep_contacts || !planted[side][f]) {
-        foot.pivot = Pivot::none;
-        foot.offset *= std::max(0.0f, 1.0f - float(source.frame_time / kFadeSeconds));
-        continue;
-      }
-      // The planted point of the source's foot (heel or toe) is where the
-      // target's must be: at its scaled height, and moving only as far as the
-      // source's (scaled) since the last frame.
-      const Pivot pivot = pivot_of(sw, from.legs[side], from);
-      const int sj = pivot_joint(from.legs[side], pivot), tj = pivot_joint(leg, pivot);
-      const Eigen::Vector3f source_point = at(sw, sj), now = at(tw, tj);
-      Eigen::Vector3f wanted = now;
-      if (foot.pivot == pivot)
-        wanted = foot.target_point + ratio * (source_point - foot.source_point);
-      wanted.y() =
-          planted_height(to, pivot) + ratio * (source_point.y() - planted_height(from, pivot));
-      foot.offset += wanted - now;
-      solve(goal + foot.offset);
-      foot.pivot = pivot;
-      foot.target_point = wanted;
-      foot.source_point = source_point;
+    const std::array<bool, 2> planted_now{keep_contacts && planted[0][f],
+                                          keep_contacts && planted[1][f]};
+    // A planted leg the scaled source stretches beyond the target's reach
+    // (the source's pelvis rolls, and wide hips rise further) brings the
+    // pelvis down until it reaches: the feet stay on the ground.
+    const Pose transferred = tp;
+    const std::array<FootState, 2> before = feet;
+    if (const float drop = solve_legs(legs, sw, planted_now, bend, feet, tp, tw); drop > 0) {
+      tp = transferred;
+      feet = before;
+      fk(ts, tp, tw);
+      attach_ankles(to, tp, tw);
+      place(ts, to.roles.pelvis, at(tw, to.roles.pelvis) - drop * Eigen::Vector3f::UnitY(), tp, tw);
+      fk(ts, tp, tw);
+      attach_ankles(to, tp, tw);
+      solve_legs(legs, sw, planted_now, bend, feet, tp, tw);
     }
     const size_t row = static_cast<size_t>(f) * ts.joint_count();
     std::copy(tp.rotations.begin(), tp.rotations.end(), out.rotations.begin() + row);
@@ -455,17 +628,17 @@ ContactFigures contact_figures(const std::vector<Transforms>& frames, const Reta
     double path = 0;
     Pivot last = Pivot::none;
     for (int f = k.first_frame; f <= k.last_frame; ++f) {
-      const Pivot pivot = pivot_of(source[f], ps.legs[side], ps);
-      const int j = pivot_joint(p.legs[side], pivot);
+      const Pivot pivot = pivot_of(source[f], ps, side);
+      const Eigen::Vector3f point = pivot_point(frames[f], p, side, pivot);
       const float source_height =
-          at(source[f], pivot_joint(ps.legs[side], pivot)).y() - planted_height(ps, pivot);
+          pivot_point(source[f], ps, side, pivot).y() - planted_height(ps, pivot);
       if (source_height <= 0.01f) {
         ++c.planted_frames;
-        c.height_max = std::max(c.height_max,
-                                100.0 * std::abs(at(frames[f], j).y() - planted_height(p, pivot)));
+        c.height_max =
+            std::max(c.height_max, 100.0 * std::abs(point.y() - planted_height(p, pivot)));
       }
       if (pivot == last) {
-        const Eigen::Vector3f d = at(frames[f], j) - at(frames[f - 1], j);
+        const Eigen::Vector3f d = point - pivot_point(frames[f - 1], p, side, pivot);
         path += std::hypot(d.x(), d.z());
       }
       last = pivot;
@@ -484,7 +657,8 @@ double mean(const std::vector<double>& v) {
 }  // namespace
 
 RetargetQuality measure_retarget(const Clip& source, const Clip& result,
-                                 const RetargetProfile& from, const RetargetProfile& to) {
+                                 const RetargetProfile& from, const RetargetProfile& target) {
+  const RetargetProfile to = with_toes_of(target, from);
   RetargetQuality q;
   q.leg_ratio = to.leg_length / from.leg_length;
   const std::vector<Transforms> sf = all_frames(source), tf = all_frames(result);
@@ -511,7 +685,8 @@ RetargetQuality measure_retarget(const Clip& source, const Clip& result,
     q.frames_with_changed_bones += changed;
   }
   for (size_t f = 0; f < tf.size(); ++f) {
-    const double hs = at(sf[f], from.roles.pelvis).y(), ht = at(tf[f], to.roles.pelvis).y();
+    const double hs = hip_centre(sf[f], from).y() - from.planted_ankle,
+                 ht = hip_centre(tf[f], to).y() - to.planted_ankle;
     if (hs > 1e-3)
       q.pelvis_height_error_percent_max =
           std::max(q.pelvis_height_error_percent_max, 100 * std::abs(ht / (q.leg_ratio * hs) - 1));

@@ -8,10 +8,14 @@
 // (or Bandai's all-zero rest, which is no pose at all) meet in the same place.
 // A mapped joint's world rotation is carried over as its change from the
 // reference (rotations transferred in each joint's rest frame); unmapped
-// joints keep the target's own local rotation; the pelvis travels the
-// source's path scaled by the ratio of leg lengths (so do jump heights); the
-// ankles follow the source's, scaled, through the leg IK (runtime/leg_ik.h),
-// which keeps the planted feet on the ground. Only rotations and the pelvis
+// joints keep the target's own local rotation. The body is carried where the
+// legs carry it: the point between the hips travels the source's path scaled
+// by the ratio of leg lengths (so do jump heights), heights measured from
+// each skeleton's planted ankles; each ankle follows the source's as seen
+// from its own hip, scaled (wide hips keep their feet under them), through
+// the leg IK (runtime/leg_ik.h), which keeps the planted feet on the ground.
+// A foot without toes (the robot's) rolls about a point as far ahead of its
+// ankle as the source's toes are, scaled. Only rotations and the pelvis
 // translation change: the target's bone lengths never do.
 
 #include <array>
@@ -35,8 +39,11 @@ struct RetargetProfile {
   std::array<bool, 2> detached_ankle{};        // the ankle does not descend from the knee
   float leg_length = 0;                        // hip-knee + knee-ankle, mean of both legs, metres
   float planted_ankle = 0;    // ankle height when planted (5th percentile over the clip)
-  float planted_contact = 0;  // the same for the contact joint (toe tip, else ankle)
-  std::string base_source;    // "rest pose" or "frame N of CLIP"
+  float planted_contact = 0;  // the same for the contact point (toe tip, else toe_in_ankle)
+  // Per leg without a toe: the point of its ankle's frame that stands for the
+  // toe tip (zero here; a retarget gives it the source's foot length, scaled).
+  std::array<Eigen::Vector3f, 2> toe_in_ankle{Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
+  std::string base_source;  // "rest pose" or "frame N of CLIP"
 };
 
 // The profile of `clip`'s skeleton, from the clip (DESIGN §2 world frame).
@@ -67,7 +74,10 @@ struct RetargetQuality {
   // Its ground path over each contact while it stays the planted point, cm.
   double slide_cm_mean = 0, slide_cm_max = 0, source_slide_cm_mean = 0;
   int frames_with_changed_bones = 0;  // any bone below the pelvis (and the shins) off by > 0.1 mm
-  double pelvis_height_error_percent_max = 0;  // |h_target / (ratio * h_source) - 1|
+  // The pelvis's height where the legs carry it (between the hips) above the
+  // planted ankles, h: max |h_target / (ratio * h_source) - 1|, percent. (The
+  // pelvis joint itself sits above or below the hips as each skeleton has it.)
+  double pelvis_height_error_percent_max = 0;
 };
 
 RetargetQuality measure_retarget(const Clip& source, const Clip& result,

@@ -1,6 +1,7 @@
 #include "penmime/pipeline/body_root.h"
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 
 #include "penmime/pipeline/joint_naming.h"
@@ -17,18 +18,6 @@ std::vector<int> chain_to_root(const Skeleton& s, int joint) {
   for (int j = joint; j >= 0; j = s.parents[j]) chain.push_back(j);
   std::reverse(chain.begin(), chain.end());
   return chain;
-}
-
-// The lowest joint that is an ancestor of (or one of) all `joints`.
-int lowest_common_ancestor(const Skeleton& s, const std::vector<int>& joints) {
-  std::vector<int> common = chain_to_root(s, joints.front());
-  for (int j : joints) {
-    const std::vector<int> chain = chain_to_root(s, j);
-    size_t n = 0;
-    while (n < common.size() && n < chain.size() && common[n] == chain[n]) ++n;
-    common.resize(n);
-  }
-  return common.empty() ? 0 : common.back();
 }
 
 bool in_leg(const Skeleton& s, int joint, const std::array<Leg, 2>& legs) {
@@ -55,6 +44,19 @@ std::string leg_names(const Skeleton& s, const Leg& leg) {
 }
 
 }  // namespace
+
+int lowest_common_ancestor(const Skeleton& s, const std::vector<int>& joints) {
+  std::optional<std::vector<int>> common;
+  for (int j : joints) {
+    if (j < 0) continue;
+    const std::vector<int> chain = chain_to_root(s, j);
+    if (!common) common = chain;
+    size_t n = 0;
+    while (n < common->size() && n < chain.size() && (*common)[n] == chain[n]) ++n;
+    common->resize(n);
+  }
+  return common && !common->empty() ? common->back() : -1;
+}
 
 BodyRoot find_body_root(const Skeleton& s) {
   std::array<Leg, 2> legs;

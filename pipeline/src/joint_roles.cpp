@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "penmime/pipeline/body_root.h"
 #include "penmime/pipeline/joint_naming.h"
 
 namespace penmime {
@@ -58,14 +59,6 @@ Limb limb_of(const std::string& name) {
   if (has(n, "arm")) return Limb::shoulder;
   if (has(n, "wrist") || has(n, "hand")) return Limb::wrist;
   return Limb::none;
-}
-
-int common_ancestor(const Skeleton& s, int a, int b) {
-  if (a < 0) return b;
-  if (b < 0) return a;
-  for (int j = a; j >= 0; j = s.parents[j])
-    if (j == b || descends_from(s, b, j)) return j;
-  return -1;
 }
 
 // The first candidate below `above` (the chain's previous joint), else the first.
@@ -151,7 +144,7 @@ bool legs_by_hierarchy(const Skeleton& s, std::span<const Eigen::Vector3f> p, Fo
   std::sort(leaves.begin(), leaves.end(), [&](int a, int b) { return p[a].y() < p[b].y(); });
   for (size_t a = 0; a < leaves.size(); ++a)
     for (size_t b = a + 1; b < leaves.size(); ++b) {
-      const int pelvis = common_ancestor(s, leaves[a], leaves[b]);
+      const int pelvis = lowest_common_ancestor(s, {leaves[a], leaves[b]});
       std::array<std::vector<int>, 2> chains;
       for (int k = 0; k < 2; ++k)
         for (int j = k == 0 ? leaves[a] : leaves[b]; j != pelvis; j = s.parents[j])
@@ -227,7 +220,7 @@ void center_by_name(const Skeleton& s, RoleMap& r) {
   const int arm_l = L.clavicle >= 0 ? L.clavicle : L.shoulder;
   const int arm_r = R.clavicle >= 0 ? R.clavicle : R.shoulder;
   if (arm_l >= 0 && arm_r >= 0)
-    r.chest = common_ancestor(s, arm_l, arm_r);
+    r.chest = lowest_common_ancestor(s, {arm_l, arm_r});
   else if (r.neck >= 0)
     r.chest = s.parents[r.neck];
   else if (r.head >= 0)
@@ -237,12 +230,13 @@ void center_by_name(const Skeleton& s, RoleMap& r) {
       if (s.parents[j] >= 0 && s.parents[s.parents[j]] == r.chest) r.neck = s.parents[j];
 }
 
-// The pelvis: the highest joint whose subtree holds both legs and the chest
-// (DESIGN §3, body root); the spine runs from it to the chest.
+// The pelvis: the lowest joint whose subtree holds both thighs and the chest,
+// the body root's rule (body_root.h) on the joints whose rotations it carries
+// (an IK rig's feet, which the body root holds too, hang elsewhere); the
+// spine runs from it to the chest.
 void pelvis_and_spine(const Skeleton& s, RoleMap& r) {
   if (r.pelvis < 0)
-    r.pelvis =
-        common_ancestor(s, common_ancestor(s, r.sides[0].upper_leg, r.sides[1].upper_leg), r.chest);
+    r.pelvis = lowest_common_ancestor(s, {r.sides[0].upper_leg, r.sides[1].upper_leg, r.chest});
   r.spine.clear();
   if (r.chest < 0 || r.pelvis < 0 || !descends_from(s, r.chest, r.pelvis)) return;
   for (int j = s.parents[r.chest]; j != r.pelvis; j = s.parents[j])

@@ -5,6 +5,7 @@
 // frame, the log's `root` and the metrics follow it.
 
 #include <string>
+#include <vector>
 
 #include "penmime/clip.h"
 #include "penmime/skeleton.h"
@@ -15,6 +16,11 @@ struct BodyRoot {
   int joint = 0;
   std::string reason;  // which joints decided it, for `penmime inspect`
 };
+
+// The lowest joint that is one of `joints` or above each of them (the rule
+// of the body root, and of the pelvis of a joint map); joints of -1 are left
+// out; -1 when none is left.
+int lowest_common_ancestor(const Skeleton& skeleton, const std::vector<int>& joints);
 
 // The lowest joint whose subtree holds both legs (hip, knee, ankle and toe:
 // IK rigs parent the feet away from the thighs) and the spine. Without legs

@@ -312,7 +312,41 @@ TEST(Retarget, RoundTripThroughBandaiGivesTheRotationsBack) {
     }
   }
   EXPECT_LE(worst, 2.0);
-  EXPECT_LE(worst_pinned, 5.0);
+  // Measured 3.05 deg (jump_high, LeftUpLeg): each trip's IK pins that
+  // skeleton's own foot (Bandai's toe tip 7.4 cm below its ankle, the
+  // studio's 6.0 cm, scaled 5.7), so the two corrections do not cancel.
+  EXPECT_LE(worst_pinned, 3.5);
+}
+
+// Studio -> each shared skeleton -> studio, the transfer alone: the joints
+// both maps hold come back within 2 degrees where the legs reach; pinned
+// feet are printed (each trip pins its own foot shape).
+TEST(Retarget, RoundTripThroughEverySkeletonGivesTheRotationsBack) {
+  const RetargetProfile studio = make_profile(studio_clips().at("stand"));
+  for (const Target& t : kTargets) {
+    const std::optional<RetargetProfile> to = target_profile(t);
+    if (!to) GTEST_SKIP() << "shared test data not found";
+    std::vector<std::pair<int, int>> both;
+    const std::vector<std::pair<int, int>> there = mapped_joints(to->roles, studio.roles);
+    for (const auto& [s, x] : mapped_joints(studio.roles, to->roles))
+      for (const auto& [y, back] : there)
+        if (y == x && back == s) both.emplace_back(s, s);
+    for (const char* m : {"walk", "jump_high", "step_left", "turn_right_90"}) {
+      const Clip& source = studio_clips().at(m);
+      for (const bool pinned : {false, true}) {
+        const Clip back =
+            retarget_clip(retarget_clip(source, studio, *to, pinned), *to, studio, pinned);
+        const double angle = max_world_rotation_difference(source, back, both);
+        std::printf("round trip via %-7s %-14s %-14s max %.3f deg over %zu joints\n", t.name, m,
+                    pinned ? "feet pinned" : "transfer only", angle, both.size());
+        // The robot's walk is the exception (7.4 deg, measured): the studio's
+        // stance legs are straight, the robot's wider hips rise further
+        // with the pelvis's roll, and its IK stops at a straight leg.
+        const bool out_of_reach = std::string(t.name) == "robot" && std::string(m) == "walk";
+        if (!pinned) EXPECT_LE(angle, out_of_reach ? 7.5 : 2.0) << t.name << " " << m;
+      }
+    }
+  }
 }
 
 // An A-pose skeleton (the studio's with its arms 45 degrees down at rest)

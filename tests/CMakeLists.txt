@@ -57,6 +57,11 @@ penmime_test(gesture_test unit/gesture_test.cpp)
 target_compile_definitions(gesture_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg")
 add_dependencies(gesture_test studio_motion_set)
+penmime_test(absolute_mode_test unit/absolute_mode_test.cpp)
+target_compile_definitions(absolute_mode_test PRIVATE
+  PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"
+  PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
+add_dependencies(absolute_mode_test studio_motion_set)
 penmime_test(failure_test integration/failure_test.cpp)
 target_link_libraries(failure_test PRIVATE SQLite::SQLite3)
 target_compile_definitions(failure_test PRIVATE

@@ -23,6 +23,18 @@ bool is_step(ModuleKind kind) {
          kind == ModuleKind::step_back;
 }
 
+// Whether `m` may be left at knot `knot` (knot k + 1 is keyframe k): at its
+// exit keyframes, else at the end of its cycle; a step only at its end.
+bool exits_at(const Module& m, int knot) {
+  const int keyframe = knot - 1;
+  const bool is_keyframe = keyframe >= 0 && keyframe < static_cast<int>(m.keyframe_sequence.size());
+  const bool cycle_end = knot >= segment_count(m);
+  return (is_keyframe && !is_step(m.kind) &&
+          std::find(m.exit_keyframes.begin(), m.exit_keyframes.end(), keyframe) !=
+              m.exit_keyframes.end()) ||
+         (cycle_end && (m.exit_keyframes.empty() || is_step(m.kind)));
+}
+
 }  // namespace
 
 void MotionEngine::request(ModuleKind next) {
@@ -81,11 +93,7 @@ void MotionEngine::State::reach_knot(int knot, float at) {
     emit({MotionEvent::Kind::landing, at, m.kind, m.kind});
 
   const bool cycle_end = knot >= segments;
-  const bool exit = (is_keyframe && !is_step(m.kind) &&
-                     std::find(m.exit_keyframes.begin(), m.exit_keyframes.end(), keyframe) !=
-                         m.exit_keyframes.end()) ||
-                    (cycle_end && (m.exit_keyframes.empty() || is_step(m.kind)));
-  if (requests.any() && exit && !is_turn(m.kind)) {
+  if (requests.any() && exits_at(m, knot) && !is_turn(m.kind)) {
     start(next_module(), is_keyframe ? keyframe : -1, at);
   } else if (cycle_end && is_jump(m.kind)) {
     start(requests.module_set ? requests.module : return_to, -1, at);  // a jump is one cycle
@@ -167,6 +175,35 @@ void MotionEngine::State::hold_last_posture() {
   if (posture_held) return;  // a second start in one update holds the same posture
   blend_last_examples(held_pose);
   posture_held = true;
+}
+
+// The segments ahead at this frame's weighted durations, knot by knot, on
+// through the cycle's end into the next cycle (locomotion and standing loop;
+// a step or a jump exits at its end anyway). Two exits at one instant (a
+// cycle's last keyframe and the next cycle's first) count as one.
+ExitTiming MotionEngine::exit_timing() const {
+  const State& s = *state_;
+  const Module& m = *s.module;
+  ExitTiming out;
+  if (is_turn(m.kind)) return out;
+  const int segments = segment_count(m);
+  const float scale = s.time_scale();
+  double g = s.g;
+  float t = 0;
+  for (int n = 0; n < 2 * segments + 2 && !std::isfinite(out.interval); ++n) {
+    const int segment = std::min(static_cast<int>(g), segments - 1);
+    t += static_cast<float>(segment + 1 - g) * scale *
+         s.knots.weighted_segment_duration(segment, s.weights.data());
+    const int knot = segment + 1;
+    if (exits_at(m, knot)) {
+      if (!std::isfinite(out.next))
+        out.next = t;
+      else if (t - out.next > 1e-4f)
+        out.interval = t - out.next;
+    }
+    g = knot >= segments ? 0 : knot;
+  }
+  return out;
 }
 
 }  // namespace penmime

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 
@@ -60,6 +61,14 @@ struct MotionEvent {
   float time = 0;  // engine time, seconds since construction
   ModuleKind from = ModuleKind::standing, to = ModuleKind::standing;  // transition
   float height = 0;                                                   // takeoff: jump height, m
+};
+
+// When the current module can next be left for a requested one (its exit
+// keyframes, DESIGN §6), at the pace of the last advance; infinite where it
+// cannot (a turn ends on its facing, not at a keyframe).
+struct ExitTiming {
+  float next = std::numeric_limits<float>::infinity();      // seconds to the next exit
+  float interval = std::numeric_limits<float>::infinity();  // seconds from it to the one after
 };
 
 class MotionEngine {
@@ -116,6 +125,7 @@ class MotionEngine {
   const ParameterValues& parameters() const;    // as set
   std::span<const MotionEvent> events() const;  // what happened during the last advance
   float time() const;
+  ExitTiming exit_timing() const;
 
  private:
   struct State;

@@ -21,6 +21,8 @@ add_library(penmime_runtime
   src/input_file.cpp
   src/pen_trace.cpp
   src/pen_interface.cpp
+  src/pen_path.cpp
+  src/pen_target_steering.cpp
   src/figure.cpp
   src/c_api.cpp
 )

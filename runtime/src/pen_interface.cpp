@@ -54,9 +54,21 @@ PenSample lerp(const PenSample& a, const PenSample& b, double t) {
 
 }  // namespace
 
-PenInterface::PenInterface(const InterfaceConfig& config) : config_(config) {
+PenInterface::PenInterface(const InterfaceConfig& config, const AbsoluteModeConfig& absolute,
+                           const SteeringLimits& limits)
+    : config_(config), absolute_(absolute), mode_(absolute.mode) {
   x_.alpha = y_.alpha = pressure_slow_.alpha = config.filter_alpha;
   pressure_fast_.alpha = config.responsive_alpha;
+  steering_.set_limits(limits);
+  intent_.mode = mode_;
+}
+
+void PenInterface::set_mode(PenMode mode) {
+  if (mode == mode_) return;
+  mode_ = intent_.mode = mode;
+  steering_.cancel();
+  tip_down_ = false;  // a tip down already starts a trail at the next tick
+  intent_.shows_target = intent_.steering = false;
 }
 
 void PenInterface::push(std::span<const PenSample> samples) {
@@ -96,8 +108,9 @@ PenSample PenInterface::pen_at(double t) const {
   return held;
 }
 
-const PenIntent& PenInterface::update(double now, const CharacterFrame& figure,
-                                      ModuleKind current) {
+const PenIntent& PenInterface::update(double now, const CharacterFrame& figure, ModuleKind current,
+                                      const ExitTiming& exits) {
+  exits_ = exits;
   intent_.jump = false;  // one request per release
   if (count_ == 0) {
     intent_.module = is_jump(current) ? current : ModuleKind::standing;
@@ -127,6 +140,10 @@ void PenInterface::advance_clock(double now, const CharacterFrame& figure, Modul
 }
 
 void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, ModuleKind current) {
+  if (!start_) start_ = figure.ground_position;
+  if (barrel_pressed(pen))
+    set_mode(mode_ == PenMode::relative ? PenMode::absolute : PenMode::relative);
+  if (mode_ == PenMode::absolute) return absolute_tick(pen, figure, current);
   PenIntent& out = intent_;
   // A stroke starts at rest: re-entering range or a gap carries no motion over.
   if (!pen.in_range || !out.in_range) {
@@ -178,6 +195,66 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
       : back && angle < 0   ? angle + 360
                             : angle;
   if (out.module == ModuleKind::standing) p[int(Parameter::speed)] = 0;
+}
+
+// A press of the barrel button (buttons bit 1, DESIGN §2) since the last tick.
+bool PenInterface::barrel_pressed(const PenSample& pen) {
+  const bool down = pen.in_range && (pen.buttons & 2u);
+  const bool pressed = down && !barrel_down_;
+  barrel_down_ = down;
+  return pressed;
+}
+
+// Absolute mode: the tip down (its switch, or pressure) draws the trail the
+// figure follows to its goal; hovering shows the floor point and moves
+// nothing. Pressure is the tip here, so it neither ducks nor jumps; tilt
+// still leans, as in relative mode.
+void PenInterface::absolute_tick(const PenSample& pen, const CharacterFrame& figure,
+                                 ModuleKind current) {
+  PenIntent& out = intent_;
+  if (!pen.in_range || !out.in_range) {
+    x_.reset(pen.x);
+    y_.reset(pen.y);
+  } else {
+    x_.step(pen.x);
+    y_.step(pen.y);
+  }
+  pen_position_ = {pen.x, pen.y};
+  const float pressure = pen.in_range ? pen.pressure : 0.0f;
+  pressure_slow_.step(pressure);
+  pressure_fast_.step(pressure);
+  previous_pressure_ = pressure;  // no jump from a press made in this mode
+  out.in_range = pen.in_range;
+  out.pen_speed = out.recent_speed = 0;
+  out.pressure = pressure;
+  out.pressure_slow = pressure_slow_.value();
+  out.pressure_fast = pressure_fast_.value();
+
+  const Eigen::Vector2f point = floor_point(absolute_, *start_, pen_position_);
+  const bool tip = pen.in_range && (pen.pressure > kTouching || (pen.buttons & 1u));
+  if (tip && !tip_down_)
+    steering_.press(point, clock_, figure);
+  else if (tip)
+    steering_.draw(point, clock_);
+  else if (tip_down_)
+    steering_.lift();
+  tip_down_ = tip;
+  out.shows_target = pen.in_range;
+  out.target = point;
+
+  const SteeringCommand c = steering_.steer(figure, current, exits_);
+  out.module = c.module;
+  out.steering = steering_.active();
+  out.goal = steering_.goal();
+  ParameterValues& p = out.parameters;
+  const Eigen::Vector2f lean(-pen.tilt_x, -pen.tilt_y);  // world (x, z), degrees
+  const Eigen::Vector2f facing(std::sin(figure.yaw), std::cos(figure.yaw));
+  const Eigen::Vector2f right(-std::cos(figure.yaw), std::sin(figure.yaw));
+  p[int(Parameter::tilt)] = pen.in_range ? config_.tilt_gain * lean.dot(right) : 0.0f;
+  p[int(Parameter::bend_stretch)] = pen.in_range ? config_.tilt_gain * lean.dot(facing) : 0.0f;
+  p[int(Parameter::duck)] = 0;
+  p[int(Parameter::speed)] = c.speed;
+  p[int(Parameter::angle)] = c.angle;
 }
 
 // The pen's speed over the last kStopTicks (mm/s): it falls to nothing

@@ -8,6 +8,7 @@ tilt in degrees. Run it from this folder to regenerate the files:
 """
 
 import math
+import random
 
 RATE = 200.0
 
@@ -62,6 +63,54 @@ class Trace:
             f.write("\n".join(self.lines) + "\n")
 
 
+# The S-shaped corridor of issue 23 (tests/unit/absolute_mode_test.cpp):
+# its centreline x = A sin(2 pi z / WAVE) on the floor for z in 0..WAVE
+# (8.03 m long), drawn on a large tablet (311 x 216 mm) at 0.04 m of floor
+# per mm, the figure's start under the pen at START; tablet +x is world -X,
+# tablet +y world -Z (DESIGN §2).
+CORRIDOR_A, CORRIDOR_WAVE = 0.9, 7.0
+CORRIDOR_SCALE, CORRIDOR_START = 0.04, (155.5, 195.0)
+
+
+def corridor_trace(speed, seed, tremor, drift):
+    """The corridor's centreline drawn with the tip down at `speed` mm/s (a
+    hand slows in the bends, by up to a fifth), with a tremor of `tremor` mm
+    per sample and a slow wander of up to `drift` mm, seeded."""
+    rng = random.Random(seed)
+    # The centreline as a fine polyline on the tablet, by arc length.
+    points = []
+    for k in range(7001):
+        z = CORRIDOR_WAVE * k / 7000
+        x = CORRIDOR_A * math.sin(2 * math.pi * z / CORRIDOR_WAVE)
+        points.append((CORRIDOR_START[0] - x / CORRIDOR_SCALE, CORRIDOR_START[1] - z / CORRIDOR_SCALE))
+    lengths = [0.0]
+    for a, b in zip(points, points[1:]):
+        lengths.append(lengths[-1] + math.hypot(b[0] - a[0], b[1] - a[1]))
+    trace = Trace(*CORRIDOR_START)
+    trace.hold(0.5)
+    wander = [0.0, 0.0]
+    phase = rng.uniform(0, 2 * math.pi)
+    s, k = 0.0, 0
+    press = 0.4
+    while k < len(points) - 1:
+        z = CORRIDOR_WAVE * k / 7000
+        bend = abs(math.sin(2 * math.pi * z / CORRIDOR_WAVE))
+        s += speed * (1 - 0.2 * bend) / RATE
+        while k < len(points) - 1 and lengths[k + 1] <= s:
+            k += 1
+        u = 0.0 if k == len(points) - 1 else (s - lengths[k]) / (lengths[k + 1] - lengths[k])
+        a, b = points[k], points[min(k + 1, len(points) - 1)]
+        for i in range(2):
+            wander[i] = 0.995 * wander[i] + rng.gauss(0, drift * 0.1)
+        phase += 2 * math.pi * 0.7 / RATE
+        trace.x = a[0] + u * (b[0] - a[0]) + wander[0] + rng.gauss(0, tremor)
+        trace.y = a[1] + u * (b[1] - a[1]) + wander[1] + rng.gauss(0, tremor)
+        trace.sample(pressure=press + 0.05 * math.sin(phase))
+    trace.hold(0.3, pressure=press)
+    trace.hold(0.5)
+    return trace
+
+
 def main():
     Trace().hold(3.0).write("hover_still")
     Trace().hold(0.5).move(0, -50, 4.0).hold(1.0).write("slow_stroke")        # 1.0 m/s
@@ -86,6 +135,10 @@ def main():
         tilt.sample(tilt_y=30)
     tilt.hold(1.0).write("pen_tilt")
     Trace().hold(0.5).move(0, -60, 2.0).move(0, -60, 2.5, in_range=False).write("leaves_range")
+    corridor_trace(25, 1, 0.1, 0.5).write("corridor_slow")
+    corridor_trace(30, 2, 0.1, 0.5).write("corridor_natural")
+    corridor_trace(35, 3, 0.1, 0.5).write("corridor_brisk")
+    corridor_trace(30, 4, 0.25, 1.0).write("corridor_shaky")
 
 
 if __name__ == "__main__":

@@ -17,6 +17,7 @@ namespace penmime {
 struct FigureOptions {
   EngineOptions engine;
   std::optional<InterfaceConfig> config;  // overrides the set's interface configuration
+  AbsoluteModeConfig absolute;            // the pen mode it starts in, the floor's mapping
 };
 
 class Figure {
@@ -34,6 +35,8 @@ class Figure {
   void drive(double dt, ModuleKind module, const ParameterValues& parameters);
   // MotionEngine::place.
   void place(const CharacterFrame& frame) { engine_.place(frame); }
+  // Relative or absolute pen mode (DESIGN §7); the barrel button toggles it.
+  void set_pen_mode(PenMode mode) { pen_.set_mode(mode); }
 
   const Pose& pose() const { return engine_.local_pose(); }
   std::span<const Eigen::Affine3f> world_transforms() const { return engine_.world_transforms(); }
@@ -52,6 +55,8 @@ class Figure {
   const MotionSet& motion_set() const { return set_; }
 
  private:
+  ExitTiming exit_timing() const;
+
   const MotionSet& set_;
   MotionEngine engine_;
   PenInterface pen_;

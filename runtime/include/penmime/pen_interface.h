@@ -14,6 +14,7 @@
 #include "penmime/motion_set.h"
 #include "penmime/pen_filter.h"
 #include "penmime/pen_sample.h"
+#include "penmime/pen_target_steering.h"
 
 namespace penmime {
 
@@ -42,18 +43,32 @@ struct PenIntent {
   // the update that saw the release only (MotionEngine::request_jump queues it).
   bool jump = false;
   float jump_height = 0;
+  PenMode mode = PenMode::relative;
+  // Absolute mode: the floor point under the pen (world x, z), shown while
+  // the pen is in range; and the goal the figure is on its way to.
+  bool shows_target = false;
+  Eigen::Vector2f target = Eigen::Vector2f::Zero();
+  bool steering = false;
+  Eigen::Vector2f goal = Eigen::Vector2f::Zero();
 };
 
 class PenInterface {
  public:
-  explicit PenInterface(const InterfaceConfig& config);
+  // `limits` bound the absolute mode's steering (steering_limits of the set).
+  explicit PenInterface(const InterfaceConfig& config, const AbsoluteModeConfig& absolute = {},
+                        const SteeringLimits& limits = {});
 
   // Takes new samples (any order; bad ones are dropped and counted).
   void push(std::span<const PenSample> samples);
 
   // Runs the filters up to time `now` (seconds, the samples' clock) and
-  // returns what the figure should do, given what it is doing now.
-  const PenIntent& update(double now, const CharacterFrame& figure, ModuleKind current);
+  // returns what the figure should do, given what it is doing now (and, for
+  // the absolute mode's stops, when it can next stop).
+  const PenIntent& update(double now, const CharacterFrame& figure, ModuleKind current,
+                          const ExitTiming& exits = {});
+  // Relative or absolute (DESIGN §7); the pen's barrel button toggles it too.
+  void set_mode(PenMode mode);
+  PenMode mode() const { return mode_; }
 
   const PenIntent& intent() const { return intent_; }
   const PenInputCounts& counts() const { return counts_; }
@@ -61,6 +76,8 @@ class PenInterface {
  private:
   void advance_clock(double now, const CharacterFrame& figure, ModuleKind current);
   void tick(const PenSample& pen, const CharacterFrame& figure, ModuleKind current);
+  bool barrel_pressed(const PenSample& pen);
+  void absolute_tick(const PenSample& pen, const CharacterFrame& figure, ModuleKind current);
   PenSample pen_at(double t) const;
   bool released_jump(float pressure);
   float recent_speed(const PenSample& pen);
@@ -105,6 +122,14 @@ class PenInterface {
   std::optional<Eigen::Vector2f> aim_from_;
   Eigen::Vector2f pen_position_ = Eigen::Vector2f::Zero();
   float figure_yaw_ = 0;  // radians, at this tick
+  // Absolute mode: the floor's mapping, the figure's start (its place at the
+  // first tick), the steering, and the buttons at the last tick.
+  AbsoluteModeConfig absolute_;
+  PenMode mode_ = PenMode::relative;
+  std::optional<Eigen::Vector2f> start_;
+  PenTargetSteering steering_;
+  ExitTiming exits_;
+  bool barrel_down_ = false, tip_down_ = false;
   PenIntent intent_;
   PenInputCounts counts_;
 };

@@ -1,6 +1,6 @@
-// `penmime run PKG --pen TRACE.pen.csv [--fps 60] [--log LOG.jsonl] [-o OUT.bvh|OUT.glb]`:
-// replays a pen trace through a figure (DESIGN §8), logs every frame and
-// writes the generated motion.
+// `penmime run PKG --pen TRACE.pen.csv [--mode relative|absolute] [--fps 60]
+// [--log LOG.jsonl] [-o OUT.bvh|OUT.glb]`: replays a pen trace through a
+// figure (DESIGN §8), logs every frame and writes the generated motion.
 
 #include <cmath>
 #include <cstdio>
@@ -78,6 +78,9 @@ void check_replay_size(double frames, int joints, bool kept) {
 
 struct RunArgs {
   std::string package, pen, log, output;
+  std::string mode = "relative";
+  AbsoluteModeConfig absolute;  // the floor's mapping in absolute mode
+  std::vector<float> start_on_tablet;
   double fps = 60;
   double max_duration = kMaxRunSeconds;
 };
@@ -93,7 +96,12 @@ int run(const RunArgs& a) {
   const std::vector<PenSample> samples = read_pen_input(a.pen, a.max_duration);
   const MotionSet set = load_package_input(a.package);
 
-  Figure figure(set);
+  FigureOptions options;
+  options.absolute = a.absolute;
+  options.absolute.mode = a.mode == "absolute" ? PenMode::absolute : PenMode::relative;
+  if (a.start_on_tablet.size() == 2)
+    options.absolute.start_on_tablet = {a.start_on_tablet[0], a.start_on_tablet[1]};
+  Figure figure(set, options);
   const double dt = 1.0 / a.fps;
   const double start = samples.empty() ? 0 : samples.front().t;
   const double end = samples.empty() ? 0 : samples.back().t - start;
@@ -136,6 +144,20 @@ void add_run_command(CLI::App& app, CommandBody& body) {
   CLI::App* cmd = app.add_subcommand("run", "replay a pen trace through a figure");
   cmd->add_option("PKG", a->package, "a .pmpkg runtime package")->required();
   cmd->add_option("--pen", a->pen, "the .pen.csv trace")->required();
+  cmd->add_option("--mode", a->mode,
+                  "pen mode: relative (the pen's motion moves the figure, the default) or "
+                  "absolute (the figure goes to the floor point under the pen's tip, along "
+                  "the trail it draws); the barrel button toggles it")
+      ->check(CLI::IsMember({"relative", "absolute"}));
+  cmd->add_option("--metres-per-mm", a->absolute.metres_per_mm,
+                  "absolute mode: floor metres per tablet mm (default 0.02)")
+      ->check(finite_range(0.001, 1));
+  cmd->add_option("--start-on-tablet", a->start_on_tablet,
+                  "absolute mode: the tablet point X,Y (mm) over the figure's start "
+                  "(default 108,67.5, the centre of a 216 x 135 mm tablet)")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(finite_range(-10000, 10000));
   cmd->add_option("--fps", a->fps, "animation frames per second")->check(finite_range(1, 1000));
   cmd->add_option("--max-duration", a->max_duration,
                   "refuse a trace longer than this, in seconds (default 3600)")

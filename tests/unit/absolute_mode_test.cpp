@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -20,6 +22,7 @@
 #include "penmime/motion_engine.h"
 #include "penmime/package.h"
 #include "penmime/pen_trace.h"
+#include "test_support.h"
 
 namespace penmime {
 namespace {
@@ -407,6 +410,37 @@ TEST_F(AbsoluteMode, TheBarrelButtonAndSetPenModeSwitchModes) {
   EXPECT_TRUE(figure.pen().shows_target);
   figure.set_pen_mode(PenMode::relative);
   EXPECT_EQ(figure.pen().mode, PenMode::relative);
+}
+
+// The last frame line of a `penmime run --log` file.
+nlohmann::json last_frame(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find("\"module\"") != std::string::npos) last = line;
+  return nlohmann::json::parse(last);
+}
+
+TEST_F(AbsoluteMode, PenmimeRunTakesTheModeAndTheFloorMapping) {
+  const fs::path dir = test::fresh_test_dir("absolute");
+  const std::string trace =
+      test::in_quotes(std::string(PENMIME_TRACES) + "/corridor_natural.pen.csv");
+  const std::string common = test::in_quotes(PENMIME_STUDIO_PACKAGE) + " --pen " + trace +
+                             " --metres-per-mm 0.04 --start-on-tablet 155.5,195 --log ";
+  for (const char* mode : {"absolute", "relative"}) {
+    const fs::path log = dir / (std::string(mode) + ".jsonl");
+    const test::CommandResult r =
+        test::run_penmime("run " + common + test::in_quotes(log) + " --mode " + mode);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json end = last_frame(log);
+    // The corridor ends at (0, 7) m on the floor (make_traces.py).
+    const double off = std::hypot(end["root"][0].get<double>(), end["root"][2].get<double>() - 7);
+    if (std::string(mode) == "absolute")
+      EXPECT_LT(off, 0.3) << "absolute mode ends where the stroke did";
+    else
+      EXPECT_GT(off, 0.3) << "relative mode has its own way";
+  }
+  test::expect_refused(test::run_penmime("run " + common + "x.jsonl --mode sideways"), "--mode");
 }
 
 }  // namespace

@@ -307,16 +307,22 @@ void module_choice(EditorState& state, const std::vector<ModuleKind>& modules) {
 }
 
 // The plotted parameters of the module: its own axes, remembered per module.
+// Their combos share a line of their own, so that a narrow panel holds both.
 std::pair<Parameter, Parameter> axis_choices(EditorState& state,
                                              const std::vector<Parameter>& parameters) {
   std::string names;
   for (Parameter p : parameters) names += std::string(parameter_name(p)) + '\0';
   int* axes = state.plot_axes[int(state.plot_module)];
-  const int n = int(parameters.size());
-  for (int a = 0; a < std::min(n, 2); ++a) {
+  const int n = int(parameters.size()), shown = std::min(n, 2);
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float label = ImGui::CalcTextSize("x").x + style.ItemInnerSpacing.x;
+  const float width =
+      (ImGui::GetContentRegionAvail().x - shown * label - (shown - 1) * style.ItemSpacing.x) /
+      shown;
+  for (int a = 0; a < shown; ++a) {
     axes[a] = std::clamp(axes[a], 0, n - 1);
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(100);
+    if (a > 0) ImGui::SameLine();
+    ImGui::SetNextItemWidth(width);
     combo(state.widgets, a ? "Parameter space/y" : "Parameter space/x", a ? "y" : "x", &axes[a],
           names.c_str());
   }

@@ -11,8 +11,10 @@ void start_widget_frame(WidgetMap& map) {
   map.current.clear();
 }
 
+// An item scrolled out of its window is not on screen: a script cannot aim at it.
 void name_item(WidgetMap& map, std::string_view name) {
-  if (map.recording) name_rect(map, name, ImGui::GetItemRectMin(), ImGui::GetItemRectMax());
+  if (map.recording && ImGui::IsItemVisible())
+    name_rect(map, name, ImGui::GetItemRectMin(), ImGui::GetItemRectMax());
 }
 
 void name_rect(WidgetMap& map, std::string_view name, ImVec2 min, ImVec2 max) {
@@ -24,8 +26,11 @@ bool combo(WidgetMap& map, std::string_view name, const char* label, int* curren
            const char* items) {
   std::vector<const char*> list;
   for (const char* item = items; *item; item += std::strlen(item) + 1) list.push_back(item);
+  // Every list the editor offers (modules and "clips only", keyframe kinds,
+  // parameters) fits whole, with no scrolling to find an item.
   const bool open =
-      ImGui::BeginCombo(label, *current >= 0 && *current < int(list.size()) ? list[*current] : "");
+      ImGui::BeginCombo(label, *current >= 0 && *current < int(list.size()) ? list[*current] : "",
+                        ImGuiComboFlags_HeightLarge);
   name_item(map, name);
   if (!open) return false;
   bool changed = false;

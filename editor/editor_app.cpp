@@ -152,8 +152,9 @@ void open_dialog(EditorState& state, bool open_popup) {
   ImGui::SetNextWindowSize(ImVec2(560, 420), ImGuiCond_FirstUseEver);
   if (!ImGui::BeginPopupModal("Open set")) return;
   const float footer = ImGui::GetFrameHeightWithSpacing() * 1.2f;
-  const BrowserAction action = file_browser(state.open_browser, kSetExtensions, false,
-                                            ImGui::GetContentRegionAvail().y - footer);
+  const BrowserAction action =
+      file_browser(state.open_browser, kSetExtensions, false,
+                   ImGui::GetContentRegionAvail().y - footer, state.widgets, "Open");
   const std::vector<std::string> picked = chosen(state.open_browser);
   if (action != BrowserAction::none && !picked.empty())
     std::snprintf(path, sizeof state.open_path, "%s", picked.front().c_str());
@@ -162,13 +163,17 @@ void open_dialog(EditorState& state, bool open_popup) {
   const bool entered =
       ImGui::InputTextWithHint("##path", "path/to/set.pmset.sqlite", path, sizeof state.open_path,
                                ImGuiInputTextFlags_EnterReturnsTrue);
+  name_item(state.widgets, "Open/path");
   ImGui::SameLine();
-  if ((entered || twice || ImGui::Button("Open")) && path[0]) {
+  const bool open = ImGui::Button("Open");
+  name_item(state.widgets, "Open/Open");
+  if ((entered || twice || open) && path[0]) {
     open_set(state, path);
     ImGui::CloseCurrentPopup();
   }
   ImGui::SameLine();
   if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+  name_item(state.widgets, "Open/Cancel");
   ImGui::EndPopup();
 }
 

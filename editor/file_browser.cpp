@@ -61,7 +61,8 @@ void click_file(FileBrowser& browser, int row, bool multiple) {
 }  // namespace
 
 BrowserAction file_browser(FileBrowser& browser, std::span<const std::string_view> extensions,
-                           bool multiple, float height) {
+                           bool multiple, float height, WidgetMap& names, std::string_view window) {
+  const std::string prefix(window);
   if (!browser.listed) {
     browser.listed = true;
     browser.error.clear();
@@ -73,6 +74,7 @@ BrowserAction file_browser(FileBrowser& browser, std::span<const std::string_vie
     }
   }
   if (ImGui::SmallButton("Up")) enter(browser, browser.directory.parent_path());
+  name_item(names, prefix + "/Up");
   ImGui::SameLine();
   breadcrumbs(browser);
   BrowserAction action = BrowserAction::none;
@@ -93,6 +95,7 @@ BrowserAction file_browser(FileBrowser& browser, std::span<const std::string_vie
         action = twice ? BrowserAction::chosen : BrowserAction::selected;
       }
     }
+    name_item(names, prefix + "/entry " + label);
     if (!e.is_directory) {
       ImGui::SameLine(ImGui::GetWindowContentRegionMax().x - 70);
       ImGui::TextDisabled("%s", size_text(e.size).c_str());

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "directory_listing.h"
+#include "widget_map.h"
 
 namespace penmime::editor {
 
@@ -27,9 +28,10 @@ struct FileBrowser {
 enum class BrowserAction { none, selected, chosen };  // chosen: a file was double-clicked
 
 // Draws the browser in a child region of `height` pixels and says what the
-// user did this frame; `chosen()` gives what is selected now.
+// user did this frame; `chosen()` gives what is selected now. Its rows are
+// named "<window>/entry <name>" in `names`, the Up button "<window>/Up".
 BrowserAction file_browser(FileBrowser& browser, std::span<const std::string_view> extensions,
-                           bool multiple, float height);
+                           bool multiple, float height, WidgetMap& names, std::string_view window);
 // Full paths of the selected files, in name order.
 std::vector<std::string> chosen(const FileBrowser& browser);
 

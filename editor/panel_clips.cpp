@@ -39,16 +39,17 @@ std::vector<std::string> files_at(const std::string& path) {
 }
 
 // The module the imported clips become examples of, and whether only their middle cycle.
-void module_choice(WidgetMap& names, ImportForm& form) {
+// `window` names the controls: "Clips" in the panel, "Import clips" in the dialog.
+void module_choice(WidgetMap& names, ImportForm& form, const std::string& window) {
   std::string modules = std::string("clips only") + '\0';
   for (int k = 0; k < kModuleKindCount; ++k)
     modules += std::string(module_name(static_cast<ModuleKind>(k))) + '\0';
   ImGui::SetNextItemWidth(140);
-  combo(names, "Clips/module", "##module", &form.module, modules.c_str());
+  combo(names, window + "/module", "##module", &form.module, modules.c_str());
   ImGui::SameLine();
   ImGui::BeginDisabled(form.module == 0);
   ImGui::Checkbox("one cycle", &form.one_cycle);
-  name_item(names, "Clips/one cycle");
+  name_item(names, window + "/one cycle");
   ImGui::EndDisabled();
 }
 
@@ -68,21 +69,24 @@ void browse_dialog(EditorState& state) {
   if (!ImGui::BeginPopupModal("Import clips")) return;
   const float footer = ImGui::GetFrameHeightWithSpacing() * 2.2f;
   const bool twice =
-      file_browser(form.browser, kClipExtensions, true,
-                   ImGui::GetContentRegionAvail().y - footer) == BrowserAction::chosen;
+      file_browser(form.browser, kClipExtensions, true, ImGui::GetContentRegionAvail().y - footer,
+                   state.widgets, "Import clips") == BrowserAction::chosen;
   const std::vector<std::string> files = chosen(form.browser);
   ImGui::Text("%zu file%s selected (Ctrl+click adds, Shift+click extends)", files.size(),
               files.size() == 1 ? "" : "s");
-  module_choice(state.widgets, form);
+  module_choice(state.widgets, form, "Import clips");
   ImGui::SameLine();
   ImGui::BeginDisabled(files.empty());
-  if (ImGui::Button("Import") || (twice && !files.empty())) {
+  const bool import = ImGui::Button("Import");
+  name_item(state.widgets, "Import clips/Import");
+  if (import || (twice && !files.empty())) {
     start_import(state, files);
     ImGui::CloseCurrentPopup();
   }
   ImGui::EndDisabled();
   ImGui::SameLine();
   if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+  name_item(state.widgets, "Import clips/Cancel");
   ImGui::EndPopup();
 }
 
@@ -95,7 +99,7 @@ void import_form(EditorState& state) {
   ImGui::InputTextWithHint("##path", "or type a file or folder (.bvh .gltf .glb)", form.path,
                            sizeof form.path);
   name_item(state.widgets, "Clips/path");
-  module_choice(state.widgets, form);
+  module_choice(state.widgets, form, "Clips");
   ImGui::SameLine();
   if (ImGui::Button("Import") && form.path[0]) {
     try {

@@ -2,6 +2,8 @@
 
 #include <imgui_internal.h>
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "penmime/pipeline/file_write.h"
@@ -44,10 +46,14 @@ json document_report(EditorState& state) {
                         {"module", std::string(module_name(e.module))},
                         {"first_frame", e.first_frame},
                         {"last_frame", e.last_frame}});
+  json clips = json::array();
+  for (const ClipRecord& c : doc.contents().clips)
+    clips.push_back({{"name", c.name}, {"frames", c.frame_count}});
   json out = {{"path", doc.path()},         {"dirty", doc.dirty()},
               {"revision", doc.revision()}, {"can_undo", doc.can_undo()},
               {"can_redo", doc.can_redo()}, {"undo", doc.undo_name()},
-              {"redo", doc.redo_name()},    {"examples", examples}};
+              {"redo", doc.redo_name()},    {"clips", clips},
+              {"examples", examples}};
   if (const ExampleRecord* e = selected_example(state)) {
     json keyframes = json::array(), parameters = json::object();
     for (const ClipKeyframe& k : doc.contents().keyframes.at(e->id))
@@ -60,6 +66,18 @@ json document_report(EditorState& state) {
   return out;
 }
 
+// The parameter-space plot's axes as the x and y combos show them: one for
+// a one-parameter module.
+json plot_axes_report(const EditorState& state) {
+  const std::vector<Parameter>& parameters = module_parameters(state.plot_module);
+  const int* axes = state.plot_axes[int(state.plot_module)];
+  json out = json::array();
+  for (int a = 0; a < std::min<int>(2, int(parameters.size())); ++a)
+    out.push_back(std::string(
+        parameter_name(parameters[std::clamp(axes[a], 0, int(parameters.size()) - 1)])));
+  return out;
+}
+
 }  // namespace
 
 bool write_state_report(const std::string& path, EditorState& state, int frame) {
@@ -68,6 +86,12 @@ bool write_state_report(const std::string& path, EditorState& state, int frame) 
   const ClipRecord* clip = current_clip(state);
   json widgets = json::object();
   for (const auto& [name, r] : state.widgets.current) widgets[name] = {r.x, r.y, r.z, r.w};
+  // The module the import form makes examples of.
+  const int import_module_index = state.import_form.module;
+  const std::string import_module =
+      import_module_index == 0
+          ? "clips only"
+          : std::string(module_name(static_cast<ModuleKind>(import_module_index - 1)));
   json out = {{"frame", frame},
               {"mode", p.active ? "pen preview" : "clips"},
               {"pen_source", kSources[int(p.source)]},
@@ -81,6 +105,8 @@ bool write_state_report(const std::string& path, EditorState& state, int frame) 
               {"status", state.status},
               {"camera", camera_report(state.camera)},
               {"plot_module", std::string(module_name(state.plot_module))},
+              {"plot_axes", plot_axes_report(state)},
+              {"import_module", import_module},
               {"recording", p.preview.recording()},
               {"performance_samples", p.preview.performance().size()},
               {"widgets", widgets}};

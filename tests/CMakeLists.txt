@@ -110,6 +110,11 @@ if(PENMIME_EDITOR)
   target_compile_definitions(editor_click_test PRIVATE PENMIME_EDITOR_BIN="$<TARGET_FILE:penmime-editor>"
     PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite")
   add_dependencies(editor_click_test penmime-editor studio_motion_set)
+  penmime_test(editor_click_forms_test unit/editor_click_forms_test.cpp)
+  target_compile_definitions(editor_click_forms_test PRIVATE PENMIME_EDITOR_BIN="$<TARGET_FILE:penmime-editor>"
+    PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
+    PENMIME_STUDIO_CLIPS="${CMAKE_BINARY_DIR}/motionsets/studio-clips")
+  add_dependencies(editor_click_forms_test penmime-editor studio_motion_set)
   penmime_test(panel_layout_test unit/panel_layout_test.cpp ${PROJECT_SOURCE_DIR}/editor/panel_layout.cpp)
   target_include_directories(panel_layout_test PRIVATE ${PROJECT_SOURCE_DIR}/editor)
   target_link_libraries(panel_layout_test PRIVATE PkgConfig::imgui)

@@ -238,12 +238,14 @@ void Database::copy_to(const std::string& path) {
   if (query_only_) exec("PRAGMA query_only = ON");
 }
 
-Transaction::Transaction(Database& db) : db_(db) {
+Transaction::Transaction(Database& db) : db_(db), inner_(db.transactions_ > 0) {
   if (!db_.in_transaction()) db_.exec("BEGIN IMMEDIATE");
+  ++db_.transactions_;
 }
 
 Transaction::~Transaction() {
-  if (!done_) {
+  --db_.transactions_;
+  if (!done_ && db_.in_transaction()) {
     try {
       db_.exec("ROLLBACK");
     } catch (const DatabaseError&) {
@@ -253,7 +255,7 @@ Transaction::~Transaction() {
 }
 
 void Transaction::commit() {
-  db_.exec("COMMIT");
+  if (!inner_) db_.exec("COMMIT");
   done_ = true;
 }
 

@@ -79,25 +79,31 @@ class Database {
   void copy_to(const std::string& path);
 
  private:
+  friend class Transaction;
   sqlite3* db_ = nullptr;
   std::string path_;
   bool query_only_ = false;  // a read through a writing connection (see the constructor)
+  int transactions_ = 0;     // Transaction objects alive on this connection
 };
 
 // BEGIN IMMEDIATE ... COMMIT; rolls back when destroyed uncommitted (an
 // exception, a refused edit), so an edit is applied whole or not at all.
 // Begun while a transaction is open (an older set's migration, which
 // MotionSetDb::open leaves open), it joins that one: both commit together or
-// roll back together.
+// roll back together. Begun inside another Transaction (an edit that calls
+// other edits), its commit leaves the committing to the outer one.
 class Transaction {
  public:
   explicit Transaction(Database& db);
   Transaction(const Transaction&) = delete;
   ~Transaction();
   void commit();
+  // Inside another Transaction of the connection.
+  bool nested() const { return inner_; }
 
  private:
   Database& db_;
+  bool inner_ = false;  // inside another Transaction of the connection
   bool done_ = false;
 };
 

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "penmime/input_limits.h"
 #include "penmime/name_rules.h"
@@ -581,15 +582,20 @@ std::vector<ClipKeyframe> MotionSetDb::keyframes(int64_t example_id) {
 
 void MotionSetDb::replace_keyframes(int64_t example_id,
                                     const std::vector<ClipKeyframe>& keyframes) {
-  db_->prepare("DELETE FROM keyframe WHERE example_id = ?").bind(1, example_id).run();
-  Statement s =
-      db_->prepare("INSERT INTO keyframe(example_id, idx, frame, kind) VALUES (?, ?, ?, ?)");
+  // Rows that stay as they were are not written: the history records what changed.
+  Statement s = db_->prepare(
+      "INSERT INTO keyframe(example_id, idx, frame, kind) VALUES (?, ?, ?, ?) ON "
+      "CONFLICT(example_id, idx) DO UPDATE SET frame = excluded.frame, kind = excluded.kind");
   for (size_t k = 0; k < keyframes.size(); ++k)
     s.bind(1, example_id)
         .bind(2, static_cast<int64_t>(k))
         .bind(3, keyframes[k].frame)
         .bind(4, keyframe_name(keyframes[k].kind))
         .run();
+  db_->prepare("DELETE FROM keyframe WHERE example_id = ? AND idx >= ?")
+      .bind(1, example_id)
+      .bind(2, static_cast<int64_t>(keyframes.size()))
+      .run();
 }
 
 std::vector<ParameterRecord> MotionSetDb::parameters(int64_t example_id) {
@@ -644,9 +650,22 @@ std::vector<FootContact> MotionSetDb::contacts(int64_t clip_id) {
 }
 
 void MotionSetDb::replace_contacts(int64_t clip_id, const std::vector<FootContact>& contacts) {
-  db_->prepare("DELETE FROM contact WHERE clip_id = ?").bind(1, clip_id).run();
+  // Rows that stay as they were are not written: the history records what changed.
+  std::set<std::pair<std::string, int64_t>> kept;
+  for (const FootContact& c : contacts) kept.emplace(foot_name(c.foot), c.first_frame);
+  std::vector<std::pair<std::string, int64_t>> gone;
+  Statement old = db_->prepare("SELECT foot, first_frame FROM contact WHERE clip_id = ?");
+  old.bind(1, clip_id);
+  while (old.step())
+    if (!kept.count({old.text(0), old.integer(1)})) gone.emplace_back(old.text(0), old.integer(1));
+  Statement remove =
+      db_->prepare("DELETE FROM contact WHERE clip_id = ? AND foot = ? AND first_frame = ?");
+  for (const auto& [foot, first] : gone) {
+    remove.bind(1, clip_id).bind(2, foot).bind(3, first).run();
+  }
   Statement s = db_->prepare(
-      "INSERT INTO contact(clip_id, foot, first_frame, last_frame) VALUES (?, ?, ?, ?)");
+      "INSERT INTO contact(clip_id, foot, first_frame, last_frame) VALUES (?, ?, ?, ?) ON "
+      "CONFLICT(clip_id, foot, first_frame) DO UPDATE SET last_frame = excluded.last_frame");
   for (const FootContact& c : contacts)
     s.bind(1, clip_id)
         .bind(2, foot_name(c.foot))

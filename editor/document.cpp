@@ -2,8 +2,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
+
+#include "table_rows.h"
 
 namespace penmime::editor {
 namespace {
@@ -85,7 +88,10 @@ Document::Document(const std::string& path)
       working_path_(make_working_copy(path)),
       working_(open_migrated(working_path_)),
       contents_(read_contents(working_)),
-      mesh_(read_mesh(working_)) {}
+      mesh_(read_mesh(working_)),
+      undo_(undo_step(working_)),
+      redo_(redo_step(working_)),
+      saved_state_(state_id()) {}
 
 Document::~Document() {
   namespace fs = std::filesystem;
@@ -100,33 +106,32 @@ const Clip& Document::clip(int64_t clip_id) {
 }
 
 void Document::apply(const Edit& edit) {
-  // The clip and mesh tables hold every frame and vertex: read them only when the edit can change
-  // them.
-  const std::vector<std::string> skip =
-      edit.touches_clips ? std::vector<std::string>{} : std::vector<std::string>{"clip", "mesh"};
-  const Snapshot before = read_snapshot(working_.db(), skip);
-  edit.apply(working_);
-  Change change = difference(before, read_snapshot(working_.db(), skip));
-  if (change.empty()) return;  // nothing to undo: keep the history as it was
-  undo_.push_back({edit.name, std::move(change), edit.touches_clips, next_step_id_++});
-  redo_.clear();
+  const int64_t before = state_id();
+  {
+    // The pipeline's edits inside join this step: the editor's edit is undone as one.
+    HistoryTransaction step(working_, edit.name);
+    edit.apply(working_);
+    step.commit();
+  }
+  const std::optional<HistoryStep> now = undo_step(working_);
+  if (!now || now->id == before) return;  // nothing changed: the history is as it was
   changed(edit.touches_clips);
 }
 
 void Document::undo() {
-  if (undo_.empty()) return;
-  write_change(working_.db(), undo_.back().change, Direction::backward);
-  redo_.push_back(std::move(undo_.back()));
-  undo_.pop_back();
-  changed(redo_.back().touches_clips);
+  replayed(undo_edit(working_));
 }
 
 void Document::redo() {
-  if (redo_.empty()) return;
-  write_change(working_.db(), redo_.back().change, Direction::forward);
-  undo_.push_back(std::move(redo_.back()));
-  redo_.pop_back();
-  changed(undo_.back().touches_clips);
+  replayed(redo_edit(working_));
+}
+
+void Document::replayed(const std::optional<ReplayedStep>& step) {
+  if (!step) return;
+  const auto touched = [&](const char* table) {
+    return std::find(step->tables.begin(), step->tables.end(), table) != step->tables.end();
+  };
+  changed(touched("clip") || touched("mesh") || touched("joint"));
 }
 
 void Document::changed(bool clips) {
@@ -135,6 +140,8 @@ void Document::changed(bool clips) {
     mesh_ = read_mesh(working_);
   }
   contents_ = read_contents(working_);
+  undo_ = undo_step(working_);
+  redo_ = redo_step(working_);
   ++revision_;
 }
 
@@ -167,7 +174,8 @@ const Validation& Document::validation() {
 
 std::string dump_tables(Database& db) {
   std::string out;
-  for (const TableRows& t : read_snapshot(db)) {
+  // The history changes with every edit, undo and redo: what they change is the rest.
+  for (const TableRows& t : read_snapshot(db, {"history", "history_change", "history_value"})) {
     out += "table " + t.table + "\n";
     for (const auto& [key, row] : t.rows) {
       for (const Value& v : row) out += value_text(v) + " ";

@@ -2,8 +2,9 @@
 // The open motion set. Edits go, each in one pipeline transaction, to a
 // working copy of the file; save() writes the working copy's content into the
 // original in one transaction, so the original only ever holds saved states.
-// Undo history lives in memory for the session: the schema (pipeline/sql) has
-// no history table yet, and the editor does not change the schema.
+// Undo and redo are the set's own history (set_history.h): an edit is one
+// step of it, saved with the set, so the next session, and `penmime set`,
+// can undo what this one did, and this one what they did.
 
 #include <cstdint>
 #include <map>
@@ -13,8 +14,8 @@
 
 #include "actions.h"
 #include "penmime/pipeline/motion_set_db.h"
+#include "penmime/pipeline/set_history.h"
 #include "penmime/pipeline/set_validation.h"
-#include "table_rows.h"
 
 namespace penmime::editor {
 
@@ -44,12 +45,14 @@ class Document {
   // Increases with every change of the set (edit, undo, redo).
   int revision() const { return revision_; }
 
-  // Applies `edit`; on an exception nothing changed and the history is as before.
+  // Applies `edit` as one step of the history; on an exception nothing
+  // changed and the history is as before.
   void apply(const Edit& edit);
-  bool can_undo() const { return !undo_.empty(); }
-  bool can_redo() const { return !redo_.empty(); }
-  std::string undo_name() const { return can_undo() ? undo_.back().name : ""; }
-  std::string redo_name() const { return can_redo() ? redo_.back().name : ""; }
+  bool can_undo() const { return undo_.has_value(); }
+  bool can_redo() const { return redo_.has_value(); }
+  std::string undo_name() const { return undo_ ? undo_->name : ""; }
+  std::string redo_name() const { return redo_ ? redo_->name : ""; }
+  // Throws SetEditError, changing nothing, when the set cannot take the step back.
   void undo();
   void redo();
 
@@ -60,13 +63,9 @@ class Document {
   const Validation& validation();
 
  private:
-  struct Step {
-    std::string name;
-    Change change;
-    bool touches_clips;
-    int64_t id;  // identifies the state this step leads to
-  };
-  int64_t state_id() const { return undo_.empty() ? 0 : undo_.back().id; }
+  // The state the set is in: the last done step, 0 before any.
+  int64_t state_id() const { return undo_ ? undo_->id : 0; }
+  void replayed(const std::optional<ReplayedStep>& step);
   void changed(bool clips);
 
   std::string path_, working_path_;
@@ -74,13 +73,14 @@ class Document {
   SetContents contents_;
   std::map<int64_t, Clip> clips_;
   std::shared_ptr<const SkinnedMesh> mesh_;
-  std::vector<Step> undo_, redo_;
-  int64_t next_step_id_ = 1, saved_state_ = 0;
+  std::optional<HistoryStep> undo_, redo_;  // the set's, read again after each change
+  int64_t saved_state_ = 0;
   int revision_ = 0, validated_revision_ = -1;
   Validation validation_;
 };
 
-// The content of every table of `db`, as text lines, for tests and diffs.
+// The content of every table of `db` but the history's, as text lines, for
+// tests and diffs.
 std::string dump_tables(Database& db);
 
 }  // namespace penmime::editor

@@ -83,16 +83,28 @@ void save(EditorState& state) {
   }
 }
 
+// A step the set can no longer take back (its rows edited without the
+// history) is refused in the status line, the set as it was.
 void undo(EditorState& state) {
   if (!state.document || !state.document->can_undo()) return;
-  state.status = "undid " + state.document->undo_name();
-  state.document->undo();
+  const std::string name = state.document->undo_name();
+  try {
+    state.document->undo();
+    state.status = "undid " + name;
+  } catch (const std::exception& e) {
+    state.status = "undo " + name + ": " + e.what();
+  }
 }
 
 void redo(EditorState& state) {
   if (!state.document || !state.document->can_redo()) return;
-  state.status = "redid " + state.document->redo_name();
-  state.document->redo();
+  const std::string name = state.document->redo_name();
+  try {
+    state.document->redo();
+    state.status = "redid " + name;
+  } catch (const std::exception& e) {
+    state.status = "redo " + name + ": " + e.what();
+  }
 }
 
 void shortcuts(EditorState& state) {

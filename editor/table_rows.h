@@ -1,8 +1,6 @@
 #pragma once
-// The rows of a motion set's tables as typed values, and the difference
-// between two states of the file. Undo and redo write such a difference back,
-// so an undone edit leaves every row exactly as it was (same ids, same
-// values, same BLOB bytes), whatever the pipeline function that made it.
+// The rows of a motion set's tables as typed values, for tests to compare
+// two states of a set row for row.
 
 #include <map>
 #include <string>
@@ -32,27 +30,7 @@ using Snapshot = std::vector<TableRows>;
 std::vector<std::string> table_names(Database& db);
 
 // All rows of every table, in creation order; `skip` tables are left out
-// (the clip table's frame BLOBs when an edit cannot change them).
+// (the history tables, which every edit changes).
 Snapshot read_snapshot(Database& db, const std::vector<std::string>& skip = {});
-
-struct TableChange {
-  std::string table;
-  std::vector<std::string> columns;
-  std::vector<int> key;
-  std::vector<Row> removed, added;            // rows only in the older / newer state
-  std::vector<std::pair<Row, Row>> modified;  // (older, newer) rows with the same key
-};
-
-// What turns `older` into `newer`, table by table in creation order.
-struct Change {
-  std::vector<TableChange> tables;
-  bool empty() const { return tables.empty(); }
-};
-
-Change difference(const Snapshot& older, const Snapshot& newer);
-
-// Writes `change` forward (older -> newer) or backward, in one transaction.
-enum class Direction { forward, backward };
-void write_change(Database& db, const Change& change, Direction direction);
 
 }  // namespace penmime::editor

@@ -36,6 +36,7 @@ add_library(penmime_pipeline
   src/motion_set_db.cpp
   src/skinned_mesh.cpp
   src/set_edits.cpp
+  src/set_history.cpp
   src/set_assembly.cpp
   src/set_integrity.cpp
   src/set_validation.cpp
@@ -52,10 +53,11 @@ add_library(penmime_pipeline
 file(READ sql/schema.sql PENMIME_SCHEMA_SQL)
 file(READ sql/migration_2_mesh.sql PENMIME_MIGRATION_2_SQL)
 file(READ sql/migration_3_borrowed.sql PENMIME_MIGRATION_3_SQL)
+file(READ sql/migration_4_history.sql PENMIME_MIGRATION_4_SQL)
 file(READ ${PROJECT_SOURCE_DIR}/motionsets/studio/recipe.json PENMIME_STUDIO_RECIPE)
 configure_file(sql/schema_sql.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/schema_sql.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS sql/schema.sql sql/migration_2_mesh.sql
-  sql/migration_3_borrowed.sql ${PROJECT_SOURCE_DIR}/motionsets/studio/recipe.json)
+  sql/migration_3_borrowed.sql sql/migration_4_history.sql ${PROJECT_SOURCE_DIR}/motionsets/studio/recipe.json)
 target_include_directories(penmime_pipeline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(penmime_pipeline PRIVATE PENMIME_VERSION="${PROJECT_VERSION}")
 target_include_directories(penmime_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

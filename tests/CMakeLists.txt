@@ -37,6 +37,11 @@ penmime_test(package_test unit/package_test.cpp)
 penmime_test(analysis_test unit/analysis_test.cpp)
 penmime_test(motion_set_db_test unit/motion_set_db_test.cpp)
 target_link_libraries(motion_set_db_test PRIVATE SQLite::SQLite3)
+penmime_test(set_history_test unit/set_history_test.cpp)
+target_compile_definitions(set_history_test PRIVATE
+  PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
+  PENMIME_STUDIO_CLIPS="${CMAKE_BINARY_DIR}/motionsets/studio-clips")
+add_dependencies(set_history_test studio_motion_set)
 penmime_test(durability_test integration/durability_test.cpp)
 target_link_libraries(durability_test PRIVATE SQLite::SQLite3)
 penmime_test(pen_interface_test unit/pen_interface_test.cpp)
@@ -115,6 +120,10 @@ if(PENMIME_EDITOR)
     PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
     PENMIME_STUDIO_CLIPS="${CMAKE_BINARY_DIR}/motionsets/studio-clips")
   add_dependencies(editor_click_forms_test penmime-editor studio_motion_set)
+  penmime_test(editor_click_history_test unit/editor_click_history_test.cpp)
+  target_compile_definitions(editor_click_history_test PRIVATE PENMIME_EDITOR_BIN="$<TARGET_FILE:penmime-editor>"
+    PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite")
+  add_dependencies(editor_click_history_test penmime-editor studio_motion_set penmime)
   penmime_test(panel_layout_test unit/panel_layout_test.cpp ${PROJECT_SOURCE_DIR}/editor/panel_layout.cpp)
   target_include_directories(panel_layout_test PRIVATE ${PROJECT_SOURCE_DIR}/editor)
   target_link_libraries(panel_layout_test PRIVATE PkgConfig::imgui)

@@ -28,8 +28,8 @@ constexpr int kFloatsPerJointFrame = 7;  // rotation w x y z, translation x y z
 
 // Forward migrations: kMigrations[v] takes a file from version v to v + 1.
 // Version 0 is an empty file; version 1 is schema.sql; 2 adds the skinned mesh;
-// 3 the borrowed clips.
-const char* const kMigrations[] = {kSchemaSql, kMigration2Sql, kMigration3Sql};
+// 3 the borrowed clips; 4 the edit history.
+const char* const kMigrations[] = {kSchemaSql, kMigration2Sql, kMigration3Sql, kMigration4Sql};
 static_assert(std::size(kMigrations) == kSchemaVersion);
 
 std::vector<float> pack_frames(const Clip& clip) {

@@ -10,6 +10,7 @@
 #include "penmime/pipeline/json_input.h"
 #include "penmime/pipeline/keyframes.h"
 #include "penmime/pipeline/set_edits.h"
+#include "penmime/pipeline/set_history.h"
 #include "penmime/pipeline/set_integrity.h"
 
 namespace penmime {
@@ -170,7 +171,8 @@ BorrowReport borrow_module(MotionSetDb& set, const std::string& from_path, Modul
     }
   }
 
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set,
+                                 "borrow " + std::string(module_name(module)) + " from " + source);
   for (size_t i = 0; i < planned.size(); ++i) {
     const Planned& p = planned[i];
     if (p.present) continue;
@@ -211,7 +213,8 @@ std::vector<std::string> unborrow(MotionSetDb& set, std::optional<ModuleKind> mo
   std::vector<std::string> removed;
   for (const ExampleRecord& e : set.examples())
     if (std::find(clips.begin(), clips.end(), e.clip_id) != clips.end()) removed.push_back(e.name);
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(
+      set, "unborrow " + (module ? std::string(module_name(*module)) : std::string("all")));
   for (int64_t clip : clips) set.db().prepare("DELETE FROM clip WHERE id = ?").bind(1, clip).run();
   // A module left without examples is gone with them.
   set.db().exec("DELETE FROM module WHERE id NOT IN (SELECT module_id FROM example)");

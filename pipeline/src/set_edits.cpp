@@ -15,6 +15,7 @@
 #include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/keyframes.h"
 #include "penmime/pipeline/leg_joints.h"
+#include "penmime/pipeline/set_history.h"
 #include "penmime/pipeline/set_integrity.h"
 #include "penmime/pipeline/skinned_mesh.h"
 
@@ -212,6 +213,12 @@ void check_example_range(MotionSetDb& set, int64_t clip_id, ModuleKind module, i
                          "' of module " + std::string(module_name(e.module)));
 }
 
+// "import walk.bvh", "import 3 files": the history's name of an import.
+std::string import_step_name(const AddRequest& request) {
+  return "import " + (request.files.size() == 1 ? request.files.front()
+                                                : std::to_string(request.files.size()) + " files");
+}
+
 }  // namespace
 
 void add_example(MotionSetDb& set, const std::string& name, ModuleKind module, int64_t clip_id,
@@ -221,7 +228,7 @@ void add_example(MotionSetDb& set, const std::string& name, ModuleKind module, i
   if (set.find_example(name)) throw SetEditError("an example named '" + name + "' already exists");
   check_example_range(set, clip_id, module, range.first, range.last, 0);
   const Clip clip = set.load_clip(clip_id);
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set, "add example " + name);
   const int64_t id = set.insert_example(name, module, clip_id, range.first, range.last);
   set.replace_keyframes(id,
                         propose_keyframes(module, set.contacts(clip_id), range.first, range.last));
@@ -239,7 +246,7 @@ void set_example_range(MotionSetDb& set, const std::string& example, const Frame
     return k.frame < range.first || k.frame > range.last;
   });
   e.first_frame = range.first, e.last_frame = range.last;
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set, "range of " + example);
   set.update_example(e);
   set.replace_keyframes(e.id, keyframes);
   store_computed_parameters(set, e.id, clip, e.module, e.first_frame, e.last_frame);
@@ -252,7 +259,7 @@ void set_example_module(MotionSetDb& set, const std::string& example, ModuleKind
   const Clip clip = set.load_clip(e.clip_id);
   e.module = module;
   const std::vector<Parameter>& kept = module_parameters(module);
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set, "module of " + example);
   set.update_example(e);
   // Another module has other parameters and another keyframe sequence.
   for (const ParameterRecord& p : set.parameters(e.id))
@@ -266,7 +273,7 @@ void set_example_module(MotionSetDb& set, const std::string& example, ModuleKind
 
 void delete_example(MotionSetDb& set, const std::string& example) {
   const ExampleRecord e = existing_example(set, example);
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set, "delete " + example);
   set.delete_example(e.id);
   transaction.commit();
 }
@@ -341,7 +348,7 @@ AddReport add_to_set(MotionSetDb& set, const AddRequest& request, const Progress
     }
   }
 
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set, import_step_name(request));
   for (size_t i = 0; i < imported.size(); ++i) {
     ImportedClip& c = imported[i];
     if (c.id) {
@@ -378,7 +385,7 @@ std::vector<std::string> mark_keyframes_from_contacts(MotionSetDb& set,
                                                       const std::optional<std::string>& example) {
   std::vector<ExampleRecord> targets =
       example ? std::vector<ExampleRecord>{existing_example(set, *example)} : set.examples();
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set, "auto-mark " + example.value_or("all examples"));
   std::vector<std::string> marked;
   for (const ExampleRecord& e : targets) {
     set.replace_keyframes(
@@ -401,7 +408,7 @@ void set_keyframes(MotionSetDb& set, const std::string& example,
     if (k > 0 && f <= keyframes[k - 1].frame)
       throw SetEditError("keyframes of '" + example + "' must be in increasing frame order");
   }
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set, "keyframes of " + example);
   set.replace_keyframes(e.id, keyframes);
   transaction.commit();
 }
@@ -426,7 +433,7 @@ AnalyzeReport analyze_set(MotionSetDb& set, const Progress& progress) {
                                            examples[k].last_frame);
   }
   if (progress) progress(clips.size(), clips.size(), "");
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set, "analyze");
   for (size_t i = 0; i < clips.size(); ++i) set.replace_contacts(clips[i].id, contacts[i]);
   for (size_t k = 0; k < examples.size(); ++k) {
     const ExampleRecord& e = examples[k];
@@ -471,7 +478,7 @@ void set_manual_parameter(MotionSetDb& set, const std::string& example, const st
   if (const std::string problem = parameter_value_problem(value); !problem.empty())
     throw SetEditError("parameter " + name + " of " + example + ": " + problem + ", found " +
                        number_text(value));
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set, name + " of " + example);
   set.set_parameter(e.id, p, value, true);
   transaction.commit();
 }
@@ -480,7 +487,7 @@ void clear_manual_parameter(MotionSetDb& set, const std::string& example, const 
   const ExampleRecord e = existing_example(set, example);
   const Parameter p = module_parameter(e, name);
   const Clip clip = set.load_clip(e.clip_id);
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set, "computed " + name + " of " + example);
   set.db()
       .prepare("UPDATE parameter SET source = 'computed' WHERE example_id = ? AND name = ?")
       .bind(1, e.id)
@@ -504,7 +511,7 @@ void set_config_value(MotionSetDb& set, const std::string& key, double value) {
   }
   if (const std::string problem = config_value_problem(key, value); !problem.empty())
     throw SetEditError("config " + problem);
-  Transaction transaction(set.db());
+  HistoryTransaction transaction(set, "config " + key);
   set.set_config(key, value);
   transaction.commit();
 }

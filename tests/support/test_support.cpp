@@ -126,4 +126,19 @@ std::string with_bvh_frames(const std::string& bvh,
   return out;
 }
 
+std::string older_schema_sql(int version) {
+  std::string sql;
+  if (version < 4) {
+    for (const char* table : {"joint", "clip", "contact", "module", "example", "keyframe",
+                              "parameter", "config", "mesh", "borrowed"})
+      for (const char* op : {"insert", "delete", "update"})
+        sql += std::string("DROP TRIGGER history_") + table + "_" + op + "; ";
+    sql += "DROP TABLE history_value; DROP TABLE history_change; DROP TABLE history; ";
+  }
+  if (version < 3) sql += "DROP TABLE borrowed; ";
+  if (version < 2) sql += "DROP TABLE mesh; ";
+  return sql + "UPDATE meta SET value = '" + std::to_string(version) +
+         "' WHERE key = 'schema_version'; ";
+}
+
 }  // namespace penmime::test

@@ -67,6 +67,10 @@ std::vector<std::string> temporary_files(const std::filesystem::path& folder);
 std::vector<uint8_t> read_bytes(const std::filesystem::path& path);
 std::string file_contents(const std::filesystem::path& path);
 
+// SQL that turns a set of the current schema into one of an older `version`
+// (1: no mesh, 2: no borrowed clips, 3: no history), as older penmime made it.
+std::string older_schema_sql(int version);
+
 }  // namespace penmime::test
 
 #define PENMIME_SHARED_OR_SKIP(var, relative)               \

@@ -135,6 +135,7 @@ TEST_F(EditorActions, ImportUndoRemovesTheClipAndRedoBringsItBack) {
 }
 
 TEST_F(EditorActions, RefusedEditsChangeNothing) {
+  const std::string opened_undo = doc_->undo_name();  // the build's last step
   const ExampleRecord walk = example("walk");
   const int clip_last = [&] {
     for (const ClipRecord& c : doc_->contents().clips)
@@ -153,7 +154,8 @@ TEST_F(EditorActions, RefusedEditsChangeNothing) {
   AddRequest missing;
   missing.files = {(dir_ / "no-such-file.bvh").string()};
   refused(import_clips(missing));
-  EXPECT_FALSE(doc_->can_undo());
+  EXPECT_EQ(doc_->undo_name(), opened_undo) << "a refused edit left a step";
+  EXPECT_FALSE(doc_->can_redo());
   EXPECT_FALSE(doc_->dirty());
 }
 
@@ -183,9 +185,10 @@ TEST_F(EditorActions, ManyUndosReturnToTheOpenedState) {
   doc_->apply(delete_example("run"));
   doc_->apply(auto_mark(std::nullopt));
   doc_->apply(set_range("dash", example("dash").first_frame + 1, example("dash").last_frame));
-  while (doc_->can_undo()) doc_->undo();
-  EXPECT_TRUE(dump() == opened);
+  // Back to the opened state (the built set's own history lies behind it).
+  for (int k = 0; k < 4 && doc_->dirty(); ++k) doc_->undo();
   EXPECT_FALSE(doc_->dirty());
+  EXPECT_TRUE(dump() == opened);
 }
 
 }  // namespace

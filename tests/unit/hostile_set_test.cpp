@@ -260,10 +260,9 @@ TEST_F(HostileSet, AnIndexPenmimeDoesNotMake) {
 
 // An older set was migrated and committed before it was checked: a trigger
 // of its own emptied every clip during the migration, and a damaged set was
-// rewritten as version 3, then refused.
+// rewritten as the current version, then refused.
 TEST_F(HostileSet, AnOlderSetIsCheckedBeforeItIsMigrated) {
-  const std::string version_2 =
-      "DROP TABLE borrowed; UPDATE meta SET value = '2' WHERE key = 'schema_version'; ";
+  const std::string version_2 = test::older_schema_sql(2);
   corrupt(version_2 + "CREATE TRIGGER tr AFTER UPDATE ON meta BEGIN DELETE FROM clip; END");
   expect_open_refused("'tr' is a trigger or view, which no penmime set holds");
   TearDown();
@@ -277,7 +276,7 @@ TEST_F(HostileSet, AnOlderSetIsCheckedBeforeItIsMigrated) {
 
 // The migration commits with the command's edit, and not without one.
 TEST_F(HostileSet, AnOlderSetIsMigratedWithTheEdit) {
-  corrupt("DROP TABLE borrowed; UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  corrupt(test::older_schema_sql(2));
   const std::string before = test::file_contents(set_);
   EXPECT_EQ(run_penmime("set config '" + set_ + "' no_such_key 0.5").exit_code, 2);
   EXPECT_TRUE(test::file_contents(set_) == before) << "a refused edit migrated the set";
@@ -409,7 +408,7 @@ TEST_F(HostileSet, ExportRefusesWhatValidateRefuses) {
 // A set that says version 2 but has version 3's borrowed table: migrating it
 // failed with SQLite's "table borrowed already exists".
 TEST_F(HostileSet, SqlitesOwnWordsNeverReachTheUser) {
-  corrupt("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  corrupt(test::older_schema_sql(3) + "UPDATE meta SET value = '2' WHERE key = 'schema_version'");
   const test::CommandResult r = run_penmime("set config '" + set_ + "' speed_gain 0.5");
   test::expect_refused(r, set_ + ": its tables are not those of a penmime set");
   EXPECT_EQ(r.err.find("borrowed"), std::string::npos) << r.err;

@@ -366,15 +366,11 @@ TEST_F(MotionSetCommands, SkinnedMeshOfTheFirstGltfRoundTrips) {
 
 TEST_F(MotionSetCommands, VersionOneSetMigratesAndTakesAMesh) {
   PENMIME_SHARED_OR_SKIP(robot, "gltf/RobotExpressive.glb");
-  // A version 1 file is a version 3 one without the mesh and borrowed tables.
+  // A version 1 file is a current one without the history, mesh and borrowed tables.
   const std::string set = walk_set();
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(set.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db,
-                         "DROP TABLE mesh; DROP TABLE borrowed; UPDATE meta SET value = '1' "
-                         "WHERE key = "
-                         "'schema_version'",
-                         nullptr, nullptr, nullptr),
+  ASSERT_EQ(sqlite3_exec(db, test::older_schema_sql(1).c_str(), nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(db);
   const auto refused = run("set info " + in_quotes(set));

@@ -17,7 +17,8 @@
 
 namespace penmime {
 
-inline constexpr int kSchemaVersion = 3;  // 2: the skinned mesh; 3: borrowed clips
+// 2: the skinned mesh; 3: borrowed clips; 4: the edit history
+inline constexpr int kSchemaVersion = 4;
 
 struct ClipRecord {
   int64_t id = 0;

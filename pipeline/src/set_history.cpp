@@ -1,0 +1,238 @@
+#include "penmime/pipeline/set_history.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <variant>
+
+#include "penmime/pipeline/set_edits.h"
+
+namespace penmime {
+namespace {
+
+// One SQLite value of a history row: NULL, INTEGER, REAL, TEXT or BLOB.
+using Value = std::variant<std::monostate, int64_t, double, std::string, std::vector<uint8_t>>;
+
+// A changed row, as the history triggers wrote it down.
+struct RowChange {
+  std::string table, op;
+  std::map<int64_t, Value> values;  // by column (history_value.col)
+};
+
+// A table's columns in order and its key, as positions among them.
+struct TableLayout {
+  std::vector<std::string> columns;
+  std::vector<int> key;
+};
+
+std::optional<int64_t> recording_step(Database& db) {
+  Statement s = db.prepare("SELECT id FROM history WHERE state = 'recording'");
+  return s.step() ? std::optional<int64_t>(s.integer(0)) : std::nullopt;
+}
+
+std::optional<HistoryStep> step_where(MotionSetDb& set, const char* where_order) {
+  Statement s =
+      set.db().prepare(std::string("SELECT id, name, state FROM history WHERE ") + where_order);
+  if (!s.step()) return std::nullopt;
+  return HistoryStep{s.integer(0), s.text(1), s.text(2) == "undone"};
+}
+
+Value value_at(const Statement& s, int column, const std::string& type) {
+  if (type == "integer") return s.integer(column);
+  if (type == "real") return s.real(column);
+  if (type == "text") return s.text(column);
+  if (type == "blob") return s.blob(column);
+  return std::monostate{};
+}
+
+void bind_value(Statement& s, int index, const Value& v) {
+  if (const auto* i = std::get_if<int64_t>(&v))
+    s.bind(index, *i);
+  else if (const auto* d = std::get_if<double>(&v))
+    s.bind(index, *d);
+  else if (const auto* t = std::get_if<std::string>(&v))
+    s.bind(index, std::string_view(*t));
+  else if (const auto* b = std::get_if<std::vector<uint8_t>>(&v))
+    s.bind_blob(index, b->data(), b->size());
+  else
+    s.bind_null(index);
+}
+
+// The step's changes in the order they were made.
+std::vector<RowChange> changes_of(Database& db, int64_t step) {
+  Statement s = db.prepare(
+      "SELECT c.id, c.tbl, c.op, v.col, typeof(v.value), v.value FROM history_change c LEFT JOIN "
+      "history_value v ON v.change_id = c.id WHERE c.step_id = ? ORDER BY c.id, v.col");
+  s.bind(1, step);
+  std::vector<RowChange> out;
+  int64_t current = -1;
+  while (s.step()) {
+    if (s.integer(0) != current) {
+      current = s.integer(0);
+      out.push_back({s.text(1), s.text(2), {}});
+    }
+    if (!s.is_null(3)) out.back().values[s.integer(3)] = value_at(s, 5, s.text(4));
+  }
+  return out;
+}
+
+// The layout of a table the history records (one with history triggers):
+// a history naming any other table is not one penmime wrote.
+const TableLayout& layout_of(Database& db, const std::string& table,
+                             std::map<std::string, TableLayout>& known) {
+  if (const auto it = known.find(table); it != known.end()) return it->second;
+  Statement tracked = db.prepare(
+      "SELECT 1 FROM sqlite_master WHERE type = 'trigger' AND tbl_name = ? AND name = "
+      "'history_' || ? || '_insert'");
+  tracked.bind(1, table).bind(2, table);
+  if (!tracked.step())
+    throw DatabaseError(db.path() + ": the set is damaged: its history changes table '" + table +
+                        "', which it does not record");
+  TableLayout t;
+  std::vector<std::pair<int64_t, int>> key;  // (position in the key, column)
+  Statement s = db.prepare("SELECT name, pk FROM pragma_table_info(?) ORDER BY cid");
+  s.bind(1, table);
+  while (s.step()) {
+    if (s.integer(1) > 0) key.emplace_back(s.integer(1), int(t.columns.size()));
+    t.columns.push_back(s.text(0));
+  }
+  std::sort(key.begin(), key.end());
+  for (const auto& [position, column] : key) t.key.push_back(column);
+  return known[table] = std::move(t);
+}
+
+std::string quoted(const std::string& name) {
+  return "\"" + name + "\"";
+}
+
+const Value& value_of(const RowChange& c, int64_t column) {
+  static const Value kNull;
+  const auto it = c.values.find(column);
+  return it == c.values.end() ? kNull : it->second;
+}
+
+std::string key_condition(const TableLayout& t) {
+  std::string out;
+  for (int c : t.key) out += (out.empty() ? "" : " AND ") + quoted(t.columns[c]) + " IS ?";
+  return out;
+}
+
+// Changes `c`'s row back: deletes an inserted row, inserts a deleted one,
+// and gives an updated one its former values.
+void change_back(Database& db, const RowChange& c, const TableLayout& t) {
+  const int n = int(t.columns.size());
+  Statement s = [&] {
+    if (c.op == "insert")
+      return db.prepare("DELETE FROM " + quoted(c.table) + " WHERE " + key_condition(t));
+    std::string names, marks, assignments;
+    for (const std::string& column : t.columns) {
+      names += (names.empty() ? "" : ", ") + quoted(column);
+      marks += marks.empty() ? "?" : ", ?";
+      assignments += (assignments.empty() ? "" : ", ") + quoted(column) + " = ?";
+    }
+    if (c.op == "delete")
+      return db.prepare("INSERT INTO " + quoted(c.table) + " (" + names + ") VALUES (" + marks +
+                        ")");
+    return db.prepare("UPDATE " + quoted(c.table) + " SET " + assignments + " WHERE " +
+                      key_condition(t));
+  }();
+  if (c.op == "insert") {
+    for (size_t k = 0; k < t.key.size(); ++k) bind_value(s, int(k + 1), value_of(c, t.key[k]));
+  } else {
+    for (int column = 0; column < n; ++column) bind_value(s, column + 1, value_of(c, column));
+    if (c.op == "update")
+      for (size_t k = 0; k < t.key.size(); ++k)
+        bind_value(s, n + int(k + 1), value_of(c, n + int64_t(k)));
+  }
+  s.run();
+  if (db.changes() != 1)
+    throw SetEditError("the set no longer holds the " + c.table +
+                       " row its history changed: it was edited without recording");
+}
+
+// Replays `step` backwards; the triggers record the way back into it, so
+// that replaying it again undoes the replay.
+std::optional<ReplayedStep> replay(MotionSetDb& set, const std::optional<HistoryStep>& step) {
+  if (!step) return std::nullopt;
+  Database& db = set.db();
+  Transaction transaction(db);
+  if (recording_step(db)) throw SetEditError("an edit is under way: no undo or redo inside it");
+  const std::vector<RowChange> changes = changes_of(db, step->id);
+  db.prepare("DELETE FROM history_change WHERE step_id = ?").bind(1, step->id).run();
+  db.prepare("UPDATE history SET state = 'recording' WHERE id = ?").bind(1, step->id).run();
+  // Rows come back in the reverse order of their change, which may put a
+  // child before its parent for a moment (joint.parent): checked at commit.
+  db.exec("PRAGMA defer_foreign_keys = ON");
+  std::map<std::string, TableLayout> layouts;
+  std::set<std::string> tables;
+  for (auto c = changes.rbegin(); c != changes.rend(); ++c) {
+    change_back(db, *c, layout_of(db, c->table, layouts));
+    tables.insert(c->table);
+  }
+  db.prepare("UPDATE history SET state = ? WHERE id = ?")
+      .bind(1, step->undone ? "done" : "undone")
+      .bind(2, step->id)
+      .run();
+  transaction.commit();
+  ReplayedStep out{*step, {tables.begin(), tables.end()}};
+  out.step.undone = !step->undone;
+  return out;
+}
+
+}  // namespace
+
+HistoryTransaction::HistoryTransaction(MotionSetDb& set, const std::string& name)
+    : db_(set.db()), transaction_(db_) {
+  if (recording_step(db_)) return;
+  db_.prepare("INSERT INTO history (name, state) VALUES (?, 'recording')").bind(1, name).run();
+  step_ = db_.last_insert_id();
+}
+
+void HistoryTransaction::commit() {
+  if (step_) {
+    Statement changed = db_.prepare("SELECT 1 FROM history_change WHERE step_id = ?");
+    changed.bind(1, *step_);
+    if (!changed.step()) {
+      // Nothing to undo. Alone, the transaction is rolled back when this is
+      // destroyed: the file stays as it was, byte for byte, even an older
+      // set's migration left for the first edit.
+      if (!transaction_.nested()) return;
+      db_.prepare("DELETE FROM history WHERE id = ?").bind(1, *step_).run();
+    } else {
+      db_.exec("DELETE FROM history WHERE state = 'undone'");
+      db_.prepare("UPDATE history SET state = 'done' WHERE id = ?").bind(1, *step_).run();
+      db_.prepare(
+             "DELETE FROM history WHERE id NOT IN (SELECT id FROM history ORDER BY id DESC "
+             "LIMIT ?)")
+          .bind(1, int64_t(kHistorySteps))
+          .run();
+    }
+  }
+  transaction_.commit();
+}
+
+std::vector<HistoryStep> history(MotionSetDb& set) {
+  std::vector<HistoryStep> out;
+  Statement s = set.db().prepare(
+      "SELECT id, name, state FROM history WHERE state != 'recording' ORDER BY id");
+  while (s.step()) out.push_back({s.integer(0), s.text(1), s.text(2) == "undone"});
+  return out;
+}
+
+std::optional<HistoryStep> undo_step(MotionSetDb& set) {
+  return step_where(set, "state = 'done' ORDER BY id DESC LIMIT 1");
+}
+
+std::optional<HistoryStep> redo_step(MotionSetDb& set) {
+  return step_where(set, "state = 'undone' ORDER BY id LIMIT 1");
+}
+
+std::optional<ReplayedStep> undo_edit(MotionSetDb& set) {
+  return replay(set, undo_step(set));
+}
+
+std::optional<ReplayedStep> redo_edit(MotionSetDb& set) {
+  return replay(set, redo_step(set));
+}
+
+}  // namespace penmime

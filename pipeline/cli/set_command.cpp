@@ -1,5 +1,6 @@
-// `penmime set new|add|mark|analyze|validate|info|param|config|borrow|unborrow`: motion-set
-// database work (DESIGN §4, §8). Each subcommand is one edit of the set.
+// `penmime set new|add|mark|analyze|validate|info|param|config|borrow|unborrow|undo|redo|
+// history`: motion-set database work (DESIGN §4, §8). Each editing subcommand is one edit
+// of the set, one step of its history.
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include "command.h"
 #include "penmime/pipeline/set_borrow.h"
 #include "penmime/pipeline/set_edits.h"
+#include "penmime/pipeline/set_history.h"
 #include "penmime/pipeline/set_output.h"
 #include "penmime/pipeline/set_validation.h"
 #include "progress_bar.h"
@@ -429,6 +431,51 @@ void add_unborrow(CLI::App& set_cmd, CommandBody& body) {
   });
 }
 
+// `set undo` and `set redo`: the last step of the set's history (an edit of
+// `penmime set`'s or the editor's) taken back, or made again.
+void add_replay(CLI::App& set_cmd, CommandBody& body, bool undo) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd =
+      set_cmd.add_subcommand(undo ? "undo" : "redo", undo ? "take back the set's last edit"
+                                                          : "make the last undone edit again");
+  cmd->add_option("SET", a->set)->required();
+  cmd->callback([a, &body, undo] {
+    body = [a, undo] {
+      MotionSetDb set = MotionSetDb::open(a->set, true);
+      const std::optional<ReplayedStep> step = undo ? undo_edit(set) : redo_edit(set);
+      if (!step)
+        std::printf("nothing to %s (no change)\n", undo ? "undo" : "redo");
+      else
+        std::printf("%s %s\n", undo ? "undid" : "redid", step->step.name.c_str());
+      return 0;
+    };
+  });
+}
+
+void add_history(CLI::App& set_cmd, CommandBody& body) {
+  auto a = std::make_shared<SetArgs>();
+  CLI::App* cmd = set_cmd.add_subcommand("history", "list the set's edits, oldest first");
+  cmd->add_option("SET", a->set)->required();
+  cmd->add_flag("--json", a->json, "JSON output");
+  cmd->callback([a, &body] {
+    body = [a] {
+      MotionSetDb set = MotionSetDb::open(a->set, false);
+      const std::vector<HistoryStep> steps = history(set);
+      if (a->json) {
+        nlohmann::json out = nlohmann::json::array();
+        for (const HistoryStep& s : steps)
+          out.push_back({{"id", s.id}, {"name", s.name}, {"undone", s.undone}});
+        std::cout << out.dump(2) << "\n";
+        return 0;
+      }
+      for (const HistoryStep& s : steps)
+        std::printf("%6lld  %s%s\n", static_cast<long long>(s.id), s.name.c_str(),
+                    s.undone ? "  (undone)" : "");
+      return 0;
+    };
+  });
+}
+
 }  // namespace
 
 void add_set_command(CLI::App& app, CommandBody& body) {
@@ -444,6 +491,9 @@ void add_set_command(CLI::App& app, CommandBody& body) {
   add_config(*set_cmd, body);
   add_borrow(*set_cmd, body);
   add_unborrow(*set_cmd, body);
+  add_replay(*set_cmd, body, true);
+  add_replay(*set_cmd, body, false);
+  add_history(*set_cmd, body);
 }
 
 }  // namespace penmime::cli

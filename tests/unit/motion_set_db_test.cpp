@@ -214,6 +214,36 @@ TEST_F(MotionSetCommands, SameRecipeGivesByteIdenticalPackages) {
   EXPECT_EQ(load_package_file(packages[0]).set->provenance.build_time, 1700000000);
 }
 
+// `set undo` and `set redo` go along the set's history, whatever made it;
+// `set history` lists it.
+TEST_F(MotionSetCommands, UndoAndRedoGoAlongTheHistory) {
+  const std::string set = walk_set();
+  const json added = info(set);
+  ASSERT_EQ(run("set param " + in_quotes(set) + " walk speed 1.7").exit_code, 0);
+  const json edited = info(set);
+  auto r = run("set history --json " + in_quotes(set));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json steps = json::parse(r.out);
+  ASSERT_EQ(steps.size(), 2u) << r.out;  // the add, then the parameter ("set new" is no edit)
+  EXPECT_EQ(steps[1]["name"], "speed of walk");
+  EXPECT_FALSE(steps[1]["undone"].get<bool>());
+  r = run("set undo " + in_quotes(set));
+  EXPECT_EQ(r.out, "undid speed of walk\n") << r.err;
+  EXPECT_EQ(info(set), added);
+  r = run("set redo " + in_quotes(set));
+  EXPECT_EQ(r.out, "redid speed of walk\n") << r.err;
+  EXPECT_EQ(info(set), edited);
+  EXPECT_EQ(run("set undo " + in_quotes(set)).exit_code, 0);
+  EXPECT_EQ(run("set undo " + in_quotes(set)).exit_code, 0);  // the add: no clip left
+  EXPECT_EQ(info(set)["clips"].size(), 0u);
+  const std::string before = test::file_contents(set);
+  r = run("set undo " + in_quotes(set));
+  EXPECT_EQ(r.out, "nothing to undo (no change)\n");
+  EXPECT_EQ(test::file_contents(set), before);
+  r = run("set history " + in_quotes(set));
+  EXPECT_NE(r.out.find("speed of walk  (undone)"), std::string::npos) << r.out;
+}
+
 TEST_F(MotionSetCommands, ReAddingTheSameFileChangesNothingAndSaysSo) {
   const std::string set = walk_set();
   const std::string before = test::file_contents(set);

@@ -83,16 +83,28 @@ void save(EditorState& state) {
   }
 }
 
+// A step the set can no longer take back (its rows edited without the
+// history) is refused in the status line, the set as it was.
 void undo(EditorState& state) {
   if (!state.document || !state.document->can_undo()) return;
-  state.status = "undid " + state.document->undo_name();
-  state.document->undo();
+  const std::string name = state.document->undo_name();
+  try {
+    state.document->undo();
+    state.status = "undid " + name;
+  } catch (const std::exception& e) {
+    state.status = "undo " + name + ": " + e.what();
+  }
 }
 
 void redo(EditorState& state) {
   if (!state.document || !state.document->can_redo()) return;
-  state.status = "redid " + state.document->redo_name();
-  state.document->redo();
+  const std::string name = state.document->redo_name();
+  try {
+    state.document->redo();
+    state.status = "redid " + name;
+  } catch (const std::exception& e) {
+    state.status = "redo " + name + ": " + e.what();
+  }
 }
 
 void shortcuts(EditorState& state) {
@@ -152,8 +164,9 @@ void open_dialog(EditorState& state, bool open_popup) {
   ImGui::SetNextWindowSize(ImVec2(560, 420), ImGuiCond_FirstUseEver);
   if (!ImGui::BeginPopupModal("Open set")) return;
   const float footer = ImGui::GetFrameHeightWithSpacing() * 1.2f;
-  const BrowserAction action = file_browser(state.open_browser, kSetExtensions, false,
-                                            ImGui::GetContentRegionAvail().y - footer);
+  const BrowserAction action =
+      file_browser(state.open_browser, kSetExtensions, false,
+                   ImGui::GetContentRegionAvail().y - footer, state.widgets, "Open");
   const std::vector<std::string> picked = chosen(state.open_browser);
   if (action != BrowserAction::none && !picked.empty())
     std::snprintf(path, sizeof state.open_path, "%s", picked.front().c_str());
@@ -162,13 +175,17 @@ void open_dialog(EditorState& state, bool open_popup) {
   const bool entered =
       ImGui::InputTextWithHint("##path", "path/to/set.pmset.sqlite", path, sizeof state.open_path,
                                ImGuiInputTextFlags_EnterReturnsTrue);
+  name_item(state.widgets, "Open/path");
   ImGui::SameLine();
-  if ((entered || twice || ImGui::Button("Open")) && path[0]) {
+  const bool open = ImGui::Button("Open");
+  name_item(state.widgets, "Open/Open");
+  if ((entered || twice || open) && path[0]) {
     open_set(state, path);
     ImGui::CloseCurrentPopup();
   }
   ImGui::SameLine();
   if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+  name_item(state.widgets, "Open/Cancel");
   ImGui::EndPopup();
 }
 

@@ -188,7 +188,7 @@ void check_objects(Database& db, const SchemaShape& schema) {
     damaged(db.path(),
             "'" + name + "' is " +
                 (object.starts_with("index") ? "an index penmime does not make"
-                                             : "a trigger or view, which no penmime set holds"));
+                                             : "a trigger or view penmime does not make"));
   }
 }
 

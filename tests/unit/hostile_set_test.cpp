@@ -264,7 +264,7 @@ TEST_F(HostileSet, AnIndexPenmimeDoesNotMake) {
 TEST_F(HostileSet, AnOlderSetIsCheckedBeforeItIsMigrated) {
   const std::string version_2 = test::older_schema_sql(2);
   corrupt(version_2 + "CREATE TRIGGER tr AFTER UPDATE ON meta BEGIN DELETE FROM clip; END");
-  expect_open_refused("'tr' is a trigger or view, which no penmime set holds");
+  expect_open_refused("'tr' is a trigger or view penmime does not make");
   TearDown();
   SetUp();
   corrupt(version_2 + "INSERT INTO config VALUES ('speed_gain', 5)");

@@ -2,13 +2,12 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <new>
 #include <string_view>
 #include <vector>
 
 #include "penmime/blend_weights.h"
+#include "penmime/input_file.h"
 #include "penmime/input_limits.h"
 #include "penmime/name_rules.h"
 #include "penmime/package.h"
@@ -642,12 +641,13 @@ PackageLoadResult load_package(const uint8_t* data, size_t size) {
 }
 
 PackageLoadResult load_package_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {std::nullopt, path + ": cannot open the package"};
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                   std::istreambuf_iterator<char>());
-  if (in.bad()) return {std::nullopt, path + ": cannot read the package"};
-  PackageLoadResult result = load_package(bytes.data(), bytes.size());
+  // An untrusted file, read as every reader reads one: a FIFO or a device is
+  // refused before it is opened, and so is a file over kMaxInputBytes.
+  std::string bytes;
+  if (const std::string reason = read_input_file(path, bytes); !reason.empty())
+    return {std::nullopt, path + ": " + reason};
+  PackageLoadResult result =
+      load_package(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
   if (!result.set) result.error = path + ": " + result.error;
   return result;
 }

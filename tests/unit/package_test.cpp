@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -12,10 +14,14 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <future>
 #include <numeric>
 #include <random>
+#include <utility>
 
+#include "penmime.h"
 #include "penmime/blend_weights.h"
+#include "penmime/input_limits.h"
 #include "penmime/package.h"
 #include "penmime/pipeline/blend_basis_fit.h"
 #include "penmime/pipeline/leave_one_out.h"
@@ -258,6 +264,54 @@ TEST(Package, SavesAndLoadsAFile) {
   const PackageLoadResult missing = load_package_file(path);
   EXPECT_FALSE(missing);
   EXPECT_NE(missing.error.find(path), std::string::npos) << missing.error;
+}
+
+// A path in the temporary folder, unique to this process.
+std::string temporary_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("package_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+// load_package_file(path) through the C API, given `seconds` to answer: a
+// load still blocked then is released by a writer opening and closing the
+// FIFO at `path`, and the test fails. The status and the message.
+std::pair<pm_status, std::string> load_within(const std::string& path, int seconds) {
+  std::future<std::pair<pm_status, std::string>> load = std::async(std::launch::async, [path] {
+    pm_package* package = nullptr;
+    char error[512] = "";
+    const pm_status status = pm_package_load(path.c_str(), &package, error, sizeof error);
+    pm_package_free(package);
+    return std::pair{status, std::string(error)};
+  });
+  if (load.wait_for(std::chrono::seconds(seconds)) != std::future_status::ready) {
+    ADD_FAILURE() << path << ": no answer within " << seconds << " s";
+    ::close(::open(path.c_str(), O_WRONLY | O_NONBLOCK));
+  }
+  return load.get();
+}
+
+TEST(Package, RefusesAFifoWithoutBlocking) {
+  const std::string path = temporary_path("fifo.pmpkg");
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  const auto [status, error] = load_within(path, 10);
+  std::filesystem::remove(path);
+  EXPECT_EQ(status, PM_LOAD_FAILED);
+  EXPECT_EQ(error, path + ": not a regular file");
+}
+
+TEST(Package, RefusesAFileOverTheInputLimitBeforeReadingIt) {
+  const std::string path = temporary_path("huge.pmpkg");
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::ftruncate(fd, off_t(kMaxInputBytes) + 1), 0);  // sparse: no disk used
+  ::close(fd);
+  const auto [status, error] = load_within(path, 10);
+  const PackageLoadResult loaded = load_package_file(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(status, PM_LOAD_FAILED);
+  EXPECT_EQ(error, path + ": larger than 1 GiB: refused");
+  EXPECT_EQ(loaded.error, error);
 }
 
 TEST(Package, RefusesEveryTruncation) {

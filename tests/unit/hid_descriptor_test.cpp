@@ -525,6 +525,30 @@ TEST(HidDescriptor, TruncatedRealDescriptorsFailCleanlyOrLackThePen) {
   EXPECT_GT(rejected, int(whole.size()) * 9 / 10) << "most cuts leave a collection open";
 }
 
+// Report Size 1, Report Count 1, then `item` `times` times.
+Bytes repeated_after_one_bit_fields(const Bytes& item, int times) {
+  Bytes d = {0x75, 0x01, 0x95, 0x01};
+  for (int k = 0; k < times; ++k) d.insert(d.end(), item.begin(), item.end());
+  return d;
+}
+
+// Seven bytes (Usage Minimum 0, Usage Maximum 0x2FFF, Input) name 12,288
+// usages: a descriptor may not name more than kHidMaxDescriptorUsages in all.
+TEST(HidDescriptor, BoundsTheUsagesOfTheWholeDescriptor) {
+  const Bytes triple = {0x19, 0x00, 0x2A, 0xFF, 0x2F, 0x81, 0x02};
+  EXPECT_EQ(parse_hid_descriptor(repeated_after_one_bit_fields(triple, 5)).fields.size(), 5u);
+  EXPECT_EQ(parse_error(repeated_after_one_bit_fields(triple, 6)),
+            "descriptor: byte 41: more than 65536 usages in the descriptor");
+}
+
+TEST(HidDescriptor, BoundsTheFieldsOfTheWholeDescriptor) {
+  const Bytes input = {0x81, 0x02};
+  EXPECT_EQ(parse_hid_descriptor(repeated_after_one_bit_fields(input, 65536)).fields.size(),
+            65536u);
+  EXPECT_EQ(parse_error(repeated_after_one_bit_fields(input, 65537)),
+            "descriptor: byte 131076: more than 65536 fields in the descriptor");
+}
+
 // Random corruption must end in a parse error or a decoder that never reads
 // past a report (checked under the sanitizer build).
 TEST(HidDescriptor, CorruptedDescriptorsNeverCrashTheParserOrDecoder) {

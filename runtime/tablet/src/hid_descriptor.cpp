@@ -201,7 +201,11 @@ class Parser {
                             std::to_string(g.report_id) + " grows past " +
                             std::to_string(kHidMaxReportBytes) + " bytes");
     report.bits = uint32_t(end);
-    if (f.report_size * f.report_count > 0) out_.fields.push_back(std::move(f));
+    if (f.report_size * f.report_count == 0) return;
+    if (out_.fields.size() >= kHidMaxDescriptorFields)
+      fail(item.offset,
+           "more than " + std::to_string(kHidMaxDescriptorFields) + " fields in the descriptor");
+    out_.fields.push_back(std::move(f));
   }
 
   HidReportSize& report_size(HidReportType type, uint8_t id) {
@@ -302,6 +306,10 @@ class Parser {
     if (last < first) fail(item.offset, "Usage Maximum is below Usage Minimum");
     if (local_.usages.size() + (last - first) + 1 > kHidMaxReportCount)
       fail(item.offset, "more than " + std::to_string(kHidMaxReportCount) + " usages in one item");
+    usage_count_ += uint64_t(last - first) + 1;
+    if (usage_count_ > kHidMaxDescriptorUsages)
+      fail(item.offset,
+           "more than " + std::to_string(kHidMaxDescriptorUsages) + " usages in the descriptor");
     for (uint64_t u = first; u <= last; ++u) local_.usages.push_back(uint32_t(u));
   }
 
@@ -312,6 +320,7 @@ class Parser {
   std::vector<GlobalState> pushed_;
   std::vector<int> open_collections_;
   std::vector<uint32_t> collection_offsets_;
+  uint64_t usage_count_ = 0;  // usages named by every item so far
 };
 
 }  // namespace

@@ -98,9 +98,14 @@ constexpr uint32_t kHidMaxReportSize = 256;     // bits per value
 constexpr uint32_t kHidMaxReportCount = 12288;  // values per item, usages per item
 constexpr uint32_t kHidMaxReportBytes = 16384;  // per report
 constexpr int kHidMaxStackDepth = 32;           // Push and Collection nesting
+// Per descriptor: each item may name 12,288 usages, so without a bound a few
+// bytes of descriptor would cost 48 KB. Far above any real device's.
+constexpr uint32_t kHidMaxDescriptorUsages = 65536;
+constexpr uint32_t kHidMaxDescriptorFields = 65536;
 
 // Throws HidDescriptorError on truncated items, unknown or misplaced items,
-// unbalanced collections, Pop without Push, absurd sizes or counts.
+// unbalanced collections, Pop without Push, absurd sizes or counts, more
+// usages or fields than a descriptor may hold.
 HidDescriptor parse_hid_descriptor(std::span<const uint8_t> bytes);
 
 const char* hid_report_type_name(HidReportType type);

@@ -222,6 +222,42 @@ void check_side_files(const std::string& path) {
   }
 }
 
+// Why the file at `path` is no SQLite database SQLite could open without
+// changing it, or "": SQLite would take an empty file for a new database
+// (and write its first page), a truncated one for a damaged one only after
+// making its -wal and -shm. Read before anything opens the set.
+std::string database_file_problem(const std::string& path) {
+  std::error_code error;
+  const uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) return "cannot read its size";
+  if (size == 0) return "the file is empty";
+  if (size < 512) return std::to_string(size) + " bytes, shorter than one database page";
+  unsigned char header[96] = {};
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) return "the file cannot be opened";
+  const size_t got = std::fread(header, 1, sizeof header, file);
+  std::fclose(file);
+  if (got != sizeof header || std::memcmp(header, "SQLite format 3", 16) != 0)
+    return "no SQLite header";
+  const auto be32 = [&](int at) {
+    return uint32_t(header[at]) << 24 | uint32_t(header[at + 1]) << 16 |
+           uint32_t(header[at + 2]) << 8 | header[at + 3];
+  };
+  const unsigned stored = unsigned(header[16]) << 8 | header[17];
+  const uintmax_t page = stored == 1 ? 65536 : stored;
+  if (page < 512 || !std::has_single_bit(page)) return "its page size is not one SQLite uses";
+  if (size % page != 0)
+    return std::to_string(size) + " bytes, not a whole number of its " + std::to_string(page) +
+           "-byte pages (truncated?)";
+  // The page count the header gives is valid when its version number matches
+  // the change counter, and is the file's own when no -wal holds newer pages.
+  const uintmax_t pages = be32(28);
+  if (be32(92) == be32(24) && !std::filesystem::exists(path + "-wal", error) && pages * page > size)
+    return std::to_string(size) + " bytes, shorter than the " + std::to_string(pages * page) +
+           " its header gives (truncated?)";
+  return "";
+}
+
 }  // namespace
 
 void check_writable_location(const std::string& path) {
@@ -291,6 +327,8 @@ MotionSetDb MotionSetDb::open(const std::string& path, bool writable) {
     throw ImportError(
         path + (std::filesystem::exists(path) ? ": not a regular file" : ": no such motion set"));
   check_side_files(path);
+  if (const std::string problem = database_file_problem(path); !problem.empty())
+    throw ImportError(path + ": not a penmime motion set, or a damaged one: " + problem);
   if (writable) check_writable_location(path);
   MotionSetDb set(std::make_unique<Database>(
       path, writable ? Database::Mode::read_write : Database::Mode::read_only));

@@ -346,6 +346,37 @@ TEST_F(HostileSet, ReadingCommandsLeaveNoSideFiles) {
   sqlite3_close(writer);
 }
 
+// `set config` on an empty set wrote SQLite's first page into it, and on a
+// truncated one left a -wal and -shm: a set that is no whole SQLite file is
+// refused before SQLite opens it.
+TEST_F(HostileSet, ASetThatIsNoWholeSqliteFileIsRefusedUntouched) {
+  const std::string whole = test::file_contents(set_);
+  const struct {
+    const char* what;
+    std::string bytes;
+    const char* part;
+  } cases[] = {
+      {"empty", "", "the file is empty"},
+      {"shorter than a page", whole.substr(0, 100), "100 bytes, shorter than one database page"},
+      {"cut mid-page", whole.substr(0, whole.size() / 2 + 100), "-byte pages (truncated?)"},
+      {"cut at a page boundary", whole.substr(0, 8 * 4096), "its header gives (truncated?)"},
+      {"no header", std::string(4096, 'x'), "no SQLite header"},
+  };
+  for (const auto& [what, bytes, part] : cases) {
+    SCOPED_TRACE(what);
+    test::write_text(set_, bytes);
+    for (const std::string& command :
+         {"set config '" + set_ + "' speed_gain 0.5", "set info '" + set_ + "'"}) {
+      test::expect_refused(run_penmime(command),
+                           set_ + ": not a penmime motion set, or a damaged one: ", command);
+      EXPECT_NE(run_penmime(command).err.find(part), std::string::npos) << command;
+      EXPECT_TRUE(test::file_contents(set_) == bytes) << command << " changed the set";
+      for (const char* suffix : {"-wal", "-shm", "-journal"})
+        EXPECT_FALSE(fs::exists(set_ + suffix)) << command << " left " << suffix;
+    }
+  }
+}
+
 // A mesh of one triangle whose positions are NaN went into the package.
 TEST_F(HostileSet, AMeshWithPositionsThatAreNotFinite) {
   std::string nan_floats;

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <new>
 #include <string_view>
+#include <unordered_set>
 #include <vector>
 
 #include "penmime/blend_weights.h"
@@ -164,8 +165,11 @@ void read_skeleton(Reader& in, Skeleton& s) {
   s.names.resize(joints);
   s.parents.resize(joints);
   s.rest_offsets.resize(joints);
+  std::unordered_set<std::string_view> names;  // views of s.names, which is not resized again
   for (uint32_t j = 0; j < joints; ++j) {
     s.names[j] = in.name("joint name");
+    // The importers refuse them: a retarget or a BVH written by `run -o` maps joints by name.
+    if (!names.insert(s.names[j]).second) in.fail_here("duplicate joint name '" + s.names[j] + "'");
     s.parents[j] = in.i32();
     const bool parent_ok = j == 0 ? s.parents[j] == -1 : s.parents[j] >= 0 && s.parents[j] < int(j);
     if (!parent_ok)
@@ -226,10 +230,17 @@ void read_rig(Reader& in, MotionSet& set) {
   check_rig(in, set);
 }
 
+// The engine takes root_parent as rigid (pose_blend.h's frame_root); a scale
+// of 1e4 in it put the root 9e12 m away in the BVH `run -o` wrote.
 void read_root_parent(Reader& in, Eigen::Affine3f& m) {
   m.setIdentity();
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 3; ++r) m.matrix()(r, c) = in.bounded_f32("root_parent", kMaxDistance);
+  const Eigen::Matrix3f r = m.linear();
+  const float off_orthonormal =
+      (r.transpose() * r - Eigen::Matrix3f::Identity()).cwiseAbs().maxCoeff();
+  if (!(off_orthonormal <= 1e-3f && r.determinant() > 0))
+    in.fail_here("root_parent is not a rotation and a translation");
 }
 
 void read_keyframes(Reader& in, Example& e) {
@@ -284,6 +295,16 @@ void read_vectors(Reader& in, std::vector<Eigen::Vector3f>& out, size_t n, std::
     in.fail_here(std::string(what) + " are not finite or beyond ±" + std::to_string(int(limit)));
 }
 
+// Where root_parent puts the root stays within the bounds of every position.
+void check_root_in_bounds(const Reader& in, const Clip& clip) {
+  const size_t joints = size_t(clip.joint_count());
+  for (size_t k = 0; k < clip.translations.size(); k += joints) {
+    const Eigen::Vector3f root = clip.root_parent * clip.translations[k];
+    if (!all_within(root.data(), 3, kMaxDistance))
+      in.fail_here("root_parent puts the root beyond ±" + std::to_string(int(kMaxDistance)) + " m");
+  }
+}
+
 void read_frames(Reader& in, const Skeleton& skeleton, Example& e) {
   Clip& clip = e.motion;
   clip.skeleton = skeleton;
@@ -303,6 +324,7 @@ void read_frames(Reader& in, const Skeleton& skeleton, Example& e) {
   const size_t n = static_cast<size_t>(frames) * skeleton.joint_count();
   read_rotations(in, clip.rotations, n);
   read_vectors(in, clip.translations, n, "translations", kMaxDistance);
+  check_root_in_bounds(in, clip);
   if (flags) read_vectors(in, clip.scales, n, "scales", kMaxScale);
 }
 

@@ -606,6 +606,42 @@ TEST(Package, RefusesNamesTheImportersRefuse) {
   }
 }
 
+// The message write_package refuses `set` with (it checks by loading), or "".
+std::string write_refusal(const MotionSet& set) {
+  try {
+    write_package(set);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Adversarial pass 5 C7: two joints of one name loaded and ran, and a
+// root_parent scaling by 1e4 made `run -o` write translations of 9e12 m.
+TEST(Package, RefusesDuplicateJointNamesAndARootParentBeyondTheBounds) {
+  MotionSet set = small_set();
+  set.skeleton.names[4] = "LeftLeg";
+  for (Module& m : set.modules)
+    for (Example& e : m.examples) e.motion.skeleton = set.skeleton;
+  EXPECT_NE(write_refusal(set).find("duplicate joint name 'LeftLeg'"), std::string::npos)
+      << write_refusal(set);
+
+  set = small_set();
+  set.modules[1].examples[1].motion.root_parent.linear() *= 1e4f;
+  EXPECT_NE(write_refusal(set).find("root_parent is not a rotation and a translation"),
+            std::string::npos)
+      << write_refusal(set);
+
+  set = small_set();
+  Clip& far = set.modules[1].examples[1].motion;
+  far.root_parent = Eigen::Translation3f(9000, 0, 0);
+  far.translations[0].x() = 9000;  // frame 0, the root: 18 km away
+  EXPECT_NE(write_refusal(set).find("root_parent puts the root beyond ±10000 m"), std::string::npos)
+      << write_refusal(set);
+  far.translations[0].x() = 900;
+  EXPECT_EQ(write_refusal(set), "");
+}
+
 TEST(Package, RefusesInconsistentRigsAndValuesJustPastTheirBounds) {
   const struct {
     std::function<void(MotionSet&)> change;

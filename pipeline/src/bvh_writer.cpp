@@ -76,10 +76,14 @@ Eigen::Vector3d zxy_degrees(const Eigen::Quaternionf& q) {
   return {z * deg, x * deg, y * deg};
 }
 
+// Formats at the end of `out`, whatever the length (an indent can be 1000 tabs).
 void append(std::string& out, const char* fmt, auto... args) {
-  char buf[256];
-  const int n = std::snprintf(buf, sizeof buf, fmt, args...);
-  out.append(buf, static_cast<size_t>(n));
+  const int n = std::snprintf(nullptr, 0, fmt, args...);
+  if (n <= 0) return;
+  const size_t at = out.size();
+  out.resize(at + static_cast<size_t>(n) + 1);
+  std::snprintf(out.data() + at, static_cast<size_t>(n) + 1, fmt, args...);
+  out.resize(at + static_cast<size_t>(n));
 }
 
 void write_joint(const Clip& clip, const BvhNames& bvh, int j, const std::vector<bool>& animated,

@@ -87,6 +87,29 @@ TEST(BvhWriter, NamesABvhTokenCannotHoldAreWrittenSoTheyReadBack) {
       EXPECT_LT(clip.rotations[k].angularDistance(again.rotations[k]), 1e-5f) << k;
 }
 
+// An OFFSET line 600 tabs deep is longer than the writer's old 256-byte
+// buffer, which then wrote stack bytes into the file (adversarial pass 5, C1).
+TEST(BvhWriter, RoundTripsA600DeepChain) {
+  constexpr int depth = 600;
+  Clip clip;
+  for (int j = 0; j < depth; ++j) {
+    clip.skeleton.names.push_back("J" + std::to_string(j));
+    clip.skeleton.parents.push_back(j - 1);
+    clip.skeleton.rest_offsets.push_back(j == 0 ? Eigen::Vector3f(0, 1, 0)
+                                                : Eigen::Vector3f(0.0123456f, -0.01f, 0.002f));
+  }
+  clip.allocate(2, false);
+  for (int f = 0; f < 2; ++f)
+    for (int j = 0; j < depth; ++j) {
+      const size_t k = size_t(f) * depth + j;
+      clip.rotations[k] = Eigen::AngleAxisf(0.001f * (j % 7) * (f + 1), Eigen::Vector3f::UnitZ());
+      clip.translations[k] = clip.skeleton.rest_offsets[j];
+    }
+  const std::string text = format_bvh(clip);
+  ASSERT_EQ(text.find('\0'), std::string::npos) << "a NUL byte in the written BVH";
+  expect_same_clip(clip, parse_bvh(text, "written.bvh").clips[0]);
+}
+
 TEST(BvhWriter, WriteReplacesFileAtomically) {
   const Clip clip = read_bvh(test::fixture("channel_orders.bvh")).clips[0];
   const auto dir =

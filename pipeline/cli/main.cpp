@@ -48,10 +48,11 @@ void print_error(const std::string& message) {
   if (line.size() > kMaxErrorLength) {
     // Cut between UTF-8 characters, not inside one (continuation bytes are 10xxxxxx).
     const auto inside = [&](size_t k) { return (line[k] & 0xc0) == 0x80; };
-    size_t head = kKeptStart, tail = line.size() - (kMaxErrorLength - kKeptStart);
+    const std::string ellipsis = "...";  // counted: the whole line stays within the limit
+    size_t head = kKeptStart, tail = line.size() - (kMaxErrorLength - kKeptStart - ellipsis.size());
     while (head > 0 && inside(head)) --head;
     while (tail < line.size() && inside(tail)) ++tail;
-    line = line.substr(0, head) + "..." + line.substr(tail);
+    line = line.substr(0, head) + ellipsis + line.substr(tail);
   }
   std::cerr << line << "\n";
 }

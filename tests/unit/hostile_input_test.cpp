@@ -131,6 +131,18 @@ TEST_F(HostileInput, ErrorLinesEscapeControlCharactersAndStayShort) {
   EXPECT_LE(r.err.size(), 530u);  // 512 characters, "penmime: " and the newline
 }
 
+// The cut line counts its "...": 352 + 160 characters and the ellipsis made
+// 515 (adversarial pass 5, C11).
+TEST_F(HostileInput, ACutErrorLineIsAtMost512CharactersWithItsEllipsis) {
+  write_text(dir_ / "long.bvh",
+             "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n " + std::string(5000, 'x') + "\n}\n");
+  const auto r = run_penmime("inspect " + in_quotes(dir_ / "long.bvh"));
+  expect_refused(r, "...");
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.back(), '\n');
+  EXPECT_LE(r.err.size() - 1, 512u) << r.err;
+}
+
 // C1 controls (U+0080-U+009F; U+009B starts a terminal escape sequence)
 // are control characters too: no name holds one, no error line shows one.
 TEST_F(HostileInput, C1ControlCharactersAreRefusedAndEscaped) {

@@ -165,6 +165,20 @@ TEST_F(HostileInput, C1ControlCharactersAreRefusedAndEscaped) {
   EXPECT_EQ(trace.err.find("\xC2\x9B"), std::string::npos) << trace.err;
 }
 
+// A lone byte 0x80-0x9F is not UTF-8 but is a C1 control (0x9B is CSI) on an
+// 8-bit terminal: error lines escaped only its UTF-8 form (adversarial pass 5,
+// C9). Valid UTF-8 stays as it is.
+TEST_F(HostileInput, BytesThatAreNotUtf8AreEscapedInErrorLines) {
+  write_text(dir_ / "raw.bvh", "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 1\x9b[31m\n}\n");
+  const auto value = run_penmime("inspect " + in_quotes(dir_ / "raw.bvh"));
+  expect_refused(value, "1\\x9b[31m");
+  EXPECT_EQ(value.err.find('\x9b'), std::string::npos) << value.err;
+  const auto name = run_penmime("inspect " + in_quotes(dir_ / "caf\xc3\xa9\x9b\xff.bvh"));
+  expect_refused(name, "caf\xc3\xa9\\x9b\\xff.bvh");
+  EXPECT_EQ(name.err.find('\x9b'), std::string::npos) << name.err;
+  EXPECT_EQ(name.err.find('\xff'), std::string::npos) << name.err;
+}
+
 // A long path first, the reason last: a line cut to its length keeps the end.
 TEST_F(HostileInput, ALongPathKeepsTheErrorsReason) {
   fs::path deep = dir_;

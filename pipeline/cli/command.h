@@ -41,7 +41,8 @@ inline CLI::Validator finite_range(double low, double high) {
 
 // `j` as text; a name that is not UTF-8 (a file's name, say) is shown with
 // U+FFFD where its bad bytes were, instead of failing the command.
-inline std::string json_text(const nlohmann::json& j, int indent = -1) {
+template <typename Json>
+std::string json_text(const Json& j, int indent = -1) {
   return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 

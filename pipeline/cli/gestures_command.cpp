@@ -121,7 +121,7 @@ int run(const GesturesArgs& a) {
   }
   if (!a.failures.empty()) write_failures(reports, a);
   if (a.json)
-    std::cout << report_json(reports, a).dump(2) << "\n";
+    std::cout << json_text(report_json(reports, a), 2) << "\n";
   else
     print_table(reports, a);
   return 0;

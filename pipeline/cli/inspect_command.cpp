@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "command.h"
-#include "penmime/pipeline/retarget.h"
 #include "penmime/pipeline/body_root.h"
+#include "penmime/pipeline/retarget.h"
 
 namespace penmime::cli {
 namespace {
@@ -173,7 +173,7 @@ int print_roles(const NormalisedAsset& n, bool json) {
     j["roles"] = nlohmann::ordered_json::parse(roles_json(p.roles, s));
     j["reference"] = p.base_source;
     j["leg_length_m"] = p.leg_length;
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j, 2) << "\n";
     return 0;
   }
   std::printf("%s: joint roles by %s; reference pose: %s; leg length %.3f m\n",
@@ -199,7 +199,7 @@ void add_inspect_command(CLI::App& app, CommandBody& body) {
       const NormalisedAsset n = import_normalised(args->file, args->import, false);
       if (args->roles) return print_roles(n, args->json);
       if (args->json)
-        std::cout << inspect_json(n).dump(2) << "\n";
+        std::cout << json_text(inspect_json(n), 2) << "\n";
       else
         print_text(n);
       return 0;

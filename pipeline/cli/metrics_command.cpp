@@ -208,7 +208,7 @@ int run(const MetricsArgs& a) {
                                                   : metrics_report_html(m.run, title));
   }
   if (a.json)
-    std::cout << metrics_json(m, pen, a).dump(2) << "\n";
+    std::cout << json_text(metrics_json(m, pen, a), 2) << "\n";
   else
     print_table(m, pen, a);
   return 0;

@@ -121,8 +121,8 @@ int run(const RunArgs& a) {
     while (next < samples.size() && samples[next].t <= now) ++next;
     figure.update(dt, std::span(samples).subspan(first, next - first));
     if (!a.log.empty()) {
-      for (const MotionEvent& e : figure.events()) log += event_line(e).dump() + "\n";
-      log += frame_line(figure).dump() + "\n";
+      for (const MotionEvent& e : figure.events()) log += json_text(event_line(e)) + "\n";
+      log += json_text(frame_line(figure)) + "\n";
     }
     if (!a.output.empty()) record_frame(figure, motion, k);
   }

@@ -316,7 +316,7 @@ void add_validate(CLI::App& set_cmd, CommandBody& body) {
       MotionSetDb set = MotionSetDb::open(a->set, false);
       const Validation v = validate_set(set);
       if (a->json) {
-        std::cout << validation_json(v).dump(2) << "\n";
+        std::cout << json_text(validation_json(v), 2) << "\n";
       } else {
         for (const SetProblem& p : v.problems) std::printf("%s\n", problem_text(p).c_str());
         for (const ModuleCheck& m : v.modules)
@@ -342,7 +342,7 @@ void add_info(CLI::App& set_cmd, CommandBody& body) {
       MotionSetDb set = MotionSetDb::open(a->set, false);
       const Validation v = validate_set(set);
       if (a->json)
-        std::cout << info_json(set, v).dump(2) << "\n";
+        std::cout << json_text(info_json(set, v), 2) << "\n";
       else
         print_info(set, v);
       return 0;
@@ -465,7 +465,7 @@ void add_history(CLI::App& set_cmd, CommandBody& body) {
         nlohmann::json out = nlohmann::json::array();
         for (const HistoryStep& s : steps)
           out.push_back({{"id", s.id}, {"name", s.name}, {"undone", s.undone}});
-        std::cout << out.dump(2) << "\n";
+        std::cout << json_text(out, 2) << "\n";
         return 0;
       }
       for (const HistoryStep& s : steps)

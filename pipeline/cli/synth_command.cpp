@@ -76,12 +76,12 @@ void add_synth_command(CLI::App& app, CommandBody& body) {
       }
       write_clips_whole(files, a->output);
       if (a->json) {
-        std::printf("%s\n", listing.dump(2).c_str());
+        std::printf("%s\n", json_text(listing, 2).c_str());
       } else {
         for (const auto& e : listing)
           std::printf("%-26s %-14s %4d frames  %s\n", e["file"].get<std::string>().c_str(),
                       e["module"].get<std::string>().c_str(), e["frames"].get<int>(),
-                      e["intended"].dump().c_str());
+                      json_text(e["intended"]).c_str());
         std::printf("wrote %zu clips to %s\n", examples.size(), a->output.c_str());
       }
       return 0;

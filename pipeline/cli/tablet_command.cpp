@@ -161,7 +161,8 @@ int run_list(bool json) {
   const std::string summary =
       std::to_string(without_pen) + " other HID interface(s) without a pen collection";
   if (json) {
-    std::cout << ordered_json{{"tablets", all}, {"interfaces_without_pen", without_pen}}.dump(2)
+    std::cout << json_text(ordered_json{{"tablets", all}, {"interfaces_without_pen", without_pen}},
+                           2)
               << "\n";
   } else if (tablets.empty()) {
     std::printf("no tablet found (%s)\n", summary.c_str());
@@ -381,12 +382,12 @@ int run_decode(const DecodeArgs& a) {
   }
   if (!problem.empty()) j["problem"] = problem;
   if (a.json) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j, 2) << "\n";
   } else if (j.contains("report")) {
     std::printf("report:\n");
     for (const auto& [name, value] : j["report"]["values"].items())
-      std::printf("  %-9s %s\n", name.c_str(), value.dump().c_str());
-    std::printf("pen sample: %s\n", j["report"]["sample"].dump().c_str());
+      std::printf("  %-9s %s\n", name.c_str(), json_text(value).c_str());
+    std::printf("pen sample: %s\n", json_text(j["report"]["sample"]).c_str());
   }
   if (!problem.empty()) std::cerr << "penmime: " << problem << "\n";
   return exit_code;

@@ -39,6 +39,26 @@ class HostileArguments : public ::testing::Test {
   fs::path dir_;
 };
 
+// A file's name need not be UTF-8; --json failed on it with nlohmann's
+// "invalid UTF-8 byte" and exit 1 (adversarial pass 5, C5). It prints, the bad
+// byte shown as U+FFFD.
+TEST_F(HostileArguments, JsonOutputsPrintFileNamesThatAreNotUtf8) {
+  const fs::path bvh = dir_ / "q\xff" / "walk.bvh";  // a clip's name, the stem, must be UTF-8
+  fs::create_directories(bvh.parent_path());
+  fs::copy_file(test::fixture("stick_figure.bvh"), bvh);
+  const std::string set = in_quotes(dir_ / "s.pmset.sqlite");
+  ASSERT_EQ(run_penmime("set new " + set + " --name s").exit_code, 0);
+  const test::CommandResult add =
+      run_penmime("set add " + set + " " + in_quotes(bvh) + " --units 0.01 --module locomotion");
+  ASSERT_EQ(add.exit_code, 0) << add.err;
+  for (const std::string command :
+       {"inspect --json --units 0.01 " + in_quotes(bvh), "set info --json " + set}) {
+    const test::CommandResult r = run_penmime(command);
+    EXPECT_EQ(r.exit_code, 0) << command << ": " << r.err;
+    EXPECT_NE(r.out.find("q\xef\xbf\xbd/walk.bvh"), std::string::npos) << command << ": " << r.out;
+  }
+}
+
 TEST_F(HostileArguments, EmptyOutputPathsAreRefusedBeforeAnythingRuns) {
   const std::string set = in_quotes(PENMIME_STUDIO_SET);
   const std::string package = in_quotes(PENMIME_STUDIO_PACKAGE);

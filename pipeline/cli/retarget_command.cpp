@@ -10,6 +10,7 @@
 #include "penmime/pipeline/gltf_writer.h"
 #include "penmime/pipeline/set_borrow.h"
 #include "penmime/pipeline/set_edits.h"
+#include "penmime/pipeline/set_integrity.h"
 
 namespace penmime::cli {
 namespace {
@@ -38,6 +39,12 @@ RetargetProfile profile_of(const std::string& path, const std::string& map,
   } catch (const std::invalid_argument& e) {
     throw UsageError(path + ": " + e.what());
   }
+}
+
+std::string length_text(float metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g m", metres);
+  return text;
 }
 
 }  // namespace
@@ -81,7 +88,17 @@ void add_retarget_command(CLI::App& app, CommandBody& body) {
         throw UsageError(a->input + ": " + e.what());
       }
       const RetargetProfile to = profile_of(a->target, map.target, origin + " (target)");
+      // Legs of (nearly) no length scale the body's path by an unbounded
+      // ratio: NaN, or kilometres, which penmime then refuses to read.
+      const double ratio = double(to.leg_length) / from.leg_length;
+      if (const std::string problem = leg_ratio_problem(ratio); !problem.empty())
+        throw UsageError(a->input + ": cannot retarget onto " + a->target + ": " + problem +
+                         " (legs of " + length_text(from.leg_length) + " and " +
+                         length_text(to.leg_length) + ")");
       const Clip out = retarget_clip(*clip, from, to);
+      if (const std::string problem = clip_values_problem(out); !problem.empty())
+        throw UsageError(a->input + ": cannot retarget onto " + a->target +
+                         ": the result would have " + problem);
       if (ext == ".bvh")
         write_bvh(out, a->output);
       else

@@ -32,6 +32,21 @@ std::string with_frames(const std::function<std::string(const std::string&)>& ch
   return test::with_bvh_frames(test::file_contents(test::fixture("stick_figure.bvh")), change);
 }
 
+// `bvh` with every OFFSET from `from` to MOTION scaled by `factor`.
+std::string with_scaled_offsets(std::string bvh, size_t from, double factor) {
+  const size_t motion = bvh.find("MOTION");
+  for (size_t at = bvh.find("OFFSET ", from); at < motion; at = bvh.find("OFFSET ", at + 1)) {
+    const size_t end = bvh.find('\n', at);
+    std::istringstream in(bvh.substr(at + 7, end - at - 7));
+    double x = 0, y = 0, z = 0;
+    in >> x >> y >> z;
+    std::ostringstream out;
+    out << "OFFSET " << x * factor << " " << y * factor << " " << z * factor;
+    bvh.replace(at, end - at, out.str());
+  }
+  return bvh;
+}
+
 class HostileArguments : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = test::fresh_test_dir("hostile-arguments"); }
@@ -56,6 +71,33 @@ TEST_F(HostileArguments, JsonOutputsPrintFileNamesThatAreNotUtf8) {
     const test::CommandResult r = run_penmime(command);
     EXPECT_EQ(r.exit_code, 0) << command << ": " << r.err;
     EXPECT_NE(r.out.find("q\xef\xbf\xbd/walk.bvh"), std::string::npos) << command << ": " << r.out;
+  }
+}
+
+// A source with legs of no length, or a skeleton a millionth of the target's,
+// was retargeted into NaN or an 11935 m translation that penmime then refused
+// to read (adversarial pass 5, C6): refused, nothing written.
+TEST_F(HostileArguments, RetargetRefusesSourcesWhoseLegsCannotScaleTheMotion) {
+  const std::string figure = test::file_contents(test::fixture("stick_figure.bvh"));
+  write_text(dir_ / "zero_legs.bvh",
+             with_scaled_offsets(figure, figure.find("JOINT LeftUpLeg"), 0));
+  write_text(
+      dir_ / "tiny.bvh",
+      test::with_bvh_frames(with_scaled_offsets(figure, 0, 1e-6), [](const std::string& line) {
+        std::istringstream in(line);
+        double x, y, z;
+        in >> x >> y >> z;
+        std::ostringstream out;
+        out << x * 1e-6 << " " << y * 1e-6 << " " << z * 1e-6 << in.rdbuf();
+        return out.str();
+      }));
+  for (const char* source : {"zero_legs.bvh", "tiny.bvh"}) {
+    const std::string command = "retarget " + in_quotes(dir_ / source) + " --units 0.01 --to " +
+                                in_quotes(test::fixture("stick_figure.bvh")) + " -o " +
+                                in_quotes(dir_ / "out.bvh");
+    expect_refused(run_penmime(command), "cannot retarget onto", command);
+    EXPECT_FALSE(fs::exists(dir_ / "out.bvh")) << command;
+    EXPECT_TRUE(test::temporary_files(dir_).empty()) << command;
   }
 }
 

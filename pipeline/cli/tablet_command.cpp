@@ -9,6 +9,7 @@
 
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -410,7 +411,14 @@ void add_tablet_command(CLI::App& app, CommandBody& body) {
       ->required()
       ->check(kOutputPath);
   rec->add_option("--seconds", record->seconds, "stop after this long (default: at Ctrl-C)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](const std::string& text) {  // CLI::PositiveNumber lets NaN through
+            double v = 0;
+            if (CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v > 0)
+              return std::string();
+            return "expected a number of seconds above 0, found '" + text + "'";
+          },
+          "SECONDS"));
   rec->add_option("--device", record->device, "which usable tablet, as `tablet list` orders them");
   rec->callback([record, &body] { body = [record] { return run_record(*record); }; });
 

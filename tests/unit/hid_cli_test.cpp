@@ -117,5 +117,18 @@ TEST(TabletCli, ListAndRecordWithoutATablet) {
   EXPECT_FALSE(std::filesystem::exists(out)) << "nothing written";
 }
 
+// CLI::PositiveNumber let NaN through to "no usable tablet found" (exit 1)
+// (adversarial pass 5, C19): the argument is refused first.
+TEST(TabletCli, RecordRefusesSecondsThatAreNotAPositiveNumber) {
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("penmime-hid-cli-seconds-" + std::to_string(::getpid()) + ".pen.csv");
+  for (const char* seconds : {"nan", "-nan", "inf", "0", "-1"}) {
+    const auto r =
+        run_penmime("tablet record -o " + shell_quoted(out.string()) + " --seconds " + seconds);
+    test::expect_refused(r, "expected a number of seconds above 0", seconds);
+    EXPECT_FALSE(std::filesystem::exists(out)) << seconds;
+  }
+}
+
 }  // namespace
 }  // namespace penmime

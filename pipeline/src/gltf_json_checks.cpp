@@ -185,6 +185,9 @@ std::string sampler_problem(const json& doc, const json& sampler, const std::str
       if (std::string problem = integer_problem(doc, where + "." + name, *v, "accessors");
           !problem.empty())
         return problem;
+  // tinygltf reads an interpolation that is not a string as LINEAR.
+  if (const auto v = sampler.find("interpolation"); v != sampler.end() && !v->is_string())
+    return where + ".interpolation: expected LINEAR, STEP or CUBICSPLINE, found " + shown(*v);
   return "";
 }
 

@@ -219,6 +219,17 @@ TEST_F(GltfJson, TheFixtureImportsUnchanged) {
   EXPECT_EQ(import_changed([](nlohmann::json&) {}), "");
 }
 
+// tinygltf read an interpolation that is no string as LINEAR (adversarial
+// pass 5, C18).
+TEST_F(GltfJson, AnInterpolationThatIsNotAStringIsRefused) {
+  const std::string why = import_changed(
+      [](nlohmann::json& d) { d["animations"][0]["samplers"][0]["interpolation"] = 5; });
+  EXPECT_NE(why.find("animations[0].samplers[0].interpolation: expected LINEAR, STEP or "
+                     "CUBICSPLINE, found 5"),
+            std::string::npos)
+      << why;
+}
+
 TEST_F(GltfJson, ANegativeByteOffsetIsRefused) {
   const std::string why =
       import_changed([](nlohmann::json& d) { d["bufferViews"][0]["byteOffset"] = -4; });

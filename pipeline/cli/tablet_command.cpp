@@ -9,6 +9,7 @@
 
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -161,7 +162,8 @@ int run_list(bool json) {
   const std::string summary =
       std::to_string(without_pen) + " other HID interface(s) without a pen collection";
   if (json) {
-    std::cout << ordered_json{{"tablets", all}, {"interfaces_without_pen", without_pen}}.dump(2)
+    std::cout << json_text(ordered_json{{"tablets", all}, {"interfaces_without_pen", without_pen}},
+                           2)
               << "\n";
   } else if (tablets.empty()) {
     std::printf("no tablet found (%s)\n", summary.c_str());
@@ -381,12 +383,12 @@ int run_decode(const DecodeArgs& a) {
   }
   if (!problem.empty()) j["problem"] = problem;
   if (a.json) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << json_text(j, 2) << "\n";
   } else if (j.contains("report")) {
     std::printf("report:\n");
     for (const auto& [name, value] : j["report"]["values"].items())
-      std::printf("  %-9s %s\n", name.c_str(), value.dump().c_str());
-    std::printf("pen sample: %s\n", j["report"]["sample"].dump().c_str());
+      std::printf("  %-9s %s\n", name.c_str(), json_text(value).c_str());
+    std::printf("pen sample: %s\n", json_text(j["report"]["sample"]).c_str());
   }
   if (!problem.empty()) std::cerr << "penmime: " << problem << "\n";
   return exit_code;
@@ -409,7 +411,14 @@ void add_tablet_command(CLI::App& app, CommandBody& body) {
       ->required()
       ->check(kOutputPath);
   rec->add_option("--seconds", record->seconds, "stop after this long (default: at Ctrl-C)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](const std::string& text) {  // CLI::PositiveNumber lets NaN through
+            double v = 0;
+            if (CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v > 0)
+              return std::string();
+            return "expected a number of seconds above 0, found '" + text + "'";
+          },
+          "SECONDS"));
   rec->add_option("--device", record->device, "which usable tablet, as `tablet list` orders them");
   rec->callback([record, &body] { body = [record] { return run_record(*record); }; });
 

@@ -131,6 +131,18 @@ TEST_F(HostileInput, ErrorLinesEscapeControlCharactersAndStayShort) {
   EXPECT_LE(r.err.size(), 530u);  // 512 characters, "penmime: " and the newline
 }
 
+// The cut line counts its "...": 352 + 160 characters and the ellipsis made
+// 515 (adversarial pass 5, C11).
+TEST_F(HostileInput, ACutErrorLineIsAtMost512CharactersWithItsEllipsis) {
+  write_text(dir_ / "long.bvh",
+             "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n " + std::string(5000, 'x') + "\n}\n");
+  const auto r = run_penmime("inspect " + in_quotes(dir_ / "long.bvh"));
+  expect_refused(r, "...");
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.back(), '\n');
+  EXPECT_LE(r.err.size() - 1, 512u) << r.err;
+}
+
 // C1 controls (U+0080-U+009F; U+009B starts a terminal escape sequence)
 // are control characters too: no name holds one, no error line shows one.
 TEST_F(HostileInput, C1ControlCharactersAreRefusedAndEscaped) {
@@ -151,6 +163,20 @@ TEST_F(HostileInput, C1ControlCharactersAreRefusedAndEscaped) {
                                  in_quotes(dir_ / "c1.pen.csv"));
   EXPECT_EQ(trace.exit_code, 2) << trace.err;
   EXPECT_EQ(trace.err.find("\xC2\x9B"), std::string::npos) << trace.err;
+}
+
+// A lone byte 0x80-0x9F is not UTF-8 but is a C1 control (0x9B is CSI) on an
+// 8-bit terminal: error lines escaped only its UTF-8 form (adversarial pass 5,
+// C9). Valid UTF-8 stays as it is.
+TEST_F(HostileInput, BytesThatAreNotUtf8AreEscapedInErrorLines) {
+  write_text(dir_ / "raw.bvh", "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 1\x9b[31m\n}\n");
+  const auto value = run_penmime("inspect " + in_quotes(dir_ / "raw.bvh"));
+  expect_refused(value, "1\\x9b[31m");
+  EXPECT_EQ(value.err.find('\x9b'), std::string::npos) << value.err;
+  const auto name = run_penmime("inspect " + in_quotes(dir_ / "caf\xc3\xa9\x9b\xff.bvh"));
+  expect_refused(name, "caf\xc3\xa9\\x9b\\xff.bvh");
+  EXPECT_EQ(name.err.find('\x9b'), std::string::npos) << name.err;
+  EXPECT_EQ(name.err.find('\xff'), std::string::npos) << name.err;
 }
 
 // A long path first, the reason last: a line cut to its length keeps the end.
@@ -191,6 +217,17 @@ class GltfJson : public HostileInput {
 
 TEST_F(GltfJson, TheFixtureImportsUnchanged) {
   EXPECT_EQ(import_changed([](nlohmann::json&) {}), "");
+}
+
+// tinygltf read an interpolation that is no string as LINEAR (adversarial
+// pass 5, C18).
+TEST_F(GltfJson, AnInterpolationThatIsNotAStringIsRefused) {
+  const std::string why = import_changed(
+      [](nlohmann::json& d) { d["animations"][0]["samplers"][0]["interpolation"] = 5; });
+  EXPECT_NE(why.find("animations[0].samplers[0].interpolation: expected LINEAR, STEP or "
+                     "CUBICSPLINE, found 5"),
+            std::string::npos)
+      << why;
 }
 
 TEST_F(GltfJson, ANegativeByteOffsetIsRefused) {

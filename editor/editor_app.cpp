@@ -17,6 +17,7 @@
 #include "panels.h"
 #include "pen_input.h"
 #include "penmime/pen_trace.h"
+#include "penmime/pipeline/file_write.h"
 #include "screenshot.h"
 #include "state_report.h"
 
@@ -267,6 +268,24 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
+// An output never replaces one of the run's inputs (the set and its SQLite
+// side files, the script, the trace): why the first that would, else "".
+std::string replaced_input(const AppOptions& options, const std::optional<InputPlayer>& player) {
+  std::vector<std::string> inputs, outputs;
+  for (const auto* input : {&options.set_path, &options.input, &options.pen})
+    if (*input) inputs.push_back(**input);
+  if (options.screenshot) outputs.push_back(*options.screenshot);
+  if (player)
+    for (const InputEvent& e : player->script().events)
+      if (e.kind == InputKind::screenshot || e.kind == InputKind::state) outputs.push_back(e.text);
+  try {
+    for (const std::string& output : outputs) check_output_path(output, inputs);
+  } catch (const FileWriteError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace
 
 int run_editor(const AppOptions& options) {
@@ -288,6 +307,10 @@ int run_editor(const AppOptions& options) {
       return 2;
     }
     player.emplace(std::move(script));
+  }
+  if (const std::string refused = replaced_input(options, player); !refused.empty()) {
+    std::fprintf(stderr, "penmime-editor: %s\n", refused.c_str());
+    return 2;
   }
   // Screenshots and headless runs take a fixed step and stop after `frames`.
   const bool fixed_step = options.screenshot || options.headless;

@@ -24,6 +24,7 @@ class InputPlayer {
   // The screenshots and state reports asked for at `frame`, to take once it is drawn.
   std::vector<const InputEvent*> captures(int frame) const;
   int last_frame() const { return script_.last_frame(); }
+  const InputScript& script() const { return script_; }
 
  private:
   struct Drag {

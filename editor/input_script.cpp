@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -103,10 +104,20 @@ std::string action_of(const json& line) {
   return found;
 }
 
+// A script writes only inside its own folder: a name is relative to it and
+// does not climb out of it.
 std::string file_name(const json& v, const char* what) {
   if (!v.is_string() || v.get<std::string>().empty())
     throw LineError(std::string(what) + ": expected a file name");
-  return v.get<std::string>();
+  const std::filesystem::path name(v.get<std::string>());
+  if (name.is_absolute())
+    throw LineError(std::string(what) + ": '" + name.string() +
+                    "' is absolute; name a file relative to the script's folder");
+  for (const std::filesystem::path& part : name)
+    if (part == "..")
+      throw LineError(std::string(what) + ": '" + name.string() +
+                      "' leaves the script's folder; name a file inside it");
+  return name.string();
 }
 
 // The events of one line, spread over the frames they take.
@@ -203,7 +214,12 @@ InputScript read_input_script(const std::string& path) {
     refused.error = path + ": larger than 16 MiB";
     return refused;
   }
-  return parse_input_script(text, path);
+  InputScript script = parse_input_script(text, path);
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  for (InputEvent& e : script.events)
+    if (e.kind == InputKind::screenshot || e.kind == InputKind::state)
+      e.text = (folder / e.text).string();
+  return script;
 }
 
 int key_code(std::string_view name) {

@@ -49,7 +49,7 @@ class EditorClicks : public ::testing::Test {
     event["frame"] = frame;
     if (event.contains("state")) {
       const std::string name = event["state"];
-      event["state"] = (dir_ / (name + ".json")).string();
+      event["state"] = name + ".json";  // beside the script
     }
     script_ += event.dump() + "\n";
   }

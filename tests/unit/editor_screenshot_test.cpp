@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -210,6 +211,68 @@ TEST_F(PenPreviewScreenshot, TheFigureStandsWalksAndJumpsUnderThePen) {
   std::cout << "[ figure ] head row standing " << standing_head << ", in the air " << flying_head
             << "; pose difference walk " << figure_difference(stand, walk, fx0, fy0, fx1, y1)
             << " px, jump " << figure_difference(stand, jump, fx0, fy0, fx1, y1) << " px\n";
+}
+
+// The editor without an X server: what it refuses, it refuses before any
+// window opens.
+EditorRun run_refused(const std::string& arguments, const fs::path& dir) {
+  const std::string out = (dir / "run.out").string();
+  const std::string cmd =
+      "cd '" + dir.string() + "' && '" PENMIME_EDITOR_BIN "' " + arguments + " >'" + out + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  EditorRun r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(out);
+  r.output.assign(std::istreambuf_iterator<char>(in), {});
+  return r;
+}
+
+std::string contents(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// A folder of its own holding a copy of the studio set, removed at the end.
+struct RefusalFolder {
+  RefusalFolder() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir = fs::temp_directory_path() /
+          ("editor-refusal-" + std::to_string(::getpid()) + "-" + info->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    set = dir / "s.pmset.sqlite";
+    fs::copy_file(PENMIME_STUDIO_SET, set);
+  }
+  ~RefusalFolder() { fs::remove_all(dir); }
+  fs::path dir, set;
+};
+
+TEST(EditorOutputs, NeverReplaceAnInput) {
+  if (!fs::exists(PENMIME_STUDIO_SET)) GTEST_SKIP() << "the studio set is not built";
+  RefusalFolder f;
+  const std::string set = "'" + f.set.string() + "'", original = contents(f.set);
+  const fs::path script = f.dir / "events.jsonl";
+  const auto refused = [&](const std::string& arguments, const std::string& why) {
+    const EditorRun r = run_refused(arguments, f.dir);
+    EXPECT_EQ(r.exit_code, 2) << arguments << "\n" << r.output;
+    EXPECT_NE(r.output.find(why), std::string::npos) << arguments << "\n" << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_EQ(contents(f.set), original) << arguments;
+    EXPECT_FALSE(fs::exists(f.set.string() + "-wal")) << arguments;
+  };
+  refused(set + " --frames 2 --screenshot " + set, "also an input");
+  refused(set + " --frames 2 --screenshot '" + f.set.string() + "-wal'", "-wal file of the input");
+  std::ofstream(script) << R"({"frame": 1, "screenshot": "s.pmset.sqlite"})"
+                        << "\n";
+  refused(set + " --headless --input '" + script.string() + "'", "is also an input");
+  refused(set + " --headless --input events.jsonl --screenshot events.jsonl", "also an input");
+  // A script writes only inside its own folder.
+  for (const char* name : {"/tmp/editor-refusal-evil.png", "../evil.png", "a/../../evil.png"}) {
+    std::ofstream(script) << R"({"frame": 1, "screenshot": ")" << name << "\"}\n";
+    refused(set + " --headless --input '" + script.string() + "'", "events.jsonl:1: screenshot:");
+  }
+  EXPECT_FALSE(fs::exists("/tmp/editor-refusal-evil.png"));
+  EXPECT_FALSE(fs::exists(f.dir.parent_path() / "evil.png"));
 }
 
 TEST(PenPreviewInput, ABadTraceIsRefusedWithItsLine) {

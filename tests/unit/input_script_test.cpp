@@ -103,6 +103,9 @@ TEST(InputScript, ABadLineIsRefusedWithItsFileAndLine) {
       {R"({"frame": 1, "key": "+"})", "empty key name"},
       {R"({"frame": 1, "key": ""})", "no key named"},
       {R"({"frame": 1, "screenshot": ""})", "expected a file name"},
+      {R"({"frame": 1, "screenshot": "/tmp/a.png"})", "is absolute"},
+      {R"({"frame": 1, "state": "../a.json"})", "leaves the script's folder"},
+      {R"({"frame": 1, "screenshot": "b/../../a.png"})", "leaves the script's folder"},
       {R"({"frame": 1000000, "click": [1, 2]})", "past frame"},
   };
   for (const auto& [line, reason] : cases) {

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 
+#include "penmime/pipeline/file_write.h"
 #include "table_rows.h"
 
 namespace penmime::editor {
@@ -26,14 +28,18 @@ std::shared_ptr<const SkinnedMesh> read_mesh(MotionSetDb& set) {
 // A fresh, private copy of `path` to edit: VACUUM INTO gives a consistent
 // snapshot even while another process has the set open. The copy is migrated
 // to the current schema when it is opened; the original only when saved.
-std::string make_working_copy(const std::string& path) {
+std::string working_copy_path(const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() /
                        ("penmime-editor-" + std::to_string(getpid()) + "-" +
                         std::to_string(std::hash<std::string>{}(fs::absolute(path).string())));
-  fs::create_directories(dir);
-  const std::string working = (dir / fs::path(path).filename()).string();
-  fs::remove(working);
+  return (dir / fs::path(path).filename()).string();
+}
+
+std::string make_working_copy(const std::string& path) {
+  const std::string working = working_copy_path(path);
+  std::filesystem::create_directories(std::filesystem::path(working).parent_path());
+  std::filesystem::remove(working);
   try {
     MotionSetDb::open(path, false);
   } catch (const DatabaseError&) {
@@ -83,7 +89,7 @@ std::string value_text(const Value& v) {
 
 }  // namespace
 
-Document::Document(const std::string& path)
+Document::Document(const std::string& path) try
     : path_(path),
       working_path_(make_working_copy(path)),
       working_(open_migrated(working_path_)),
@@ -91,7 +97,15 @@ Document::Document(const std::string& path)
       mesh_(read_mesh(working_)),
       undo_(undo_step(working_)),
       redo_(redo_step(working_)),
-      saved_state_(state_id()) {}
+      saved_state_(state_id()) {
+} catch (const std::exception& e) {
+  // The copy is the editor's business: a refusal names the user's file, and
+  // leaves no copy behind.
+  const std::string working = working_copy_path(path);
+  std::error_code ignored;
+  std::filesystem::remove_all(std::filesystem::path(working).parent_path(), ignored);
+  throw std::runtime_error(naming_output(e.what(), working, path));
+}
 
 Document::~Document() {
   namespace fs = std::filesystem;

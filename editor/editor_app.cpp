@@ -344,12 +344,12 @@ int run_editor(const AppOptions& options) {
     if (options.set_path) open_set(state, *options.set_path);
     if (fixed_step && !state.document) {
       std::fprintf(stderr, "penmime-editor: %s\n", state.status.c_str());
-      exit_code = 1;
+      exit_code = 2;  // a set it cannot open is bad input
     }
     if (options.pen && state.document && !state.preview.active) {
       std::fprintf(stderr, "penmime-editor: %s: no figure to drive: %s\n",
                    options.set_path->c_str(), state.preview.preview.error().c_str());
-      exit_code = 1;
+      exit_code = 2;
     }
     // Without a trace a screenshot plays the first example, as before the preview.
     if (options.pen) {

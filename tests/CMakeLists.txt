@@ -104,7 +104,7 @@ if(PENMIME_EDITOR)
   penmime_test(editor_import_test unit/editor_import_test.cpp)
   target_link_libraries(editor_import_test PRIVATE penmime_editor_core)
   penmime_test(editor_screenshot_test unit/editor_screenshot_test.cpp unit/editor_screenshots.cpp)
-  target_link_libraries(editor_screenshot_test PRIVATE PkgConfig::stb)
+  target_link_libraries(editor_screenshot_test PRIVATE PkgConfig::stb SQLite::SQLite3)
   target_compile_definitions(editor_screenshot_test PRIVATE PENMIME_EDITOR_BIN="$<TARGET_FILE:penmime-editor>"
     PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
     PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")

@@ -5,6 +5,7 @@
 // the figure stands, walks and jumps.
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -273,6 +274,22 @@ TEST(EditorOutputs, NeverReplaceAnInput) {
   }
   EXPECT_FALSE(fs::exists("/tmp/editor-refusal-evil.png"));
   EXPECT_FALSE(fs::exists(f.dir.parent_path() / "evil.png"));
+}
+
+TEST(EditorRefusals, ADamagedSetExitsTwoNamingTheUsersFile) {
+  if (!fs::exists(PENMIME_STUDIO_SET)) GTEST_SKIP() << "the studio set is not built";
+  RefusalFolder f;
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(f.set.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "CREATE VIEW t AS SELECT 1", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+  const EditorRun r =
+      run_editor("'" + f.set.string() + "' --headless --frames 3", (f.dir / "run.out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("penmime-editor: " + f.set.string() + ": the set is damaged: "),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("/penmime-editor-"), std::string::npos) << "the working copy named";
 }
 
 TEST(PenPreviewInput, ABadTraceIsRefusedWithItsLine) {

@@ -17,6 +17,7 @@
 #include "panels.h"
 #include "pen_input.h"
 #include "penmime/pen_trace.h"
+#include "penmime/pipeline/error_line.h"
 #include "penmime/pipeline/file_write.h"
 #include "screenshot.h"
 #include "state_report.h"
@@ -268,6 +269,12 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
+// One error line: names and values from the input are quoted with their
+// control characters escaped, as the CLI's are.
+void print_error(const std::string& line) {
+  std::fprintf(stderr, "%s\n", escaped_controls(line).c_str());
+}
+
 // An output never replaces one of the run's inputs (the set and its SQLite
 // side files, the script, the trace): why the first that would, else "".
 std::string replaced_input(const AppOptions& options, const std::optional<InputPlayer>& player) {
@@ -292,14 +299,14 @@ int run_editor(const AppOptions& options) {
   // A bad trace is bad input: refused before any window opens.
   PenTraceResult trace;
   if (options.pen && !(trace = read_pen_trace(*options.pen))) {
-    std::fprintf(stderr, "%s\n", trace.error.c_str());
+    print_error(trace.error);
     return 2;
   }
   std::optional<InputPlayer> player;
   if (options.input) {
     InputScript script = read_input_script(*options.input);
     if (!script) {
-      std::fprintf(stderr, "%s\n", script.error.c_str());
+      print_error(script.error);
       return 2;
     }
     if (!options.headless) {
@@ -309,7 +316,7 @@ int run_editor(const AppOptions& options) {
     player.emplace(std::move(script));
   }
   if (const std::string refused = replaced_input(options, player); !refused.empty()) {
-    std::fprintf(stderr, "penmime-editor: %s\n", refused.c_str());
+    print_error("penmime-editor: " + refused);
     return 2;
   }
   // Screenshots and headless runs take a fixed step and stop after `frames`.
@@ -343,12 +350,12 @@ int run_editor(const AppOptions& options) {
     register_layout_settings(state.panel_layout);  // before the first frame reads the ini file
     if (options.set_path) open_set(state, *options.set_path);
     if (fixed_step && !state.document) {
-      std::fprintf(stderr, "penmime-editor: %s\n", state.status.c_str());
+      print_error("penmime-editor: " + state.status);
       exit_code = 2;  // a set it cannot open is bad input
     }
     if (options.pen && state.document && !state.preview.active) {
-      std::fprintf(stderr, "penmime-editor: %s: no figure to drive: %s\n",
-                   options.set_path->c_str(), state.preview.preview.error().c_str());
+      print_error("penmime-editor: " + *options.set_path +
+                  ": no figure to drive: " + state.preview.preview.error());
       exit_code = 2;
     }
     // Without a trace a screenshot plays the first example, as before the preview.
@@ -379,7 +386,7 @@ int run_editor(const AppOptions& options) {
       if (player) {
         const std::string missed = player->play(frame, window, state.widgets);
         if (!missed.empty()) {
-          std::fprintf(stderr, "%s\n", missed.c_str());
+          print_error(missed);
           exit_code = 2;
           break;
         }
@@ -414,7 +421,7 @@ int run_editor(const AppOptions& options) {
       const auto shot = std::chrono::steady_clock::now();
       if (last_frame && options.screenshot &&
           !write_screenshot(*options.screenshot, width, height)) {
-        std::fprintf(stderr, "penmime-editor: cannot write %s\n", options.screenshot->c_str());
+        print_error("penmime-editor: cannot write " + *options.screenshot);
         exit_code = 1;
       }
       if (player)
@@ -423,7 +430,7 @@ int run_editor(const AppOptions& options) {
                                    ? write_screenshot(e->text, width, height)
                                    : write_state_report(e->text, state, frame);
           if (!written) {
-            std::fprintf(stderr, "penmime-editor: cannot write %s\n", e->text.c_str());
+            print_error("penmime-editor: cannot write " + e->text);
             exit_code = 1;
           }
         }

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "editor_app.h"
+#include "penmime/pipeline/error_line.h"
 
 int main(int argc, char** argv) {
   penmime::editor::AppOptions options;
@@ -29,8 +30,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (!size.empty() && (std::sscanf(size.c_str(), "%dx%d", &options.width, &options.height) != 2 ||
                         options.width < 64 || options.height < 64)) {
-    std::fprintf(stderr, "penmime-editor: --size %s: expected WIDTHxHEIGHT, at least 64x64\n",
-                 size.c_str());
+    std::fprintf(stderr, "%s\n",
+                 penmime::escaped_controls("penmime-editor: --size " + size +
+                                           ": expected WIDTHxHEIGHT, at least 64x64")
+                     .c_str());
     return 2;
   }
   return penmime::editor::run_editor(options);

@@ -1,6 +1,7 @@
 # The offline pipeline: importers, analysis, database, export; and the `penmime` command.
 add_library(penmime_pipeline
   src/import_error.cpp
+  src/error_line.cpp
   src/json_input.cpp
   src/content_hash.cpp
   src/file_write.cpp

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "command.h"
+#include "penmime/pipeline/error_line.h"
 #include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/package_writer.h"
@@ -18,33 +19,12 @@
 
 namespace {
 
-// The one line a failure prints: messages quote names and values from the
-// input, so control characters, C0 and C1, are escaped (\x1b, \u009b); and
-// a line longer than kMaxErrorLength loses its middle, not its end, where
-// the reason is (a long path comes first).
-std::string escaped_controls(const std::string& message) {
-  std::string line;
-  for (size_t k = 0; k < message.size(); ++k) {
-    const auto c = static_cast<unsigned char>(message[k]);
-    const auto next = k + 1 < message.size() ? static_cast<unsigned char>(message[k + 1]) : 0;
-    char escaped[8];
-    if (c < 0x20 || c == 0x7f) {
-      std::snprintf(escaped, sizeof escaped, "\\x%02x", c);
-      line += escaped;
-    } else if (c == 0xc2 && next >= 0x80 && next < 0xa0) {  // U+0080-U+009F in UTF-8
-      std::snprintf(escaped, sizeof escaped, "\\u%04x", next);
-      line += escaped;
-      ++k;
-    } else {
-      line += char(c);
-    }
-  }
-  return line;
-}
-
+// The one line a failure prints, its control characters escaped
+// (escaped_controls); a line longer than kMaxErrorLength loses its middle,
+// not its end, where the reason is (a long path comes first).
 void print_error(const std::string& message) {
   constexpr size_t kMaxErrorLength = 512, kKeptStart = 352;
-  std::string line = escaped_controls(message);
+  std::string line = penmime::escaped_controls(message);
   if (line.size() > kMaxErrorLength) {
     // Cut between UTF-8 characters, not inside one (continuation bytes are 10xxxxxx).
     const auto inside = [&](size_t k) { return (line[k] & 0xc0) == 0x80; };

@@ -292,6 +292,20 @@ TEST(EditorRefusals, ADamagedSetExitsTwoNamingTheUsersFile) {
   EXPECT_EQ(r.output.find("/penmime-editor-"), std::string::npos) << "the working copy named";
 }
 
+TEST(EditorRefusals, ErrorLinesEscapeControlCharacters) {
+  if (!fs::exists(PENMIME_STUDIO_SET)) GTEST_SKIP() << "the studio set is not built";
+  RefusalFolder f;
+  const fs::path script = f.dir / "events.jsonl";
+  std::ofstream(script) << R"({"frame": 3, "click": "Nope/\u001b[31m"})"
+                        << "\n";
+  const EditorRun r =
+      run_editor("'" + f.set.string() + "' --headless --input '" + script.string() + "'",
+                 (f.dir / "run.out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("'Nope/\\x1b[31m'"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find('\x1b'), std::string::npos) << "a raw ESC";
+}
+
 TEST(PenPreviewInput, ABadTraceIsRefusedWithItsLine) {
   const fs::path trace =
       fs::temp_directory_path() / ("bad-" + std::to_string(::getpid()) + ".pen.csv");

@@ -28,11 +28,15 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--size", size, "window size as WIDTHxHEIGHT (default 1280x720)");
   CLI11_PARSE(app, argc, argv);
+  // Beyond 16384 a side, past what GL renderbuffers commonly hold, the X
+  // server refuses the window with an error of its own.
+  constexpr int kMinSide = 64, kMaxSide = 16384;
+  const auto side = [&](int n) { return n >= kMinSide && n <= kMaxSide; };
   if (!size.empty() && (std::sscanf(size.c_str(), "%dx%d", &options.width, &options.height) != 2 ||
-                        options.width < 64 || options.height < 64)) {
+                        !side(options.width) || !side(options.height))) {
     std::fprintf(stderr, "%s\n",
                  penmime::escaped_controls("penmime-editor: --size " + size +
-                                           ": expected WIDTHxHEIGHT, at least 64x64")
+                                           ": expected WIDTHxHEIGHT, from 64x64 to 16384x16384")
                      .c_str());
     return 2;
   }

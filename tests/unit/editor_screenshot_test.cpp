@@ -306,6 +306,18 @@ TEST(EditorRefusals, ErrorLinesEscapeControlCharacters) {
   EXPECT_EQ(r.output.find('\x1b'), std::string::npos) << "a raw ESC";
 }
 
+TEST(EditorRefusals, AWindowTooLargeIsRefusedInOneLine) {
+  if (!fs::exists(PENMIME_STUDIO_SET)) GTEST_SKIP() << "the studio set is not built";
+  RefusalFolder f;
+  for (const char* size : {"100000x100000", "16385x720", "1280x16385", "63x720"}) {
+    const EditorRun r = run_refused(
+        "'" + f.set.string() + "' --headless --frames 1 --size " + std::string(size), f.dir);
+    EXPECT_EQ(r.exit_code, 2) << size << "\n" << r.output;
+    EXPECT_EQ(r.output, "penmime-editor: --size " + std::string(size) +
+                            ": expected WIDTHxHEIGHT, from 64x64 to 16384x16384\n");
+  }
+}
+
 TEST(PenPreviewInput, ABadTraceIsRefusedWithItsLine) {
   const fs::path trace =
       fs::temp_directory_path() / ("bad-" + std::to_string(::getpid()) + ".pen.csv");

@@ -322,6 +322,19 @@ int run_editor(const AppOptions& options) {
   // Screenshots and headless runs take a fixed step and stop after `frames`.
   const bool fixed_step = options.screenshot || options.headless;
   const int frames = player ? std::max(options.frames, player->last_frame() + 1) : options.frames;
+  // The set opens before the window, so that a bad one is refused without
+  // a display.
+  EditorState state;
+  if (options.set_path) open_set(state, *options.set_path);
+  if (fixed_step && !state.document) {
+    print_error("penmime-editor: " + state.status);
+    return 2;  // a set it cannot open is bad input
+  }
+  if (options.pen && state.document && !state.preview.active) {
+    print_error("penmime-editor: " + *options.set_path +
+                ": no figure to drive: " + state.preview.preview.error());
+    return 2;
+  }
   if (!glfwInit()) {
     std::fprintf(stderr, "penmime-editor: no display (GLFW could not start)\n");
     return 1;
@@ -346,18 +359,7 @@ int run_editor(const AppOptions& options) {
   int exit_code = 0;
   {
     Renderer renderer;
-    EditorState state;
     register_layout_settings(state.panel_layout);  // before the first frame reads the ini file
-    if (options.set_path) open_set(state, *options.set_path);
-    if (fixed_step && !state.document) {
-      print_error("penmime-editor: " + state.status);
-      exit_code = 2;  // a set it cannot open is bad input
-    }
-    if (options.pen && state.document && !state.preview.active) {
-      print_error("penmime-editor: " + *options.set_path +
-                  ": no figure to drive: " + state.preview.preview.error());
-      exit_code = 2;
-    }
     // Without a trace a screenshot plays the first example, as before the preview.
     if (options.pen) {
       start_replay(state, std::move(trace.samples));

@@ -283,8 +283,8 @@ TEST(EditorRefusals, ADamagedSetExitsTwoNamingTheUsersFile) {
   ASSERT_EQ(sqlite3_open(f.set.c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db, "CREATE VIEW t AS SELECT 1", nullptr, nullptr, nullptr), SQLITE_OK);
   sqlite3_close(db);
-  const EditorRun r =
-      run_editor("'" + f.set.string() + "' --headless --frames 3", (f.dir / "run.out").string());
+  // Refused before a window opens: run without a display.
+  const EditorRun r = run_refused("'" + f.set.string() + "' --headless --frames 3", f.dir);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("penmime-editor: " + f.set.string() + ": the set is damaged: "),
             std::string::npos)

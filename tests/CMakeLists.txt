@@ -18,7 +18,8 @@ function(penmime_test name)
     PENMIME_SHARED_DATA="${PENMIME_SHARED_DATA}"
     PENMIME_FIXTURES="${PENMIME_FIXTURES}"
     PENMIME_RECIPES="${CMAKE_CURRENT_SOURCE_DIR}/recipes"
-    PENMIME_CLI="$<TARGET_FILE:penmime>")
+    PENMIME_CLI="$<TARGET_FILE:penmime>"
+    PENMIME_ON_X_SERVER="${CMAKE_CURRENT_SOURCE_DIR}/tools/on_x_server.sh")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -83,8 +83,8 @@ class EditorClicks : public ::testing::Test {
     // Mesa and X keep allocations until exit: leak checks would report the
     // driver, not penmime, in the sanitizer build.
     const std::string cmd = "cd '" + dir_.string() +
-                            "' && ASAN_OPTIONS=detect_leaks=0 xvfb-run -a -s '-screen 0 "
-                            "2600x1500x24' '" PENMIME_EDITOR_BIN "' " +
+                            "' && ASAN_OPTIONS=detect_leaks=0 '" PENMIME_ON_X_SERVER
+                            "' 2600x1500x24 '" PENMIME_EDITOR_BIN "' " +
                             (set.empty() ? "" : "'" + set + "'") + " --headless --size " + size +
                             " --input '" + script + "' >'" + out + "' 2>&1";
     const int status = std::system(cmd.c_str());

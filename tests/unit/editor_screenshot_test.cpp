@@ -79,10 +79,9 @@ struct EditorRun {
 EditorRun run_editor(const std::string& arguments, const std::string& output_file) {
   // Mesa and X keep allocations until exit: leak checks would report the
   // driver, not penmime, in the sanitizer build.
-  const std::string cmd =
-      "ASAN_OPTIONS=detect_leaks=0 xvfb-run -a -s '-screen 0 1400x900x24' '" PENMIME_EDITOR_BIN
-      "' " +
-      arguments + " >'" + output_file + "' 2>&1";
+  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 '" PENMIME_ON_X_SERVER
+                          "' 1400x900x24 '" PENMIME_EDITOR_BIN "' " +
+                          arguments + " >'" + output_file + "' 2>&1";
   const int status = std::system(cmd.c_str());
   EditorRun r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -42,11 +42,10 @@ int figure_pixels(const Image& image, int x0, int y0, int x1, int y1) {
 int editor_screenshot(const std::string& set, const std::string& png, int frames) {
   // Mesa and X keep allocations until exit: leak checks would report the
   // driver, not penmime, in the sanitizer build.
-  const std::string cmd =
-      "ASAN_OPTIONS=detect_leaks=0 xvfb-run -a -s '-screen 0 1400x900x24' '" PENMIME_EDITOR_BIN
-      "' '" +
-      set + "' --screenshot '" + png + "' --frames " + std::to_string(frames) +
-      " --size 1280x720 >'" + png + ".out' 2>&1";
+  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 '" PENMIME_ON_X_SERVER
+                          "' 1400x900x24 '" PENMIME_EDITOR_BIN "' '" +
+                          set + "' --screenshot '" + png + "' --frames " + std::to_string(frames) +
+                          " --size 1280x720 >'" + png + ".out' 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }

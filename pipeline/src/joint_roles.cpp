@@ -64,7 +64,7 @@ Limb limb_of(const std::string& name) {
 // The first candidate below `above` (the chain's previous joint), else the first.
 int pick(const Skeleton& s, const std::vector<int>& candidates, int above) {
   for (int j : candidates)
-    if (descends_from(s, j, above)) return j;
+    if (s.descends_from(j, above)) return j;
   return candidates.empty() ? -1 : candidates.front();
 }
 
@@ -86,8 +86,8 @@ LimbRoles limb_roles_by_name(const Skeleton& s, const std::vector<int>& side) {
   r.knee = pick(s, get(Limb::knee), r.upper_leg);
   r.ankle = pick(s, get(Limb::ankle), r.knee);  // an IK rig's foot need not descend from the knee
   r.toe = pick(s, get(Limb::toe), r.ankle);
-  if (r.knee >= 0 && !descends_from(s, r.knee, r.upper_leg)) r.knee = -1;
-  if (r.toe >= 0 && !descends_from(s, r.toe, r.ankle)) r.toe = -1;
+  if (r.knee >= 0 && !s.descends_from(r.knee, r.upper_leg)) r.knee = -1;
+  if (r.toe >= 0 && !s.descends_from(r.toe, r.ankle)) r.toe = -1;
   return r;
 }
 
@@ -108,7 +108,7 @@ std::vector<int> children(const Skeleton& s, int joint) {
 float subtree_top(const Skeleton& s, std::span<const Eigen::Vector3f> p, int joint) {
   float top = p[joint].y();
   for (int j = joint + 1; j < s.joint_count(); ++j)
-    if (descends_from(s, j, joint)) top = std::max(top, p[j].y());
+    if (s.descends_from(j, joint)) top = std::max(top, p[j].y());
   return top;
 }
 
@@ -121,7 +121,7 @@ std::vector<int> chain_from(const Skeleton& s, std::span<const Eigen::Vector3f> 
     const auto key = [&](int j) {
       float v = p[j].y();
       for (int k = j + 1; k < s.joint_count(); ++k)
-        if (descends_from(s, k, j)) v = up ? std::max(v, p[k].y()) : std::min(v, p[k].y());
+        if (s.descends_from(k, j)) v = up ? std::max(v, p[k].y()) : std::min(v, p[k].y());
       return up ? v : -v;
     };
     chain.push_back(
@@ -183,7 +183,7 @@ void upper_body_by_hierarchy(const Skeleton& s, std::span<const Eigen::Vector3f>
   for (int c : children(s, r.pelvis)) {
     bool leg = false;
     for (const LimbRoles& side : r.sides)
-      leg = leg || c == side.upper_leg || descends_from(s, side.upper_leg, c);
+      leg = leg || c == side.upper_leg || s.descends_from(side.upper_leg, c);
     if (!leg) up.push_back(c);
   }
   if (up.empty()) return;
@@ -238,7 +238,7 @@ void pelvis_and_spine(const Skeleton& s, RoleMap& r) {
   if (r.pelvis < 0)
     r.pelvis = lowest_common_ancestor(s, {r.sides[0].upper_leg, r.sides[1].upper_leg, r.chest});
   r.spine.clear();
-  if (r.chest < 0 || r.pelvis < 0 || !descends_from(s, r.chest, r.pelvis)) return;
+  if (r.chest < 0 || r.pelvis < 0 || !s.descends_from(r.chest, r.pelvis)) return;
   for (int j = s.parents[r.chest]; j != r.pelvis; j = s.parents[j])
     r.spine.insert(r.spine.begin(), j);
 }
@@ -273,13 +273,6 @@ int* role_slot(RoleMap& r, const std::string& role) {
 }
 
 }  // namespace
-
-bool descends_from(const Skeleton& s, int joint, int ancestor) {
-  if (joint < 0 || ancestor < 0) return false;
-  for (int j = s.parents[joint]; j >= 0; j = s.parents[j])
-    if (j == ancestor) return true;
-  return false;
-}
 
 const std::vector<std::string>& role_names() {
   static const std::vector<std::string> names = [] {

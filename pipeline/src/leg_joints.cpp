@@ -36,17 +36,11 @@ Role role_of(const std::string& name) {
   return Role::none;
 }
 
-bool descends_from(const Skeleton& s, int joint, int ancestor) {
-  for (int j = s.parents[joint]; j >= 0; j = s.parents[j])
-    if (j == ancestor) return true;
-  return false;
-}
-
 // Of the candidates for a role, the first below `above` (the previous joint
 // of the chain), else the first one.
 int pick(const Skeleton& s, const std::vector<int>& candidates, int above) {
   for (int j : candidates)
-    if (above >= 0 && descends_from(s, j, above)) return j;
+    if (above >= 0 && s.descends_from(j, above)) return j;
   return candidates.empty() ? -1 : candidates.front();
 }
 
@@ -88,7 +82,7 @@ Leg find_leg(const Skeleton& s, const std::vector<int>& side, const char* side_n
   if (leg.hip < 0) fail("no hip or upper-leg joint");
   if (leg.knee < 0) fail("no knee or lower-leg joint");
   if (leg.ankle < 0) fail("no ankle or foot joint");
-  if (!descends_from(s, leg.knee, leg.hip))
+  if (!s.descends_from(leg.knee, leg.hip))
     fail("knee '" + s.names[leg.knee] + "' is not below hip '" + s.names[leg.hip] + "'");
   if (leg.toe >= 0) leg.toe = toe_tip(s, leg.toe);
   return leg;

@@ -69,6 +69,7 @@ class RunRecorder {
   float transition_time_;
   std::array<int, 2> contact_joint_{-1, -1};
   std::vector<int> checked_bones_;          // joints whose bone to the parent keeps its length
+  std::vector<int> bone_start_;             // by joint: where its bone starts (mostly its parent)
   std::vector<float> bone_min_, bone_max_;  // by joint, over the examples' frames
   double example_angular_velocity_ = 0;
   int example_flips_ = 0;

@@ -80,6 +80,11 @@ RunRecorder::RunRecorder(const MotionSet& set, float transition_time)
   const std::vector<bool> chain = root_chain(set);
   for (int j = 1; j < joints; ++j)
     if (!chain[j]) checked_bones_.push_back(j);
+  // A detached foot (leg_ik.h) hangs off the root: its bone is the shin's.
+  bone_start_ = set.skeleton.parents;
+  for (const Leg& leg : set.legs)
+    if (leg.knee > 0 && leg.ankle > 0 && !set.skeleton.descends_from(leg.ankle, leg.knee))
+      bone_start_[leg.ankle] = leg.knee;
   bone_min_.assign(joints, INFINITY);
   bone_max_.assign(joints, 0);
   Pose pose, previous;
@@ -91,7 +96,7 @@ RunRecorder::RunRecorder(const MotionSet& set, float transition_time)
         frame_pose(e.motion, f, pose);
         forward_kinematics(set.skeleton, pose, e.motion.root_parent, world);
         for (int j : checked_bones_) {
-          const int p = set.skeleton.parents[j];
+          const int p = bone_start_[j];
           const float length = (world[j].translation() - world[p].translation()).norm();
           bone_min_[j] = std::min(bone_min_[j], length);
           bone_max_[j] = std::max(bone_max_[j], length);
@@ -189,7 +194,7 @@ void RunRecorder::track_integrity(const ShownFrame& shown) {
     return;
   }
   for (int j : checked_bones_) {
-    const int p = set_.skeleton.parents[j];
+    const int p = bone_start_[j];
     const float length = (shown.world[j].translation() - shown.world[p].translation()).norm();
     if (length < bone_min_[j] - kBoneTolerance || length > bone_max_[j] + kBoneTolerance) {
       ++bone_changes_;

@@ -58,9 +58,9 @@ void place(const Skeleton& s, int joint, const Eigen::Vector3f& p, Pose& pose,
 void attach_ankles(const RetargetProfile& p, Pose& pose, Transforms& world) {
   bool moved = false;
   for (int side = 0; side < 2; ++side) {
-    if (!p.detached_ankle[side]) continue;
-    const Leg& leg = p.legs[side];
-    place(p.skeleton, leg.ankle, world[leg.knee] * p.ankle_in_knee[side], pose, world);
+    const LegChain& chain = p.chains[side];
+    if (!chain.ankle_in_knee) continue;
+    place(p.skeleton, chain.leg.ankle, shin_end(chain, world), pose, world);
     moved = true;
   }
   if (moved) fk(p.skeleton, pose, world);
@@ -358,18 +358,23 @@ RetargetProfile make_profile(const Clip& clip, const std::string& override_json,
   for (int side = 0; side < 2; ++side) {
     const LimbRoles& l = p.roles.sides[side];
     p.legs[side] = Leg{l.upper_leg, l.knee, l.ankle, toe_tip(p.skeleton, l.toe)};
-    p.detached_ankle[side] = !descends_from(p.skeleton, l.ankle, l.knee);
   }
   {
-    // An IK rig's ankle, as the clip's first frame has it relative to the knee.
+    // An IK rig's ankle sits on the shin as the clip's first frame has it.
     Pose pose;
     pose.resize(clip.joint_count(), clip.has_scales());
     frame_pose(clip, 0, pose);
     Transforms world;
     fk(clip.skeleton, pose, world);
-    p.ankle_in_knee.resize(2);
-    for (int side = 0; side < 2; ++side)
-      p.ankle_in_knee[side] = world[p.legs[side].knee].inverse() * at(world, p.legs[side].ankle);
+    for (int side = 0; side < 2; ++side) {
+      std::optional<LegChain> chain = leg_chain(p.skeleton, p.legs[side], world);
+      if (!chain)
+        throw std::invalid_argument("the " + std::string(side ? "right" : "left") + " ankle of '" +
+                                    clip.name +
+                                    "' hangs below the hip but not below the knee: the leg "
+                                    "cannot be bent to place it");
+      p.chains[side] = std::move(*chain);
+    }
   }
   choose_base(clip, p);
   make_reference(p);
@@ -434,7 +439,6 @@ void turn_foot_onto(const Skeleton& s, const RetargetProfile& p, int side,
 struct Legs {
   const RetargetProfile &from, &to;
   float ratio;
-  std::array<std::vector<int>, 2> below_hip;
   float fade;  // the share of a lifted foot's correction left after a frame
 };
 
@@ -458,14 +462,8 @@ float solve_legs(const Legs& legs, const Transforms& sw, const std::array<bool, 
         at(tw, leg.hip) + legs.ratio * (at(sw, source_leg.ankle) - at(sw, source_leg.hip));
     goal.y() = scaled(at(sw, source_leg.ankle), from, to, legs.ratio).y();
     FootState& foot = feet[side];
-    const Eigen::Quaternionf ankle = tp.rotations[leg.ankle];
     const auto solve = [&](const Eigen::Vector3f& target) {
-      solve_leg_ik(ts, leg, legs.below_hip[side], target, bend, tp, tw);
-      if (to.detached_ankle[side]) {  // its world rotation does not hang on the hip and knee
-        tp.rotations[leg.ankle] = ankle;
-        fk(ts, tp, tw);
-        attach_ankles(to, tp, tw);
-      }
+      solve_leg_ik(ts, to.chains[side], target, bend, tp, tw);
     };
     solve(goal + foot.offset);
     if (!planted[side]) {
@@ -517,14 +515,10 @@ Clip retarget_clip(const Clip& source, const RetargetProfile& from, const Retarg
   out.skeleton = ts;
   out.frame_time = source.frame_time;
   out.allocate(source.frame_count, !to.base.scales.empty());
-  Legs legs{from,
-            to,
-            to.leg_length / from.leg_length,
-            {},
+  Legs legs{from, to, to.leg_length / from.leg_length,
             std::max(0.0f, 1.0f - float(source.frame_time / kFadeSeconds))};
   std::vector<int> partner(ts.joint_count(), -1);
   for (const auto& [t, s] : mapped_joints(to.roles, from.roles)) partner[t] = s;
-  for (int side = 0; side < 2; ++side) legs.below_hip[side] = descendants(ts, to.legs[side].hip);
 
   const std::array<std::vector<bool>, 2> planted = planted_frames(source, from);
   std::array<FootState, 2> feet;
@@ -604,7 +598,7 @@ std::vector<Transforms> all_frames(const Clip& clip) {
 std::vector<std::pair<int, int>> fixed_bones(const RetargetProfile& p) {
   std::vector<std::pair<int, int>> out;
   for (int j = 0; j < p.skeleton.joint_count(); ++j)
-    if (descends_from(p.skeleton, j, p.roles.pelvis)) out.emplace_back(p.skeleton.parents[j], j);
+    if (p.skeleton.descends_from(j, p.roles.pelvis)) out.emplace_back(p.skeleton.parents[j], j);
   for (const Leg& leg : p.legs) out.emplace_back(leg.knee, leg.ankle);
   return out;
 }

@@ -5,10 +5,12 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "penmime/character_frame.h"
 #include "penmime/foot_constraints.h"
+#include "penmime/leg_ik.h"
 #include "penmime/motion_engine.h"
 #include "penmime/motion_set.h"
 #include "penmime/pose.h"
@@ -47,9 +49,8 @@ struct MotionEngine::State {
   // They make the pelvis's parent fixed: its world transform's inverse (rigid).
   Eigen::Affine3f pelvis_parent_inverse = Eigen::Affine3f::Identity();
   Eigen::Quaternionf pelvis_parent_inverse_rotation = Eigen::Quaternionf::Identity();
-  std::vector<int> spine;  // the joints the posture layer leans
-  std::array<std::vector<int>, 2> below_hip;
-  std::array<bool, 2> leg_solvable{};
+  std::vector<int> spine;                       // the joints the posture layer leans
+  std::array<std::optional<LegChain>, 2> legs;  // nothing: the IK cannot move that foot
   std::array<int, 2> contact_joint{};
   Eigen::Affine3f root_parent = Eigen::Affine3f::Identity();
   float pelvis_height = 1;
@@ -120,7 +121,7 @@ struct MotionEngine::State {
   PelvisBlend blend_last_examples(Pose& out);
   void compose_output(float dt);
   void place_pelvis(float duck);
-  bool within_reach(const Leg& leg, const Eigen::Vector3f& shift) const;
+  bool within_reach(const LegChain& leg, const Eigen::Vector3f& ankle) const;
   void plant_feet(float duck, float dt);
   float ground(float x, float z) const {
     return options.ground ? options.ground(options.ground_user, x, z) : 0.0f;

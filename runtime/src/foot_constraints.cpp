@@ -35,14 +35,14 @@ Eigen::Vector3f foot_target(FootLock& lock, bool contact, const Eigen::Vector3f&
 
 // The engine's use of the above, each update after the blended pose is placed.
 
-// Whether the leg reaches its ankle moved by `shift`, or nearly: a foot
+// Whether the leg reaches `ankle`, or nearly: a foot
 // pulled up to 2% of the leg's length (the IK straightens the leg, the foot
 // gives a little) is still held.
-bool MotionEngine::State::within_reach(const Leg& leg, const Eigen::Vector3f& shift) const {
-  const Eigen::Vector3f hip = world[leg.hip].translation(), knee = world[leg.knee].translation(),
-                        ankle = world[leg.ankle].translation();
-  const float length = (knee - hip).norm() + (ankle - knee).norm();
-  return (ankle + shift - hip).norm() <= 1.02f * length;
+bool MotionEngine::State::within_reach(const LegChain& leg, const Eigen::Vector3f& ankle) const {
+  const Eigen::Vector3f hip = world[leg.leg.hip].translation(),
+                        knee = world[leg.leg.knee].translation();
+  const float length = (knee - hip).norm() + (shin_end(leg, world) - knee).norm();
+  return (ankle - hip).norm() <= 1.02f * length;
 }
 
 // Each foot's contact point goes where the blend drew it before the duck
@@ -52,9 +52,13 @@ PENMIME_CPU_CLONES void MotionEngine::State::plant_feet(float duck, float dt) {
   const float ground_here = ground(frame.ground_position.x(), frame.ground_position.y());
   const Eigen::Vector3f bend_axis = frame.facing().cross(Eigen::Vector3f::UnitY());
   for (int f = 0; f < 2; ++f) {
-    if (!leg_solvable[f]) continue;
-    const Leg& leg = set->legs[f];
+    if (!legs[f]) continue;
+    const LegChain& leg = *legs[f];
     const Eigen::Vector3f point = world[contact_joint[f]].translation();
+    // The ankle where the contact point goes to `to`.
+    const auto ankle_at = [&](const Eigen::Vector3f& to) -> Eigen::Vector3f {
+      return to - (point - world[leg.leg.ankle].translation());
+    };
     Eigen::Vector3f drawn = point;
     drawn.y() += duck + ground(point.x(), point.z()) - ground_here;
     Eigen::Vector3f target = drawn;
@@ -62,7 +66,7 @@ PENMIME_CPU_CLONES void MotionEngine::State::plant_feet(float duck, float dt) {
     if (!contacts[f]) lock.overreached = false;
     if (options.foot_constraints) {
       target = foot_target(lock, contacts[f] && !lock.overreached, drawn, dt);
-      if (lock.held && !within_reach(leg, target - point)) {
+      if (lock.held && !within_reach(leg, ankle_at(target))) {
         lock.overreached = true;
         target = foot_target(lock, false, drawn, 0);
       }
@@ -70,9 +74,12 @@ PENMIME_CPU_CLONES void MotionEngine::State::plant_feet(float duck, float dt) {
     } else {
       lock = {};
     }
-    if ((target - point).squaredNorm() < 1e-10f) continue;
-    const Eigen::Vector3f ankle = target - (point - world[leg.ankle].translation());
-    solve_leg_ik(set->skeleton, leg, below_hip[f], ankle, bend_axis, pose, world);
+    // A detached ankle is solved every frame it can reach: the blend
+    // interpolates it and the shin apart, and the solve keeps it on the
+    // shin's end. Beyond reach it stays where the rig's animation put it.
+    const bool detached = leg.ankle_in_knee && within_reach(leg, ankle_at(target));
+    if (!detached && (target - point).squaredNorm() < 1e-10f) continue;
+    solve_leg_ik(set->skeleton, leg, ankle_at(target), bend_axis, pose, world);
   }
 }
 

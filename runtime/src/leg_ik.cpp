@@ -18,12 +18,32 @@ Eigen::Quaternionf in_joint_frame(const Eigen::Quaternionf& r, const Eigen::Matr
 
 }  // namespace
 
-PENMIME_CPU_CLONES void solve_leg_ik(const Skeleton& skeleton, const Leg& leg,
-                                     std::span<const int> below_hip, const Eigen::Vector3f& target,
+std::optional<LegChain> leg_chain(const Skeleton& skeleton, const Leg& leg,
+                                  std::span<const Eigen::Affine3f> reference) {
+  if (leg.hip <= 0 || leg.knee <= 0 || leg.ankle <= 0) return std::nullopt;
+  if (!skeleton.descends_from(leg.knee, leg.hip)) return std::nullopt;
+  LegChain chain{leg, descendants(skeleton, leg.hip), std::nullopt};
+  if (skeleton.descends_from(leg.ankle, leg.knee)) return chain;
+  if (skeleton.descends_from(leg.ankle, leg.hip)) return std::nullopt;
+  chain.ankle_in_knee = reference[leg.knee].inverse() * reference[leg.ankle].translation();
+  chain.below_hip.push_back(leg.ankle);
+  for (int j : descendants(skeleton, leg.ankle)) chain.below_hip.push_back(j);
+  std::sort(chain.below_hip.begin(), chain.below_hip.end());
+  return chain;
+}
+
+Eigen::Vector3f shin_end(const LegChain& chain, std::span<const Eigen::Affine3f> world) {
+  return chain.ankle_in_knee ? Eigen::Vector3f(world[chain.leg.knee] * *chain.ankle_in_knee)
+                             : world[chain.leg.ankle].translation();
+}
+
+PENMIME_CPU_CLONES void solve_leg_ik(const Skeleton& skeleton, const LegChain& chain,
+                                     const Eigen::Vector3f& target,
                                      const Eigen::Vector3f& bend_axis, Pose& pose,
                                      std::span<Eigen::Affine3f> world) {
+  const Leg& leg = chain.leg;
   const Eigen::Vector3f a = world[leg.hip].translation(), b = world[leg.knee].translation(),
-                        c = world[leg.ankle].translation();
+                        c = shin_end(chain, world);
   const float thigh = (b - a).norm(), shin = (c - b).norm();
   const int hip_parent = skeleton.parents[leg.hip];
   if (thigh < 1e-6f || shin < 1e-6f || hip_parent < 0) return;
@@ -62,10 +82,16 @@ PENMIME_CPU_CLONES void solve_leg_ik(const Skeleton& skeleton, const Leg& leg,
   };
   turn(leg.hip, hip_turn);
   turn(leg.knee, knee_turn);
-  turn(leg.ankle, (hip_turn * knee_turn).conjugate());
+  if (chain.ankle_in_knee) {
+    // Its parent did not turn: its rotation is kept, it moves to the shin's end.
+    const Eigen::Vector3f end = a + hip_turn * (ankle - a);
+    pose.translations[leg.ankle] = world[skeleton.parents[leg.ankle]].inverse() * end;
+  } else {
+    turn(leg.ankle, (hip_turn * knee_turn).conjugate());
+  }
 
   joint_world(world[hip_parent], pose, leg.hip, world[leg.hip]);
-  for (int j : below_hip) joint_world(world[skeleton.parents[j]], pose, j, world[j]);
+  for (int j : chain.below_hip) joint_world(world[skeleton.parents[j]], pose, j, world[j]);
 }
 
 std::vector<int> descendants(const Skeleton& skeleton, int joint) {

@@ -125,10 +125,8 @@ void MotionEngine::State::set_up_figure() {
   pelvis_height = std::max(world[set->pelvis].translation().y(), 0.1f);
   for (int f = 0; f < 2; ++f) {
     const Leg& leg = set->legs[f];
-    leg_solvable[f] = leg.hip > 0 && leg.knee > 0 && leg.ankle > 0 &&
-                      sk.parents[leg.knee] == leg.hip && sk.parents[leg.ankle] == leg.knee;
-    if (!leg_solvable[f]) continue;
-    below_hip[f] = descendants(sk, leg.hip);
+    legs[f] = leg_chain(sk, leg, world);
+    if (!legs[f]) continue;
     contact_joint[f] = leg.toe >= 0 ? leg.toe : leg.ankle;
   }
 }

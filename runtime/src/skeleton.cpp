@@ -13,6 +13,13 @@ int Skeleton::child_count(int joint) const {
   return static_cast<int>(std::count(parents.begin(), parents.end(), joint));
 }
 
+bool Skeleton::descends_from(int joint, int ancestor) const {
+  if (joint < 0 || ancestor < 0) return false;
+  for (int j = parents[joint]; j >= 0; j = parents[j])
+    if (j == ancestor) return true;
+  return false;
+}
+
 bool Skeleton::is_topologically_sorted() const {
   if (names.empty() || parents.size() != names.size() || rest_offsets.size() != names.size())
     return false;

@@ -155,7 +155,7 @@ void BM_EngineLegIK(benchmark::State& state) {
   std::vector<Eigen::Affine3f> world(set.skeleton.joint_count());
   forward_kinematics(set.skeleton, pose, Eigen::Affine3f::Identity(), world);
   const Leg& leg = set.legs[0];
-  const std::vector<int> below = descendants(set.skeleton, leg.hip);
+  const LegChain chain = *leg_chain(set.skeleton, leg, world);
   const Eigen::Vector3f target =
       world[leg.ankle].translation() + Eigen::Vector3f(0.02f, 0.05f, 0.03f);
   Pose solved = pose;
@@ -163,7 +163,7 @@ void BM_EngineLegIK(benchmark::State& state) {
   for (auto _ : state) {
     std::copy(pose.rotations.begin(), pose.rotations.end(), solved.rotations.begin());
     std::copy(world.begin(), world.end(), solved_world.begin());
-    solve_leg_ik(set.skeleton, leg, below, target, Eigen::Vector3f::UnitX(), solved, solved_world);
+    solve_leg_ik(set.skeleton, chain, target, Eigen::Vector3f::UnitX(), solved, solved_world);
     benchmark::DoNotOptimize(solved_world.data());
   }
 }

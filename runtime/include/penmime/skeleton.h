@@ -20,6 +20,8 @@ struct Skeleton {
   int find(std::string_view name) const;
   // Number of direct children of `joint`.
   int child_count(int joint) const;
+  // True when `ancestor` is above `joint` in the hierarchy (either may be -1: false).
+  bool descends_from(int joint, int ancestor) const;
   // True when parents[j] < j for every joint and joint 0 is the only root.
   bool is_topologically_sorted() const;
 };

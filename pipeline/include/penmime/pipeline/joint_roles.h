@@ -38,9 +38,6 @@ struct RoleMap {
   bool has_legs() const;
 };
 
-// True when `ancestor` is above `joint` in the hierarchy (either may be -1: false).
-bool descends_from(const Skeleton& skeleton, int joint, int ancestor);
-
 // The role names an override may use (spine joints as one list, "spine").
 const std::vector<std::string>& role_names();
 

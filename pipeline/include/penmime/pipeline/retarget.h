@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "penmime/clip.h"
+#include "penmime/leg_ik.h"
 #include "penmime/motion_set.h"
 #include "penmime/pipeline/joint_roles.h"
 
@@ -35,11 +36,10 @@ struct RetargetProfile {
   Pose base;                // the skeleton's own upright pose (unmapped joints keep it)
   Pose reference;           // base, facing +Z, mapped bones on the canonical directions
   std::vector<Eigen::Quaternionf> reference_world;  // world rotation of each joint there
-  std::vector<Eigen::Vector3f> ankle_in_knee;  // per leg, IK rigs: the ankle in the knee's frame
-  std::array<bool, 2> detached_ankle{};        // the ankle does not descend from the knee
-  float leg_length = 0;                        // hip-knee + knee-ankle, mean of both legs, metres
-  float planted_ankle = 0;    // ankle height when planted (5th percentile over the clip)
-  float planted_contact = 0;  // the same for the contact point (toe tip, else toe_in_ankle)
+  std::array<LegChain, 2> chains;  // the legs as the IK bends them, from the clip's first frame
+  float leg_length = 0;            // hip-knee + knee-ankle, mean of both legs, metres
+  float planted_ankle = 0;         // ankle height when planted (5th percentile over the clip)
+  float planted_contact = 0;       // the same for the contact point (toe tip, else toe_in_ankle)
   // Per leg without a toe: the point of its ankle's frame that stands for the
   // toe tip (zero here; a retarget gives it the source's foot length, scaled).
   std::array<Eigen::Vector3f, 2> toe_in_ankle{Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};

@@ -1,5 +1,6 @@
 #include "penmime/pipeline/set_integrity.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 
@@ -106,6 +107,17 @@ std::string sample_place(const Clip& clip, size_t k) {
          "'";
 }
 
+// An example's parameters are its module's (module_parameters): a row of
+// another module's (`height` on a standing example) is no dimension of its blend.
+void check_parameters(MotionSetDb& set, const ExampleRecord& e) {
+  const std::vector<Parameter>& allowed = module_parameters(e.module);
+  for (const ParameterRecord& p : set.parameters(e.id))
+    if (std::find(allowed.begin(), allowed.end(), p.name) == allowed.end())
+      damaged(set, "example '" + e.name + "' has a parameter '" +
+                       std::string(parameter_name(p.name)) + "', which is no parameter of module " +
+                       std::string(module_name(e.module)));
+}
+
 // A borrowed clip's record: set info shows it, borrow reads its module.
 void check_borrowed(MotionSetDb& set) {
   Statement s = set.db().prepare("SELECT clip_id, module, leg_ratio, joint_map FROM borrowed");
@@ -162,7 +174,7 @@ void check_set_integrity(MotionSetDb& set) {
   for (const ExampleRecord& e : set.examples()) {
     check_name(set, "example " + std::to_string(e.id) + "'s name", e.name);
     check_keyframes(set, e, clip_frames[e.clip_id]);
-    set.parameters(e.id);
+    check_parameters(set, e);
   }
   check_borrowed(set);
   set.config();

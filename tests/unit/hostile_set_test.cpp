@@ -172,6 +172,16 @@ TEST_F(HostileSet, UnknownKeyframeKindsAndParameterNames) {
   expect_every_read_refused("'wobble' is not one of the schema's");
 }
 
+// Found by the fifth adversarial pass: `height` (a jump's) on the standing
+// example 'stand' was shown by `set info` and went into the package.
+TEST_F(HostileSet, AParameterOfAnotherModule) {
+  corrupt(
+      "INSERT INTO parameter(example_id, name, value, source) SELECT e.id, 'height', 0.1, "
+      "'computed' FROM example e WHERE e.name = 'stand'");
+  expect_every_read_refused(
+      "example 'stand' has a parameter 'height', which is no parameter of module standing");
+}
+
 TEST_F(HostileSet, ConfigAndParameterValuesOutOfBounds) {
   corrupt("INSERT OR REPLACE INTO config(key, value) VALUES ('speed_gain', 1e308)");
   expect_every_read_refused("config: speed_gain: 1e+308 is outside 0 to 1");

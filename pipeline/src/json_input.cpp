@@ -45,6 +45,16 @@ size_t too_deep_at(std::string_view json) {
   return std::string_view::npos;
 }
 
+std::string stored_json_problem(std::string_view text) {
+  if (text.size() > kMaxStoredJsonBytes)
+    return "is " + std::to_string(text.size()) + " bytes, more than the " +
+           std::to_string(kMaxStoredJsonBytes) + " a set's JSON may be";
+  if (too_deep_at(text) != std::string_view::npos)
+    return "nests deeper than " + std::to_string(kMaxJsonDepth) + " levels";
+  if (!nlohmann::json::accept(text)) return "is not JSON";
+  return "";
+}
+
 nlohmann::json parse_json_input(std::string_view text, const std::string& path) {
   // nlohmann stops at a NUL as at the end, and skips a byte-order mark: a
   // reader has taken the file's own already (without_bom).

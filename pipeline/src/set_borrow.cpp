@@ -171,6 +171,10 @@ BorrowReport borrow_module(MotionSetDb& set, const std::string& from_path, Modul
     }
   }
 
+  // What every later open checks: a joint map it would refuse never goes in.
+  const std::string joint_map = map_json(from, to);
+  if (const std::string problem = stored_json_problem(joint_map); !problem.empty())
+    throw SetEditError(set.path() + ": the joint map to record " + problem);
   HistoryTransaction transaction(set,
                                  "borrow " + std::string(module_name(module)) + " from " + source);
   for (size_t i = 0; i < planned.size(); ++i) {
@@ -191,7 +195,7 @@ BorrowReport borrow_module(MotionSetDb& set, const std::string& from_path, Modul
         .bind(4, other.name())
         .bind(5, p.source.name)
         .bind(6, double(report.leg_ratio))
-        .bind(7, map_json(from, to))
+        .bind(7, joint_map)
         .run();
     for (size_t k = 0; k < p.examples.size(); ++k) {
       const ExampleRecord& e = p.examples[k];

@@ -4,11 +4,10 @@
 #include <cstdio>
 #include <map>
 
-#include <nlohmann/json.hpp>
-
 #include "penmime/input_limits.h"
 #include "penmime/name_rules.h"
 #include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/json_input.h"
 
 namespace penmime {
 namespace {
@@ -84,7 +83,8 @@ void check_clip(MotionSetDb& set, const ClipRecord& c) {
   Statement s = set.db().prepare("SELECT world_frame FROM clip WHERE id = ?");
   s.bind(1, c.id);
   s.step();
-  if (!nlohmann::json::accept(s.text(0))) damaged(set, what + "'s world_frame is not JSON");
+  if (const std::string problem = stored_json_problem(s.text(0)); !problem.empty())
+    damaged(set, what + "'s world_frame " + problem);
   set.load_clip(c.id);  // the readers check every value they read
   set.contacts(c.id);
 }
@@ -126,7 +126,8 @@ void check_borrowed(MotionSetDb& set) {
     if (!parse_module(s.text(1))) damaged(set, what + "module is not one of the schema's");
     if (const std::string problem = leg_ratio_problem(s.real(2)); !problem.empty())
       damaged(set, what + problem);
-    if (!nlohmann::json::accept(s.text(3))) damaged(set, what + "joint map is not JSON");
+    if (const std::string problem = stored_json_problem(s.text(3)); !problem.empty())
+      damaged(set, what + "joint map " + problem);
   }
 }
 

@@ -417,6 +417,45 @@ TEST_F(HostileSet, ABorrowedRecordOfAnAbsurdLegRatioOrAJointMapThatIsNoJson) {
   }
 }
 
+// Found by the fifth adversarial pass: a joint map or world frame 5,000 to
+// 5,000,000 levels deep, or 50 MB long, was read (and parsed) whole. JSON a
+// set stores nests at most 64 levels, like every JSON penmime reads, and is
+// at most 1 MiB; both are checked before it is parsed.
+TEST_F(HostileSet, StoredJsonTooDeepOrTooLong) {
+  // 5000 '[' then 5000 ']': JSON, but 5000 levels deep.
+  const std::string deep =
+      "replace(hex(zeroblob(2500)), '00', '[[') || "
+      "replace(hex(zeroblob(2500)), '00', ']]')";
+  // A string of 2 MiB: JSON, but too long.
+  const std::string longer = "'\"' || hex(zeroblob(1048576)) || '\"'";
+  const std::string borrowed =
+      "INSERT INTO borrowed VALUES ((SELECT MIN(id) FROM clip), 'jump', 'studio', 'studio', "
+      "'walk', 1, ";
+  const std::string world_frame =
+      "UPDATE clip SET world_frame = %s WHERE id = (SELECT MIN(id) FROM clip)";
+  const auto with = [](std::string sql, const std::string& json) {
+    return sql.replace(sql.find("%s"), 2, json);
+  };
+  corrupt(borrowed + deep + ")");
+  expect_every_read_refused("borrowed clip 1's joint map nests deeper than 64 levels");
+  const std::string too_long = " is 2097154 bytes, more than the 1048576 a set's JSON may be";
+  const struct {
+    std::string sql;
+    std::string part;
+  } cases[] = {
+      {borrowed + longer + ")", "borrowed clip 1's joint map" + too_long},
+      {with(world_frame, deep), "clip 1's world_frame nests deeper than 64 levels"},
+      {with(world_frame, longer), "clip 1's world_frame" + too_long},
+  };
+  for (const auto& [sql, part] : cases) {
+    SCOPED_TRACE(part);
+    SetUp();
+    corrupt(sql);
+    expect_open_refused(part);
+    TearDown();
+  }
+}
+
 TEST_F(HostileSet, OverlappingContactsOfOneFoot) {
   corrupt(
       "INSERT INTO contact SELECT clip_id, foot, first_frame + 1, last_frame FROM contact WHERE "

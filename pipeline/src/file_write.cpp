@@ -102,6 +102,20 @@ fs::path resolved(const std::string& path) {
   return ec ? absolute.lexically_normal() : canonical;
 }
 
+// Where the link at `path` leads, link after link (a relative one from its
+// own folder), whether anything is there or not.
+std::string link_destination(const std::string& path) {
+  fs::path p = fs::absolute(path);
+  for (int hop = 0; hop < 40; ++hop) {  // the kernel stops at 40 too
+    std::error_code ec;
+    if (!fs::is_symlink(fs::symlink_status(p, ec))) break;
+    const fs::path target = fs::read_symlink(p, ec);
+    if (ec) break;
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+  return resolved(p.string()).string();
+}
+
 }  // namespace
 
 Temporary::Temporary(const std::string& output, Kind kind) : kind_(kind) {
@@ -220,20 +234,38 @@ bool same_file(const std::string& a, const std::string& b) {
 void check_output_path(const std::string& output, const std::vector<std::string>& inputs) {
   if (output.empty()) throw FileWriteError("an output path is empty; name a file");
   struct stat out {};
-  if (::stat(output.c_str(), &out) == 0 && !S_ISREG(out.st_mode))
+  const bool link = ::lstat(output.c_str(), &out) == 0 && S_ISLNK(out.st_mode);
+  if (!link && ::stat(output.c_str(), &out) == 0 && !S_ISREG(out.st_mode))
     throw FileWriteError(output + ": not a regular file; an output is written only as a file");
+  // A dangling link resolves to nothing on disk: where it points is compared too.
+  const std::string destination = link ? link_destination(output) : output;
   for (const std::string& input : inputs)
     // A motion set's side files are part of it, even before SQLite makes
     // them; beside the file a link names, too, where SQLite puts them.
     for (const std::string side : kDatabaseFileSuffixes) {
       if (input.empty()) continue;
       const std::string beside_target = resolved(input).string() + side;
-      if (!same_file(output, input + side) && !same_file(output, beside_target)) continue;
-      const std::string which = !side.empty()     ? "is the " + side + " file of the input " + input
-                                : input == output ? "is also an input of this command"
-                                                  : "is the same file as the input " + input;
+      const auto names = [&](const std::string& path) {
+        return same_file(path, input + side) || same_file(path, beside_target);
+      };
+      const std::string file =
+          side.empty() ? "the input " + input : "the " + side + " file of the input " + input;
+      std::string which;
+      if (names(output))
+        which = !side.empty()     ? "is " + file
+                : input == output ? "is also an input of this command"
+                                  : "is the same file as " + file;
+      else if (link && names(destination))
+        which = "is a symbolic link to " + file;
+      else
+        continue;
       throw FileWriteError(output + ": " + which + "; choose another output");
     }
+  // Renamed over, a link would be replaced by the file: an output is a new
+  // file or a regular one, never a link (even to a regular file).
+  if (link)
+    throw FileWriteError(
+        output + ": is a symbolic link; an output is written only as a new or regular file");
 }
 
 }  // namespace penmime

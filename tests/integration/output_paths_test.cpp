@@ -207,6 +207,52 @@ TEST(OutputPaths, OutputNamesOf255BytesAreWritten) {
   EXPECT_EQ(test::temporary_files(in.dir), std::vector<std::string>{});
 }
 
+// Found by the fifth adversarial pass: an output named by a link (dangling,
+// or to a set's absent -wal) was replaced by the written file. An output is a
+// new or regular file: a link is refused, saying so (and saying which input's
+// side file it leads to), and stays as it was, with nothing made where it leads.
+TEST(OutputPaths, AnOutputThatIsALinkIsRefusedAndKept) {
+  Inputs in;
+  const fs::path wal = in.set.string() + "-wal";
+  const fs::path regular = in.dir / "old.bvh";
+  test::write_text(regular, "old");
+  const std::string run = "run " + q(in.package) + " --pen " + q(in.trace);
+  const std::string retarget =
+      "retarget " + q(test::fixture("stick_figure.bvh")) + " --units 0.01 --to " + q(in.set);
+  const std::string link_only =
+      "is a symbolic link; an output is written only as a new or "
+      "regular file";
+  const struct {
+    fs::path target;
+    std::string command;  // the link's name is added after it
+    std::string message;
+  } cases[] = {
+      {wal, "export " + q(in.set) + " -o ", "is a symbolic link to the -wal file of the input"},
+      {in.dir / "gone.pmpkg", "export " + q(in.set) + " -o ", link_only},
+      {regular, "export " + q(in.set) + " -o ", link_only},
+      {in.dir / "gone.jsonl", run + " --log ", link_only},
+      {regular, run + " -o ", link_only},
+      {wal, retarget + " -o ", "is a symbolic link to the -wal file of the input"},
+      {in.dir / "gone.bvh", retarget + " -o ", link_only},
+  };
+  int k = 0;
+  for (const auto& [target, command, message] : cases) {
+    const std::string ext = command.starts_with("export")                ? ".pmpkg"
+                            : command.find("--log") != std::string::npos ? ".jsonl"
+                                                                         : ".bvh";
+    const fs::path link = in.dir / ("link" + std::to_string(k++) + ext);
+    fs::create_symlink(target, link);
+    const std::string args = command + q(link);
+    test::expect_refused(run_penmime(args), link.string() + ": " + message, args);
+    EXPECT_TRUE(fs::is_symlink(link)) << args;
+    EXPECT_EQ(fs::read_symlink(link), target) << args;
+    EXPECT_FALSE(fs::exists(wal)) << args;
+    EXPECT_FALSE(fs::exists(in.dir / ("gone" + ext))) << args;
+    EXPECT_EQ(test::file_contents(regular), "old") << args;
+    EXPECT_EQ(test::temporary_files(in.dir), std::vector<std::string>{}) << args;
+  }
+}
+
 // The rule refuses only what it must: a new output next to its inputs is written.
 TEST(OutputPaths, AFreshOutputIsWritten) {
   Inputs in;

@@ -330,11 +330,30 @@ MotionSetDb MotionSetDb::open(const std::string& path, bool writable) {
   if (const std::string problem = database_file_problem(path); !problem.empty())
     throw ImportError(path + ": not a penmime motion set, or a damaged one: " + problem);
   if (writable) check_writable_location(path);
-  MotionSetDb set(std::make_unique<Database>(
-      path, writable ? Database::Mode::read_write : Database::Mode::read_only));
-  set.check_schema(writable);
-  check_set_integrity(set);
-  return set;
+  // A refused set leaves no side file SQLite made for it: a damaged page can
+  // keep SQLite from removing its own -wal and -shm when it closes. None was
+  // there, so no other connection has the set open.
+  std::vector<std::string> absent;
+  for (const char* suffix : kSideFileSuffixes) {
+    std::error_code error;
+    if (!std::filesystem::exists(std::filesystem::symlink_status(path + suffix, error)))
+      absent.push_back(path + suffix);
+  }
+  try {
+    MotionSetDb set(std::make_unique<Database>(
+        path, writable ? Database::Mode::read_write : Database::Mode::read_only));
+    set.check_schema(writable);
+    check_set_integrity(set);
+    return set;
+  } catch (...) {
+    // The connection is closed by now: `set` went with the unwinding.
+    for (const std::string& side : absent) {
+      std::error_code error;
+      if (std::filesystem::is_regular_file(std::filesystem::symlink_status(side, error)))
+        std::filesystem::remove(side, error);
+    }
+    throw;
+  }
 }
 
 void MotionSetDb::check_schema(bool writable) {

@@ -87,15 +87,36 @@ bool needs_immutable_open(const std::string& path) {
                       "-shm there); copy the set and its -wal file to a writable folder");
 }
 
-// A reader that cannot write leaves the -wal and -shm it created behind: only
-// a writing connection deletes them when it closes last. So a set with no
-// -wal and no -journal (nothing a crashed writer left to recover, which a
-// writing connection would apply to the file) is read through a writing
-// connection that refuses writes, and the side files go when it closes.
-bool reads_through_query_only_writer(const std::string& path) {
+// How a read-only command reads a set so that it leaves the set's folder as
+// it found it, side files included (names and bytes).
+enum class Reading {
+  // Nothing SQLite could apply is beside the file: a read-only folder or
+  // mount, or no -wal while a -shm is there (left by a crash: a connection
+  // that has the set open keeps a -wal), which SQLite would rewrite and, last
+  // to close, delete.
+  immutable,
+  // Nothing beside the file: a reader that cannot write would leave the
+  // -wal and -shm it makes behind (only a writing connection deletes them
+  // when it closes last), so a writing connection that refuses writes.
+  query_only,
+  // A -wal, with changes to apply or not (a crash's, another database's):
+  // read alone (EXCLUSIVE locking mode, which keeps its index in memory and
+  // never opens a -shm) by a writing connection that refuses writes and does
+  // not checkpoint when it closes, so the -wal stays as it is too.
+  exclusive,
+  // A -journal (a crashed writer's, which a writing connection would apply
+  // to the file), a file that cannot be written, or another connection that
+  // has the set open (the side files are its own): read alongside.
+  shared,
+};
+
+Reading reading_of(const std::string& path) {
+  if (needs_immutable_open(path)) return Reading::immutable;
   std::error_code ec;
-  return ::access(path.c_str(), W_OK) == 0 && !std::filesystem::exists(path + "-wal", ec) &&
-         !std::filesystem::exists(path + "-journal", ec);
+  if (::access(path.c_str(), W_OK) != 0 || std::filesystem::exists(path + "-journal", ec))
+    return Reading::shared;
+  if (std::filesystem::exists(path + "-wal", ec)) return Reading::exclusive;
+  return std::filesystem::exists(path + "-shm", ec) ? Reading::immutable : Reading::query_only;
 }
 
 }  // namespace
@@ -182,23 +203,52 @@ Database::Database(const std::string& path, Mode mode) : path_(path) {
   int flags = mode == Mode::read_only    ? SQLITE_OPEN_READONLY
               : mode == Mode::read_write ? SQLITE_OPEN_READWRITE
                                          : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  const Reading reading = mode == Mode::read_only ? reading_of(path) : Reading::shared;
   std::string name = path;
-  if (mode == Mode::read_only && needs_immutable_open(path)) {
+  if (mode == Mode::read_only && reading == Reading::immutable) {
     name = file_uri(path) + "?immutable=1";
     flags |= SQLITE_OPEN_URI;
-  } else if (mode == Mode::read_only && reads_through_query_only_writer(path)) {
+  } else if (mode == Mode::read_only && reading != Reading::shared) {
     flags = SQLITE_OPEN_READWRITE;
     query_only_ = true;
   }
+  try {
+    open(name, flags);
+    if (reading == Reading::exclusive && !reads_alone()) {
+      // Another connection has the set open: read alongside it.
+      sqlite3_close(db_);
+      db_ = nullptr;
+      query_only_ = false;
+      open(path, SQLITE_OPEN_READONLY);
+    }
+    if (mode != Mode::read_only) exec("PRAGMA journal_mode = WAL");
+  } catch (...) {
+    sqlite3_close(db_);  // a damaged file can fail the first statement
+    throw;
+  }
+}
+
+void Database::open(const std::string& name, int flags) {
   if (sqlite3_open_v2(name.c_str(), &db_, flags | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK) {
     const std::string message = reason(db_);
     sqlite3_close(db_);
-    throw DatabaseError(path + ": cannot open: " + message);
+    db_ = nullptr;
+    throw DatabaseError(path_ + ": cannot open: " + message);
   }
   sqlite3_busy_timeout(db_, 10000);  // an editor and a command may share the file
   exec("PRAGMA foreign_keys = ON");
   if (query_only_) exec("PRAGMA query_only = ON");
-  if (mode != Mode::read_only) exec("PRAGMA journal_mode = WAL");
+}
+
+bool Database::reads_alone() {
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
+  exec("PRAGMA locking_mode = EXCLUSIVE");
+  // The first read takes the lock; another connection's SHARED lock (every
+  // connection to a WAL database holds one) refuses it at once.
+  sqlite3_busy_timeout(db_, 0);
+  const int rc = sqlite3_exec(db_, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr);
+  sqlite3_busy_timeout(db_, 10000);
+  return rc != SQLITE_BUSY;  // any other failure is the file's, and reported by the next read
 }
 
 Database::~Database() {

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -86,6 +87,20 @@ std::vector<std::string> temporary_files(const std::filesystem::path& folder) {
     if (const std::string name = entry.path().filename().string();
         name.starts_with(".penmime-") || name.find(".tmp") != std::string::npos)
       found.push_back(name);
+  return found;
+}
+
+std::map<std::string, std::string> folder_listing(const std::filesystem::path& folder) {
+  std::map<std::string, std::string> found;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_symlink())
+      found[name] = "-> " + std::filesystem::read_symlink(entry.path()).string();
+    else if (entry.is_regular_file())
+      found[name] = file_contents(entry.path());
+    else
+      found[name] = "(not a regular file)";
+  }
   return found;
 }
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,11 @@ std::string with_bvh_frames(const std::string& bvh,
 // The names of the temporary files and folders penmime left in `folder`
 // (`.penmime-*`, and the `*.tmp*` of earlier versions).
 std::vector<std::string> temporary_files(const std::filesystem::path& folder);
+
+// Every entry of `folder`, by name: a file's bytes, where a link leads
+// ("-> target"), or that it is something else. Equal listings are the same
+// names holding the same bytes.
+std::map<std::string, std::string> folder_listing(const std::filesystem::path& folder);
 
 // A whole file, as bytes or as a string (empty when it cannot be read).
 std::vector<uint8_t> read_bytes(const std::filesystem::path& path);

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,10 +28,14 @@ class HostileSet : public ::testing::Test {
   void SetUp() override {
     dir_ = test::fresh_test_dir("hostile-set");
     set_ = (dir_ / "studio.pmset.sqlite").string();
+    out_ = test::fresh_test_dir("hostile-set-out");
     ASSERT_TRUE(fs::exists(PENMIME_STUDIO_SET)) << PENMIME_STUDIO_SET;
     fs::copy_file(PENMIME_STUDIO_SET, set_);
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override {
+    fs::remove_all(dir_);
+    fs::remove_all(out_);
+  }
 
   // Runs `sql` on the copy with CHECK constraints and foreign keys off.
   void corrupt(const std::string& sql) {
@@ -109,8 +114,48 @@ class HostileSet : public ::testing::Test {
     EXPECT_TRUE(test::file_contents(set_) == before) << "the set changed";
   }
 
+  // The -wal bytes a writer that crashed after running `sql` on `database`
+  // (WAL mode, no checkpoint) leaves; `database` itself is left as it was.
+  static std::string wal_of(const std::string& database, const std::string& sql) {
+    sqlite3* db = nullptr;
+    EXPECT_EQ(sqlite3_open(database.c_str(), &db), SQLITE_OK);
+    const std::string all = "PRAGMA journal_mode = WAL; PRAGMA wal_autocheckpoint = 0; " + sql;
+    EXPECT_EQ(sqlite3_exec(db, all.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sql;
+    const std::string wal = test::file_contents(database + "-wal");
+    EXPECT_FALSE(wal.empty());
+    sqlite3_close(db);
+    return wal;
+  }
+
+  // Runs each of `commands` on the set: it exits `exit_code` and leaves the
+  // set's folder exactly as it found it (the same names, the same bytes).
+  void expect_folder_kept(const std::vector<std::string>& commands, int exit_code) {
+    const std::map<std::string, std::string> before = test::folder_listing(dir_);
+    for (const std::string& command : commands) {
+      const test::CommandResult r = run_penmime(command);
+      EXPECT_EQ(r.exit_code, exit_code) << command << ": " << r.err;
+      if (exit_code == 2) test::expect_refused(r, set_, command);
+      const std::map<std::string, std::string> after = test::folder_listing(dir_);
+      for (const auto& [name, bytes] : after)
+        if (!before.count(name)) ADD_FAILURE() << command << " made " << name;
+      for (const auto& [name, bytes] : before)
+        if (!after.count(name))
+          ADD_FAILURE() << command << " removed " << name;
+        else if (after.at(name) != bytes)
+          ADD_FAILURE() << command << " changed " << name;
+    }
+  }
+
+  // The read-only commands, writing what they write outside the set's folder.
+  std::vector<std::string> reading_commands() const {
+    const std::string set = "'" + set_ + "'";
+    return {"set info " + set, "set info --json " + set, "set validate " + set,
+            "export " + set + " -o '" + (out_ / "out.pmpkg").string() + "'"};
+  }
+
   fs::path dir_;
   std::string set_;
+  fs::path out_;
 };
 
 TEST_F(HostileSet, TheCopyReadsUnchanged) {
@@ -385,6 +430,48 @@ TEST_F(HostileSet, ASetThatIsNoWholeSqliteFileIsRefusedUntouched) {
         EXPECT_FALSE(fs::exists(set_ + suffix)) << command << " left " << suffix;
     }
   }
+}
+
+// Found by the fifth adversarial pass (C4): a set whose header is whole but
+// whose first page is damaged was refused by `set config` and `set param`,
+// which left the -wal and -shm SQLite had made; the refusal removes what the
+// command made, and only that.
+TEST_F(HostileSet, AWriteRefusingADamagedPageLeavesTheFolderAsItWas) {
+  std::string bytes = test::file_contents(set_);
+  bytes.replace(100, 16, std::string(16, '\xff'));  // page 1's b-tree header
+  test::write_text(set_, bytes);
+  const std::string set = "'" + set_ + "'";
+  expect_folder_kept({"set config " + set + " speed_gain 0.5", "set param " + set + " walk speed 1",
+                      "set info " + set},
+                     2);
+}
+
+// C4: a -wal a crashed writer left (changes to apply), read by a read-only
+// command, left a -shm behind; the change is read, and nothing is made.
+TEST_F(HostileSet, ReadingASetWithALeftoverWalLeavesTheFolderAsItWas) {
+  const std::string copy = (out_ / "copy.pmset.sqlite").string();
+  fs::copy_file(set_, copy);
+  test::write_text(set_ + "-wal",
+                   wal_of(copy, "UPDATE meta SET value = 'renamed' WHERE key = 'name'"));
+  expect_folder_kept(reading_commands(), 0);
+  EXPECT_NE(run_penmime("set info '" + set_ + "'").out.find("motion set 'renamed'"),
+            std::string::npos)
+      << "the -wal's change was not read";
+}
+
+// C4: a -wal of another database (a valid one, of a table of its own) made
+// the set unreadable and left a -shm behind.
+TEST_F(HostileSet, ReadingASetWithAnotherDatabasesWalLeavesTheFolderAsItWas) {
+  const std::string other = (out_ / "other.sqlite").string();
+  test::write_text(set_ + "-wal", wal_of(other, "CREATE TABLE t(x); INSERT INTO t VALUES (1)"));
+  expect_folder_kept(reading_commands(), 2);
+}
+
+// C4: `set info` deleted a -shm it found (here garbage, as a crash can
+// leave), and the other reading commands rewrote or deleted it too.
+TEST_F(HostileSet, ReadingASetWithAGarbageShmLeavesTheFolderAsItWas) {
+  test::write_text(set_ + "-shm", std::string(32768, '\xff'));
+  expect_folder_kept(reading_commands(), 0);
 }
 
 // A mesh of one triangle whose positions are NaN went into the package.

@@ -80,6 +80,11 @@ class Database {
 
  private:
   friend class Transaction;
+  // Opens `name` (a path or URI) with SQLite's `flags`; throws DatabaseError.
+  void open(const std::string& name, int flags);
+  // Locks the set for this connection alone for as long as it is open, or
+  // returns false when another connection has it open.
+  bool reads_alone();
   sqlite3* db_ = nullptr;
   std::string path_;
   bool query_only_ = false;  // a read through a writing connection (see the constructor)

@@ -5,6 +5,7 @@
 
 #include "penmime/input_file.h"
 #include "penmime/pipeline/example_parameters.h"
+#include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/foot_contacts.h"
 #include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/json_input.h"
@@ -91,6 +92,11 @@ std::vector<BorrowedClip> borrowed_clips(MotionSetDb& set) {
 BorrowReport borrow_module(MotionSetDb& set, const std::string& from_path, ModuleKind module,
                            const MapOverride& map, const std::string& recorded_as) {
   const std::string source = recorded_as.empty() ? from_path : recorded_as;
+  // The set itself under another name (a hard link) would be opened a second
+  // time, SQLite keeping a -wal beside each name: refused before it is opened.
+  if (same_file(from_path, set.path()))
+    throw SetEditError(from_path + ": is the set " + set.path() +
+                       " itself; nothing to borrow (borrow from another set)");
   MotionSetDb other = MotionSetDb::open(from_path, false);
   if (set.skeleton().names.empty())
     throw SetEditError(set.path() + ": the set has no skeleton yet (add a clip of its own first)");

@@ -474,6 +474,18 @@ TEST_F(HostileSet, ReadingASetWithAGarbageShmLeavesTheFolderAsItWas) {
   expect_folder_kept(reading_commands(), 0);
 }
 
+// C4: `set borrow s --from l`, l a hard link of s, was refused ("nothing to
+// borrow") but left l's -wal: SQLite opened the one database under two
+// names. The set itself under another name is refused before it is opened.
+TEST_F(HostileSet, BorrowingFromAHardLinkOfTheSetLeavesTheFolderAsItWas) {
+  const fs::path link = dir_ / "link.pmset.sqlite";
+  fs::create_hard_link(set_, link);
+  expect_folder_kept({"set borrow '" + set_ + "' --from '" + link.string() + "' --module jump"}, 2);
+  test::expect_refused(
+      run_penmime("set borrow '" + set_ + "' --from '" + link.string() + "' --module jump"),
+      link.string() + ": is the set " + set_ + " itself; nothing to borrow");
+}
+
 // A mesh of one triangle whose positions are NaN went into the package.
 TEST_F(HostileSet, AMeshWithPositionsThatAreNotFinite) {
   std::string nan_floats;

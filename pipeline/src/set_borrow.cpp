@@ -5,6 +5,7 @@
 
 #include "penmime/input_file.h"
 #include "penmime/pipeline/example_parameters.h"
+#include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/foot_contacts.h"
 #include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/json_input.h"
@@ -91,6 +92,11 @@ std::vector<BorrowedClip> borrowed_clips(MotionSetDb& set) {
 BorrowReport borrow_module(MotionSetDb& set, const std::string& from_path, ModuleKind module,
                            const MapOverride& map, const std::string& recorded_as) {
   const std::string source = recorded_as.empty() ? from_path : recorded_as;
+  // The set itself under another name (a hard link) would be opened a second
+  // time, SQLite keeping a -wal beside each name: refused before it is opened.
+  if (same_file(from_path, set.path()))
+    throw SetEditError(from_path + ": is the set " + set.path() +
+                       " itself; nothing to borrow (borrow from another set)");
   MotionSetDb other = MotionSetDb::open(from_path, false);
   if (set.skeleton().names.empty())
     throw SetEditError(set.path() + ": the set has no skeleton yet (add a clip of its own first)");
@@ -171,6 +177,10 @@ BorrowReport borrow_module(MotionSetDb& set, const std::string& from_path, Modul
     }
   }
 
+  // What every later open checks: a joint map it would refuse never goes in.
+  const std::string joint_map = map_json(from, to);
+  if (const std::string problem = stored_json_problem(joint_map); !problem.empty())
+    throw SetEditError(set.path() + ": the joint map to record " + problem);
   HistoryTransaction transaction(set,
                                  "borrow " + std::string(module_name(module)) + " from " + source);
   for (size_t i = 0; i < planned.size(); ++i) {
@@ -191,7 +201,7 @@ BorrowReport borrow_module(MotionSetDb& set, const std::string& from_path, Modul
         .bind(4, other.name())
         .bind(5, p.source.name)
         .bind(6, double(report.leg_ratio))
-        .bind(7, map_json(from, to))
+        .bind(7, joint_map)
         .run();
     for (size_t k = 0; k < p.examples.size(); ++k) {
       const ExampleRecord& e = p.examples[k];

@@ -1,13 +1,13 @@
 #include "penmime/pipeline/set_integrity.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
-
-#include <nlohmann/json.hpp>
 
 #include "penmime/input_limits.h"
 #include "penmime/name_rules.h"
 #include "penmime/pipeline/import_error.h"
+#include "penmime/pipeline/json_input.h"
 
 namespace penmime {
 namespace {
@@ -83,7 +83,8 @@ void check_clip(MotionSetDb& set, const ClipRecord& c) {
   Statement s = set.db().prepare("SELECT world_frame FROM clip WHERE id = ?");
   s.bind(1, c.id);
   s.step();
-  if (!nlohmann::json::accept(s.text(0))) damaged(set, what + "'s world_frame is not JSON");
+  if (const std::string problem = stored_json_problem(s.text(0)); !problem.empty())
+    damaged(set, what + "'s world_frame " + problem);
   set.load_clip(c.id);  // the readers check every value they read
   set.contacts(c.id);
 }
@@ -106,6 +107,17 @@ std::string sample_place(const Clip& clip, size_t k) {
          "'";
 }
 
+// An example's parameters are its module's (module_parameters): a row of
+// another module's (`height` on a standing example) is no dimension of its blend.
+void check_parameters(MotionSetDb& set, const ExampleRecord& e) {
+  const std::vector<Parameter>& allowed = module_parameters(e.module);
+  for (const ParameterRecord& p : set.parameters(e.id))
+    if (std::find(allowed.begin(), allowed.end(), p.name) == allowed.end())
+      damaged(set, "example '" + e.name + "' has a parameter '" +
+                       std::string(parameter_name(p.name)) + "', which is no parameter of module " +
+                       std::string(module_name(e.module)));
+}
+
 // A borrowed clip's record: set info shows it, borrow reads its module.
 void check_borrowed(MotionSetDb& set) {
   Statement s = set.db().prepare("SELECT clip_id, module, leg_ratio, joint_map FROM borrowed");
@@ -114,7 +126,8 @@ void check_borrowed(MotionSetDb& set) {
     if (!parse_module(s.text(1))) damaged(set, what + "module is not one of the schema's");
     if (const std::string problem = leg_ratio_problem(s.real(2)); !problem.empty())
       damaged(set, what + problem);
-    if (!nlohmann::json::accept(s.text(3))) damaged(set, what + "joint map is not JSON");
+    if (const std::string problem = stored_json_problem(s.text(3)); !problem.empty())
+      damaged(set, what + "joint map " + problem);
   }
 }
 
@@ -162,7 +175,7 @@ void check_set_integrity(MotionSetDb& set) {
   for (const ExampleRecord& e : set.examples()) {
     check_name(set, "example " + std::to_string(e.id) + "'s name", e.name);
     check_keyframes(set, e, clip_frames[e.clip_id]);
-    set.parameters(e.id);
+    check_parameters(set, e);
   }
   check_borrowed(set);
   set.config();

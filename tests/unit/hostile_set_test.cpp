@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,10 +28,14 @@ class HostileSet : public ::testing::Test {
   void SetUp() override {
     dir_ = test::fresh_test_dir("hostile-set");
     set_ = (dir_ / "studio.pmset.sqlite").string();
+    out_ = test::fresh_test_dir("hostile-set-out");
     ASSERT_TRUE(fs::exists(PENMIME_STUDIO_SET)) << PENMIME_STUDIO_SET;
     fs::copy_file(PENMIME_STUDIO_SET, set_);
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override {
+    fs::remove_all(dir_);
+    fs::remove_all(out_);
+  }
 
   // Runs `sql` on the copy with CHECK constraints and foreign keys off.
   void corrupt(const std::string& sql) {
@@ -109,8 +114,48 @@ class HostileSet : public ::testing::Test {
     EXPECT_TRUE(test::file_contents(set_) == before) << "the set changed";
   }
 
+  // The -wal bytes a writer that crashed after running `sql` on `database`
+  // (WAL mode, no checkpoint) leaves; `database` itself is left as it was.
+  static std::string wal_of(const std::string& database, const std::string& sql) {
+    sqlite3* db = nullptr;
+    EXPECT_EQ(sqlite3_open(database.c_str(), &db), SQLITE_OK);
+    const std::string all = "PRAGMA journal_mode = WAL; PRAGMA wal_autocheckpoint = 0; " + sql;
+    EXPECT_EQ(sqlite3_exec(db, all.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sql;
+    const std::string wal = test::file_contents(database + "-wal");
+    EXPECT_FALSE(wal.empty());
+    sqlite3_close(db);
+    return wal;
+  }
+
+  // Runs each of `commands` on the set: it exits `exit_code` and leaves the
+  // set's folder exactly as it found it (the same names, the same bytes).
+  void expect_folder_kept(const std::vector<std::string>& commands, int exit_code) {
+    const std::map<std::string, std::string> before = test::folder_listing(dir_);
+    for (const std::string& command : commands) {
+      const test::CommandResult r = run_penmime(command);
+      EXPECT_EQ(r.exit_code, exit_code) << command << ": " << r.err;
+      if (exit_code == 2) test::expect_refused(r, set_, command);
+      const std::map<std::string, std::string> after = test::folder_listing(dir_);
+      for (const auto& [name, bytes] : after)
+        if (!before.count(name)) ADD_FAILURE() << command << " made " << name;
+      for (const auto& [name, bytes] : before)
+        if (!after.count(name))
+          ADD_FAILURE() << command << " removed " << name;
+        else if (after.at(name) != bytes)
+          ADD_FAILURE() << command << " changed " << name;
+    }
+  }
+
+  // The read-only commands, writing what they write outside the set's folder.
+  std::vector<std::string> reading_commands() const {
+    const std::string set = "'" + set_ + "'";
+    return {"set info " + set, "set info --json " + set, "set validate " + set,
+            "export " + set + " -o '" + (out_ / "out.pmpkg").string() + "'"};
+  }
+
   fs::path dir_;
   std::string set_;
+  fs::path out_;
 };
 
 TEST_F(HostileSet, TheCopyReadsUnchanged) {
@@ -170,6 +215,16 @@ TEST_F(HostileSet, UnknownKeyframeKindsAndParameterNames) {
   SetUp();
   corrupt("UPDATE parameter SET name = 'wobble' WHERE rowid = (SELECT MIN(rowid) FROM parameter)");
   expect_every_read_refused("'wobble' is not one of the schema's");
+}
+
+// Found by the fifth adversarial pass: `height` (a jump's) on the standing
+// example 'stand' was shown by `set info` and went into the package.
+TEST_F(HostileSet, AParameterOfAnotherModule) {
+  corrupt(
+      "INSERT INTO parameter(example_id, name, value, source) SELECT e.id, 'height', 0.1, "
+      "'computed' FROM example e WHERE e.name = 'stand'");
+  expect_every_read_refused(
+      "example 'stand' has a parameter 'height', which is no parameter of module standing");
 }
 
 TEST_F(HostileSet, ConfigAndParameterValuesOutOfBounds) {
@@ -377,6 +432,60 @@ TEST_F(HostileSet, ASetThatIsNoWholeSqliteFileIsRefusedUntouched) {
   }
 }
 
+// Found by the fifth adversarial pass (C4): a set whose header is whole but
+// whose first page is damaged was refused by `set config` and `set param`,
+// which left the -wal and -shm SQLite had made; the refusal removes what the
+// command made, and only that.
+TEST_F(HostileSet, AWriteRefusingADamagedPageLeavesTheFolderAsItWas) {
+  std::string bytes = test::file_contents(set_);
+  bytes.replace(100, 16, std::string(16, '\xff'));  // page 1's b-tree header
+  test::write_text(set_, bytes);
+  const std::string set = "'" + set_ + "'";
+  expect_folder_kept({"set config " + set + " speed_gain 0.5", "set param " + set + " walk speed 1",
+                      "set info " + set},
+                     2);
+}
+
+// C4: a -wal a crashed writer left (changes to apply), read by a read-only
+// command, left a -shm behind; the change is read, and nothing is made.
+TEST_F(HostileSet, ReadingASetWithALeftoverWalLeavesTheFolderAsItWas) {
+  const std::string copy = (out_ / "copy.pmset.sqlite").string();
+  fs::copy_file(set_, copy);
+  test::write_text(set_ + "-wal",
+                   wal_of(copy, "UPDATE meta SET value = 'renamed' WHERE key = 'name'"));
+  expect_folder_kept(reading_commands(), 0);
+  EXPECT_NE(run_penmime("set info '" + set_ + "'").out.find("motion set 'renamed'"),
+            std::string::npos)
+      << "the -wal's change was not read";
+}
+
+// C4: a -wal of another database (a valid one, of a table of its own) made
+// the set unreadable and left a -shm behind.
+TEST_F(HostileSet, ReadingASetWithAnotherDatabasesWalLeavesTheFolderAsItWas) {
+  const std::string other = (out_ / "other.sqlite").string();
+  test::write_text(set_ + "-wal", wal_of(other, "CREATE TABLE t(x); INSERT INTO t VALUES (1)"));
+  expect_folder_kept(reading_commands(), 2);
+}
+
+// C4: `set info` deleted a -shm it found (here garbage, as a crash can
+// leave), and the other reading commands rewrote or deleted it too.
+TEST_F(HostileSet, ReadingASetWithAGarbageShmLeavesTheFolderAsItWas) {
+  test::write_text(set_ + "-shm", std::string(32768, '\xff'));
+  expect_folder_kept(reading_commands(), 0);
+}
+
+// C4: `set borrow s --from l`, l a hard link of s, was refused ("nothing to
+// borrow") but left l's -wal: SQLite opened the one database under two
+// names. The set itself under another name is refused before it is opened.
+TEST_F(HostileSet, BorrowingFromAHardLinkOfTheSetLeavesTheFolderAsItWas) {
+  const fs::path link = dir_ / "link.pmset.sqlite";
+  fs::create_hard_link(set_, link);
+  expect_folder_kept({"set borrow '" + set_ + "' --from '" + link.string() + "' --module jump"}, 2);
+  test::expect_refused(
+      run_penmime("set borrow '" + set_ + "' --from '" + link.string() + "' --module jump"),
+      link.string() + ": is the set " + set_ + " itself; nothing to borrow");
+}
+
 // A mesh of one triangle whose positions are NaN went into the package.
 TEST_F(HostileSet, AMeshWithPositionsThatAreNotFinite) {
   std::string nan_floats;
@@ -402,6 +511,45 @@ TEST_F(HostileSet, ABorrowedRecordOfAnAbsurdLegRatioOrAJointMapThatIsNoJson) {
         "INSERT INTO borrowed VALUES ((SELECT MIN(id) FROM clip), 'jump', 'studio', 'studio', "
         "'walk', " +
         std::string(values) + ")");
+    expect_open_refused(part);
+    TearDown();
+  }
+}
+
+// Found by the fifth adversarial pass: a joint map or world frame 5,000 to
+// 5,000,000 levels deep, or 50 MB long, was read (and parsed) whole. JSON a
+// set stores nests at most 64 levels, like every JSON penmime reads, and is
+// at most 1 MiB; both are checked before it is parsed.
+TEST_F(HostileSet, StoredJsonTooDeepOrTooLong) {
+  // 5000 '[' then 5000 ']': JSON, but 5000 levels deep.
+  const std::string deep =
+      "replace(hex(zeroblob(2500)), '00', '[[') || "
+      "replace(hex(zeroblob(2500)), '00', ']]')";
+  // A string of 2 MiB: JSON, but too long.
+  const std::string longer = "'\"' || hex(zeroblob(1048576)) || '\"'";
+  const std::string borrowed =
+      "INSERT INTO borrowed VALUES ((SELECT MIN(id) FROM clip), 'jump', 'studio', 'studio', "
+      "'walk', 1, ";
+  const std::string world_frame =
+      "UPDATE clip SET world_frame = %s WHERE id = (SELECT MIN(id) FROM clip)";
+  const auto with = [](std::string sql, const std::string& json) {
+    return sql.replace(sql.find("%s"), 2, json);
+  };
+  corrupt(borrowed + deep + ")");
+  expect_every_read_refused("borrowed clip 1's joint map nests deeper than 64 levels");
+  const std::string too_long = " is 2097154 bytes, more than the 1048576 a set's JSON may be";
+  const struct {
+    std::string sql;
+    std::string part;
+  } cases[] = {
+      {borrowed + longer + ")", "borrowed clip 1's joint map" + too_long},
+      {with(world_frame, deep), "clip 1's world_frame nests deeper than 64 levels"},
+      {with(world_frame, longer), "clip 1's world_frame" + too_long},
+  };
+  for (const auto& [sql, part] : cases) {
+    SCOPED_TRACE(part);
+    SetUp();
+    corrupt(sql);
     expect_open_refused(part);
     TearDown();
   }

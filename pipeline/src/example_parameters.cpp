@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "penmime/pipeline/joint_naming.h"
+#include "penmime/pipeline/joint_roles.h"
 #include "penmime/pipeline/leg_joints.h"
 #include "penmime/pipeline/root_motion.h"
 
@@ -98,10 +99,16 @@ Eigen::Vector3d posture(Measure& m, bool standing) {
   return out;
 }
 
+// The rise of the hips: the pelvis by its role, which an IK rig's body root
+// (holding the feet as well) stays below on the ground.
 double jump_height(const Measure& m) {
-  const float start = m.at(m.first, m.root.pelvis).y();
+  const std::span<const Eigen::Vector3f> first(&m.world[size_t(m.first) * m.clip.joint_count()],
+                                               m.clip.joint_count());
+  const int role = find_roles(m.clip.skeleton, first).pelvis;
+  const int hips = role >= 0 ? role : m.root.pelvis;
+  const float start = m.at(m.first, hips).y();
   float top = start;
-  for (int f = m.first; f <= m.last; ++f) top = std::max(top, m.at(f, m.root.pelvis).y());
+  for (int f = m.first; f <= m.last; ++f) top = std::max(top, m.at(f, hips).y());
   return top - start;
 }
 

@@ -127,10 +127,24 @@ double along(const Eigen::Vector3f& from, const Eigen::Vector3f& to, const Eigen
   return (to.x() - from.x()) * d.x() + (to.z() - from.z()) * d.y();
 }
 
+bool is_held(Family f) {
+  switch (f) {
+    case Family::held_duck:
+    case Family::held_tilt_left:
+    case Family::held_tilt_right:
+    case Family::held_bend:
+    case Family::held_stretch:
+      return true;
+    default:
+      return false;
+  }
+}
+
 struct Judge {
   const GestureInstance& g;
   const Timeline& line;
   const Timeline& untilted;  // the same trace with the pen held upright
+  const Timeline& still;     // the figure standing as long, no pen: its own sway
   GestureOutcome out;
 
   void fail(std::string why) {
@@ -158,19 +172,26 @@ struct Judge {
   }
   // After kSettle, the pelvis height and the trunk lean stay within
   // kHeldPelvis and kHeldLean of where they hold (their mean over the hold's
-  // last half second); and the lean (or duck) is at least `min_lean`.
+  // last half second), beyond the sway the figure has standing still (a
+  // breathing idle: RobotExpressive's hips bob 7.7 cm); and the lean (or
+  // duck) is at least `min_lean`.
   void held(const std::function<double(const FigureState&)>& lean, double min_lean,
             const char* lean_name) {
     const double from = g.event + kSettle, to = g.event_end;
-    const auto off = [&](const std::function<double(const FigureState&)>& value) {
-      const double holds = line.spread(to - 0.5, to, value).mean;
-      return line.spread(from, to, [&](const FigureState& f) { return std::abs(value(f) - holds); })
+    const auto off = [&](const Timeline& t,
+                         const std::function<double(const FigureState&)>& value) {
+      const double holds = t.spread(to - 0.5, to, value).mean;
+      return t.spread(from, to, [&](const FigureState& f) { return std::abs(value(f) - holds); })
           .high;
     };
-    require(off([](const FigureState& f) { return f.pelvis.y(); }) <= kHeldPelvis,
+    const auto held_as_still = [&](const std::function<double(const FigureState&)>& value,
+                                   double tolerance) {
+      return off(line, value) <= tolerance + off(still, value);
+    };
+    require(held_as_still([](const FigureState& f) { return f.pelvis.y(); }, kHeldPelvis),
             "pelvis height not held");
-    require(off([](const FigureState& f) { return f.lean_forward; }) <= kHeldLean &&
-                off([](const FigureState& f) { return f.lean_right; }) <= kHeldLean,
+    require(held_as_still([](const FigureState& f) { return f.lean_forward; }, kHeldLean) &&
+                held_as_still([](const FigureState& f) { return f.lean_right; }, kHeldLean),
             "trunk lean not held");
     require(line.spread(from, to, lean).mean >= min_lean, lean_name);
   }
@@ -332,37 +353,45 @@ struct Judge {
   }
 };
 
-// The figure's highest joint at rest: the top of the trunk for the lean.
-// The top of the trunk: the head (neck, chest) by its role, else the highest
-// joint of the first pose. Not simply the highest: a standing example that
-// waves (Bandai's `bye`) raises a hand above the head.
-int trunk_top(const Figure& figure) {
+// The joints the checks follow, by their roles in the first pose: the
+// pelvis (the hips, which an IK rig's body root, holding the feet too,
+// stays below: RobotExpressive's Bone never leaves the ground) and the top
+// of the trunk, the head (neck, chest), else the highest joint. Not simply
+// the highest: a standing example that waves (Bandai's `bye`) raises a hand
+// above the head.
+struct TrunkJoints {
+  int pelvis = 0, top = 0;
+};
+
+TrunkJoints trunk_joints(const Figure& figure) {
   const auto world = figure.world_transforms();
   std::vector<Eigen::Vector3f> standing;
   for (const Eigen::Affine3f& w : world) standing.push_back(w.translation());
   const RoleMap roles = find_roles(figure.motion_set().skeleton, standing);
-  for (int j : {roles.head, roles.neck, roles.chest})
-    if (j >= 0) return j;
-  int top = 0;
+  TrunkJoints out;
+  out.pelvis = roles.pelvis >= 0 ? roles.pelvis : figure.motion_set().pelvis;
+  for (int j : {roles.chest, roles.neck, roles.head})
+    if (j >= 0) out.top = j;
+  if (out.top > 0) return out;
   for (int j = 1; j < int(world.size()); ++j)
-    if (world[j].translation().y() > world[top].translation().y()) top = j;
-  return top;
+    if (world[j].translation().y() > world[out.top].translation().y()) out.top = j;
+  return out;
 }
 
-FigureState state_of(const Figure& figure, int top) {
+FigureState state_of(const Figure& figure, const TrunkJoints& trunk) {
   FigureState s;
   s.t = figure.time();
   s.module = figure.module();
   const auto world = figure.world_transforms();
-  s.pelvis = world[figure.motion_set().pelvis].translation();
+  s.pelvis = world[trunk.pelvis].translation();
   const CharacterFrame frame = figure.character_frame();
   s.ground = frame.ground_position;
   s.yaw = frame.yaw;
-  const Eigen::Vector3f trunk = world[top].translation() - s.pelvis;
+  const Eigen::Vector3f trunk_line = world[trunk.top].translation() - s.pelvis;
   const Eigen::Vector3f facing = frame.facing();
   const Eigen::Vector3f right(-std::cos(frame.yaw), 0, std::sin(frame.yaw));
-  s.lean_forward = float(std::atan2(trunk.dot(facing), trunk.y()) / kDegree);
-  s.lean_right = float(std::atan2(trunk.dot(right), trunk.y()) / kDegree);
+  s.lean_forward = float(std::atan2(trunk_line.dot(facing), trunk_line.y()) / kDegree);
+  s.lean_right = float(std::atan2(trunk_line.dot(right), trunk_line.y()) / kDegree);
   return s;
 }
 
@@ -370,7 +399,7 @@ FigureState state_of(const Figure& figure, int top) {
 
 GestureRun run_gesture(const MotionSet& set, std::span<const PenSample> samples, double settle) {
   Figure figure(set);
-  const int top = trunk_top(figure);
+  const TrunkJoints trunk = trunk_joints(figure);
   const double dt = 1 / kGestureFps;
   const double end = samples.empty() ? 0 : samples.back().t;
   const int frames = int(std::ceil((end + settle) * kGestureFps));
@@ -383,7 +412,7 @@ GestureRun run_gesture(const MotionSet& set, std::span<const PenSample> samples,
     while (next < samples.size() && samples[next].t <= now) ++next;
     figure.update(dt, samples.subspan(first, next - first));
     run.events.insert(run.events.end(), figure.events().begin(), figure.events().end());
-    run.frames.push_back(state_of(figure, top));
+    run.frames.push_back(state_of(figure, trunk));
   }
   return run;
 }
@@ -395,8 +424,10 @@ GestureOutcome judge_gesture(const MotionSet& set, const GestureInstance& gestur
   for (PenSample& p : upright) p.tilt_x = p.tilt_y = 0;
   const GestureRun untilted_run =
       gesture.family == Family::lean_walk ? run_gesture(set, upright) : run;
-  const Timeline line(run), untilted(untilted_run);
-  Judge j{gesture, line, untilted, {}};
+  const GestureRun still_run =
+      is_held(gesture.family) ? run_gesture(set, {}, run.frames.back().t) : run;
+  const Timeline line(run), untilted(untilted_run), still(still_run);
+  Judge j{gesture, line, untilted, still, {}};
   j.judge();
   return j.out;
 }

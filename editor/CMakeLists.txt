@@ -2,7 +2,7 @@
 # pen emulation and preview, are a library of their own, so tests drive them
 # without a window.
 add_library(penmime_editor_core STATIC
-  table_rows.cpp document.cpp actions.cpp import_job.cpp directory_listing.cpp
+  document.cpp actions.cpp import_job.cpp directory_listing.cpp
   pen_emulation.cpp pen_preview.cpp input_script.cpp)
 target_include_directories(penmime_editor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(penmime_editor_core PUBLIC penmime_pipeline PRIVATE nlohmann_json::nlohmann_json)

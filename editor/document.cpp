@@ -4,20 +4,13 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <sstream>
 #include <stdexcept>
 
 #include "penmime/pipeline/file_write.h"
-#include "table_rows.h"
+#include "penmime/pipeline/set_working_copy.h"
 
 namespace penmime::editor {
 namespace {
-
-std::string sql_text(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
 
 // The set's mesh, shared with the renderer that draws it.
 std::shared_ptr<const SkinnedMesh> read_mesh(MotionSetDb& set) {
@@ -25,9 +18,8 @@ std::shared_ptr<const SkinnedMesh> read_mesh(MotionSetDb& set) {
   return mesh ? std::make_shared<const SkinnedMesh>(std::move(*mesh)) : nullptr;
 }
 
-// A fresh, private copy of `path` to edit: VACUUM INTO gives a consistent
-// snapshot even while another process has the set open. The copy is migrated
-// to the current schema when it is opened; the original only when saved.
+// Where the editor keeps its private copy of the set at `path`: a folder of
+// its own, removed with the Document.
 std::string working_copy_path(const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() /
@@ -36,27 +28,10 @@ std::string working_copy_path(const std::string& path) {
   return (dir / fs::path(path).filename()).string();
 }
 
-std::string make_working_copy(const std::string& path) {
+MotionSetDb working_copy_of(const std::string& path) {
   const std::string working = working_copy_path(path);
   std::filesystem::create_directories(std::filesystem::path(working).parent_path());
-  std::filesystem::remove(working);
-  try {
-    MotionSetDb::open(path, false);
-  } catch (const DatabaseError&) {
-    // An older schema, which a read-only open does not migrate: the copy will be.
-  }
-  Database original(path, Database::Mode::read_only);
-  original.copy_to(working);
-  return working;
-}
-
-// `path` opened for writing with an older schema's migration committed at
-// once: MotionSetDb::open leaves it for the first edit, and the editor copies
-// whole tables between the file and its working copy.
-MotionSetDb open_migrated(const std::string& path) {
-  MotionSetDb set = MotionSetDb::open(path, true);
-  Transaction(set.db()).commit();
-  return set;
+  return make_working_copy(path, working);
 }
 
 SetContents read_contents(MotionSetDb& set) {
@@ -71,28 +46,11 @@ SetContents read_contents(MotionSetDb& set) {
   return c;
 }
 
-std::string value_text(const Value& v) {
-  if (const auto* i = std::get_if<int64_t>(&v)) return std::to_string(*i);
-  if (const auto* d = std::get_if<double>(&v)) {
-    std::ostringstream s;
-    s.precision(17);
-    s << *d;
-    return s.str();
-  }
-  if (const auto* t = std::get_if<std::string>(&v)) return sql_text(*t);
-  if (const auto* b = std::get_if<std::vector<uint8_t>>(&v))
-    return "blob[" + std::to_string(b->size()) + "]#" +
-           std::to_string(std::hash<std::string_view>{}(
-               std::string_view(reinterpret_cast<const char*>(b->data()), b->size())));
-  return "NULL";
-}
-
 }  // namespace
 
 Document::Document(const std::string& path) try
     : path_(path),
-      working_path_(make_working_copy(path)),
-      working_(open_migrated(working_path_)),
+      working_(working_copy_of(path)),
       contents_(read_contents(working_)),
       mesh_(read_mesh(working_)),
       undo_(undo_step(working_)),
@@ -110,7 +68,7 @@ Document::Document(const std::string& path) try
 Document::~Document() {
   namespace fs = std::filesystem;
   std::error_code ignored;
-  fs::remove_all(fs::path(working_path_).parent_path(), ignored);
+  fs::remove_all(fs::path(working_.path()).parent_path(), ignored);
 }
 
 const Clip& Document::clip(int64_t clip_id) {
@@ -160,21 +118,7 @@ void Document::changed(bool clips) {
 }
 
 void Document::save() {
-  // The original receives the working copy's rows in one transaction: a crash
-  // leaves it at the last save, never half-written.
-  open_migrated(path_);  // an older original is migrated first, to hold every table
-  Database original(path_, Database::Mode::read_write);
-  original.exec("ATTACH DATABASE " + sql_text(working_path_) + " AS working");
-  {
-    const std::vector<std::string> tables = table_names(original);
-    Transaction transaction(original);
-    for (auto t = tables.rbegin(); t != tables.rend(); ++t)
-      original.exec("DELETE FROM main.\"" + *t + "\"");
-    for (const std::string& t : tables)
-      original.exec("INSERT INTO main.\"" + t + "\" SELECT * FROM working.\"" + t + "\"");
-    transaction.commit();
-  }
-  original.exec("DETACH DATABASE working");
+  save_working_copy(working_, path_);
   saved_state_ = state_id();
 }
 
@@ -184,19 +128,6 @@ const Validation& Document::validation() {
     validated_revision_ = revision_;
   }
   return validation_;
-}
-
-std::string dump_tables(Database& db) {
-  std::string out;
-  // The history changes with every edit, undo and redo: what they change is the rest.
-  for (const TableRows& t : read_snapshot(db, {"history", "history_change", "history_value"})) {
-    out += "table " + t.table + "\n";
-    for (const auto& [key, row] : t.rows) {
-      for (const Value& v : row) out += value_text(v) + " ";
-      out += "\n";
-    }
-  }
-  return out;
 }
 
 }  // namespace penmime::editor

@@ -1,7 +1,8 @@
 #pragma once
 // The open motion set. Edits go, each in one pipeline transaction, to a
-// working copy of the file; save() writes the working copy's content into the
-// original in one transaction, so the original only ever holds saved states.
+// working copy of the file (set_working_copy.h); save() writes the working
+// copy's content into the original in one transaction, so the original only
+// ever holds saved states.
 // Undo and redo are the set's own history (set_history.h): an edit is one
 // step of it, saved with the set, so the next session, and `penmime set`,
 // can undo what this one did, and this one what they did.
@@ -68,8 +69,8 @@ class Document {
   void replayed(const std::optional<ReplayedStep>& step);
   void changed(bool clips);
 
-  std::string path_, working_path_;
-  MotionSetDb working_;
+  std::string path_;
+  MotionSetDb working_;  // the working copy (set_working_copy.h)
   SetContents contents_;
   std::map<int64_t, Clip> clips_;
   std::shared_ptr<const SkinnedMesh> mesh_;
@@ -78,9 +79,5 @@ class Document {
   int revision_ = 0, validated_revision_ = -1;
   Validation validation_;
 };
-
-// The content of every table of `db` but the history's, as text lines, for
-// tests and diffs.
-std::string dump_tables(Database& db);
 
 }  // namespace penmime::editor

@@ -38,6 +38,8 @@ add_library(penmime_pipeline
   src/skinned_mesh.cpp
   src/set_edits.cpp
   src/set_history.cpp
+  src/set_tables.cpp
+  src/set_working_copy.cpp
   src/set_assembly.cpp
   src/set_integrity.cpp
   src/set_validation.cpp

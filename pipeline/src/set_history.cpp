@@ -1,28 +1,18 @@
 #include "penmime/pipeline/set_history.h"
 
-#include <algorithm>
 #include <map>
 #include <set>
-#include <variant>
 
 #include "penmime/pipeline/set_edits.h"
+#include "penmime/pipeline/set_tables.h"
 
 namespace penmime {
 namespace {
-
-// One SQLite value of a history row: NULL, INTEGER, REAL, TEXT or BLOB.
-using Value = std::variant<std::monostate, int64_t, double, std::string, std::vector<uint8_t>>;
 
 // A changed row, as the history triggers wrote it down.
 struct RowChange {
   std::string table, op;
   std::map<int64_t, Value> values;  // by column (history_value.col)
-};
-
-// A table's columns in order and its key, as positions among them.
-struct TableLayout {
-  std::vector<std::string> columns;
-  std::vector<int> key;
 };
 
 std::optional<int64_t> recording_step(Database& db) {
@@ -35,14 +25,6 @@ std::optional<HistoryStep> step_where(MotionSetDb& set, const char* where_order)
       set.db().prepare(std::string("SELECT id, name, state FROM history WHERE ") + where_order);
   if (!s.step()) return std::nullopt;
   return HistoryStep{s.integer(0), s.text(1), s.text(2) == "undone"};
-}
-
-Value value_at(const Statement& s, int column, const std::string& type) {
-  if (type == "integer") return s.integer(column);
-  if (type == "real") return s.real(column);
-  if (type == "text") return s.text(column);
-  if (type == "blob") return s.blob(column);
-  return std::monostate{};
 }
 
 void bind_value(Statement& s, int index, const Value& v) {
@@ -71,7 +53,7 @@ std::vector<RowChange> changes_of(Database& db, int64_t step) {
       current = s.integer(0);
       out.push_back({s.text(1), s.text(2), {}});
     }
-    if (!s.is_null(3)) out.back().values[s.integer(3)] = value_at(s, 5, s.text(4));
+    if (!s.is_null(3)) out.back().values[s.integer(3)] = column_value(s, 5, s.text(4));
   }
   return out;
 }
@@ -88,21 +70,7 @@ const TableLayout& layout_of(Database& db, const std::string& table,
   if (!tracked.step())
     throw DatabaseError(db.path() + ": the set is damaged: its history changes table '" + table +
                         "', which it does not record");
-  TableLayout t;
-  std::vector<std::pair<int64_t, int>> key;  // (position in the key, column)
-  Statement s = db.prepare("SELECT name, pk FROM pragma_table_info(?) ORDER BY cid");
-  s.bind(1, table);
-  while (s.step()) {
-    if (s.integer(1) > 0) key.emplace_back(s.integer(1), int(t.columns.size()));
-    t.columns.push_back(s.text(0));
-  }
-  std::sort(key.begin(), key.end());
-  for (const auto& [position, column] : key) t.key.push_back(column);
-  return known[table] = std::move(t);
-}
-
-std::string quoted(const std::string& name) {
-  return "\"" + name + "\"";
+  return known[table] = table_layout(db, table);
 }
 
 const Value& value_of(const RowChange& c, int64_t column) {
@@ -113,7 +81,7 @@ const Value& value_of(const RowChange& c, int64_t column) {
 
 std::string key_condition(const TableLayout& t) {
   std::string out;
-  for (int c : t.key) out += (out.empty() ? "" : " AND ") + quoted(t.columns[c]) + " IS ?";
+  for (int c : t.key) out += (out.empty() ? "" : " AND ") + quoted_name(t.columns[c]) + " IS ?";
   return out;
 }
 
@@ -123,17 +91,17 @@ void change_back(Database& db, const RowChange& c, const TableLayout& t) {
   const int n = int(t.columns.size());
   Statement s = [&] {
     if (c.op == "insert")
-      return db.prepare("DELETE FROM " + quoted(c.table) + " WHERE " + key_condition(t));
+      return db.prepare("DELETE FROM " + quoted_name(c.table) + " WHERE " + key_condition(t));
     std::string names, marks, assignments;
     for (const std::string& column : t.columns) {
-      names += (names.empty() ? "" : ", ") + quoted(column);
+      names += (names.empty() ? "" : ", ") + quoted_name(column);
       marks += marks.empty() ? "?" : ", ?";
-      assignments += (assignments.empty() ? "" : ", ") + quoted(column) + " = ?";
+      assignments += (assignments.empty() ? "" : ", ") + quoted_name(column) + " = ?";
     }
     if (c.op == "delete")
-      return db.prepare("INSERT INTO " + quoted(c.table) + " (" + names + ") VALUES (" + marks +
-                        ")");
-    return db.prepare("UPDATE " + quoted(c.table) + " SET " + assignments + " WHERE " +
+      return db.prepare("INSERT INTO " + quoted_name(c.table) + " (" + names + ") VALUES (" +
+                        marks + ")");
+    return db.prepare("UPDATE " + quoted_name(c.table) + " SET " + assignments + " WHERE " +
                       key_condition(t));
   }();
   if (c.op == "insert") {

@@ -8,6 +8,7 @@
 
 #include "actions.h"
 #include "document.h"
+#include "penmime/pipeline/set_tables.h"
 #include "test_support.h"
 
 namespace penmime::editor {

@@ -13,6 +13,7 @@
 #include "directory_listing.h"
 #include "document.h"
 #include "import_job.h"
+#include "penmime/pipeline/set_tables.h"
 #include "test_support.h"
 
 namespace penmime::editor {

@@ -42,6 +42,8 @@ struct Asset {
 };
 
 // FNV-1a, 64 bit, of a byte range: identifies a source file's content.
-uint64_t content_hash(const void* data, size_t size);
+// Given the hash of the bytes before (`from`), it goes on from there.
+inline constexpr uint64_t kContentHashStart = 0xcbf29ce484222325ull;
+uint64_t content_hash(const void* data, size_t size, uint64_t from = kContentHashStart);
 
 }  // namespace penmime

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "penmime/pipeline/file_write.h"
-#include "penmime/pipeline/set_working_copy.h"
+#include "penmime/pipeline/set_tables.h"
 
 namespace penmime::editor {
 namespace {
@@ -51,6 +51,7 @@ SetContents read_contents(MotionSetDb& set) {
 Document::Document(const std::string& path) try
     : path_(path),
       working_(working_copy_of(path)),
+      path_state_(tables_fingerprint(working_.db())),
       contents_(read_contents(working_)),
       mesh_(read_mesh(working_)),
       undo_(undo_step(working_)),
@@ -118,7 +119,13 @@ void Document::changed(bool clips) {
 }
 
 void Document::save() {
-  save_working_copy(working_, path_);
+  path_state_ = save_working_copy(working_, path_, path_state_);
+  saved_state_ = state_id();
+}
+
+void Document::save_as(const std::string& path) {
+  path_state_ = save_working_copy_as(working_, path, {path_, working_.path()});
+  path_ = path;
   saved_state_ = state_id();
 }
 

@@ -17,6 +17,7 @@
 #include "penmime/pipeline/motion_set_db.h"
 #include "penmime/pipeline/set_history.h"
 #include "penmime/pipeline/set_validation.h"
+#include "penmime/pipeline/set_working_copy.h"
 
 namespace penmime::editor {
 
@@ -58,7 +59,12 @@ class Document {
   void redo();
 
   bool dirty() const { return state_id() != saved_state_; }
+  // Throws SetChangedOnDisk, saving nothing, when another program changed
+  // the set since it was opened or last saved: its edit is not overwritten.
   void save();
+  // Writes the set as it is to the new file `path`, which the Document then
+  // stands for; never over an existing file nor the set's own.
+  void save_as(const std::string& path);
 
   // validate_set() of the current state, computed again after each change.
   const Validation& validation();
@@ -70,7 +76,8 @@ class Document {
   void changed(bool clips);
 
   std::string path_;
-  MotionSetDb working_;  // the working copy (set_working_copy.h)
+  MotionSetDb working_;      // the working copy (set_working_copy.h)
+  uint64_t path_state_ = 0;  // the file's when opened or last saved (tables_fingerprint)
   SetContents contents_;
   std::map<int64_t, Clip> clips_;
   std::shared_ptr<const SkinnedMesh> mesh_;

@@ -42,6 +42,10 @@ target_compile_definitions(set_history_test PRIVATE
   PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
   PENMIME_STUDIO_CLIPS="${CMAKE_BINARY_DIR}/motionsets/studio-clips")
 add_dependencies(set_history_test studio_motion_set)
+penmime_test(set_working_copy_test unit/set_working_copy_test.cpp)
+target_compile_definitions(set_working_copy_test PRIVATE
+  PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite")
+add_dependencies(set_working_copy_test studio_motion_set)
 penmime_test(durability_test integration/durability_test.cpp)
 target_link_libraries(durability_test PRIVATE SQLite::SQLite3)
 penmime_test(pen_interface_test unit/pen_interface_test.cpp)

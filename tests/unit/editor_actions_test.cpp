@@ -8,6 +8,8 @@
 
 #include "actions.h"
 #include "document.h"
+#include "penmime/pipeline/file_write.h"
+#include "penmime/pipeline/import_error.h"
 #include "penmime/pipeline/set_tables.h"
 #include "test_support.h"
 
@@ -178,6 +180,40 @@ TEST_F(EditorActions, OnlySaveWritesTheOriginal) {
   EXPECT_TRUE(dump() == opened);
   doc_->redo();
   EXPECT_FALSE(doc_->dirty());
+}
+
+// `penmime set param` while the editor has the set open: Save leaves that
+// edit on disk and refuses, the editor's edits still unsaved; Save As keeps
+// them in a new file, which the Document then saves to.
+TEST_F(EditorActions, SaveNeverOverwritesAnEditMadeOnDiskAndSaveAsKeepsTheSession) {
+  doc_->apply(delete_example("dash"));
+  const test::CommandResult outside = test::run_penmime("set param '" + path_ + "' walk duck 0.07");
+  ASSERT_EQ(outside.exit_code, 0) << outside.err;
+  const auto on_disk = [](const std::string& path) {
+    MotionSetDb set = MotionSetDb::open(path, false);
+    return dump_tables(set.db());
+  };
+  const std::string edited = on_disk(path_);
+  EXPECT_THROW(doc_->save(), SetChangedOnDisk);
+  EXPECT_TRUE(doc_->dirty());
+  EXPECT_TRUE(on_disk(path_) == edited) << "the refused save wrote to the set";
+  {
+    MotionSetDb set = MotionSetDb::open(path_, false);
+    EXPECT_TRUE(set.find_example("dash").has_value());
+  }
+  const std::string mine = (dir_ / "SaveAs-mine.pmset.sqlite").string();
+  fs::remove(mine);
+  ASSERT_NO_THROW(doc_->save_as(mine));
+  EXPECT_EQ(doc_->path(), mine);
+  EXPECT_FALSE(doc_->dirty());
+  EXPECT_TRUE(on_disk(mine) == dump());
+  EXPECT_TRUE(on_disk(path_) == edited) << "Save As wrote to the set it came from";
+  doc_->undo();
+  EXPECT_NO_THROW(doc_->save()) << "the new file is the one saved to";
+  EXPECT_TRUE(on_disk(mine) == dump());
+  EXPECT_THROW(doc_->save_as(path_), ImportError) << "Save As replaced an existing set";
+  EXPECT_THROW(doc_->save_as(mine), FileWriteError) << "Save As wrote over its own set";
+  fs::remove(mine);
 }
 
 TEST_F(EditorActions, ManyUndosReturnToTheOpenedState) {

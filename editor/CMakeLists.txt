@@ -27,6 +27,7 @@ add_executable(penmime-editor
   panel_viewport.cpp
   file_browser.cpp
   panel_export.cpp
+  save_as_dialog.cpp
   panel_pen.cpp
   pen_gizmos.cpp
   pen_input.cpp

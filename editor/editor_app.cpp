@@ -80,6 +80,10 @@ void save(EditorState& state) {
   try {
     state.document->save();
     state.status = "saved " + state.document->path();
+  } catch (const SetChangedOnDisk& e) {
+    // The other program's edit stays; this session's can go to a file of its own.
+    state.status =
+        std::string(e.what()) + "; use File > Save As... to keep this version, or reopen";
   } catch (const std::exception& e) {
     state.status = std::string("save failed: ") + e.what();
   }
@@ -117,7 +121,8 @@ void shortcuts(EditorState& state) {
   if (!io.KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) state.playing = !state.playing;
 }
 
-void main_menu(EditorState& state, GLFWwindow* window, bool& open_popup, bool& export_popup) {
+void main_menu(EditorState& state, GLFWwindow* window, bool& open_popup, bool& save_as_popup,
+               bool& export_popup) {
   if (!ImGui::BeginMainMenuBar()) return;
   Document* doc = state.document.get();
   WidgetMap& names = state.widgets;
@@ -129,6 +134,8 @@ void main_menu(EditorState& state, GLFWwindow* window, bool& open_popup, bool& e
     name_item(names, "File/Open...");
     if (ImGui::MenuItem("Save", "Ctrl+S", false, doc && doc->dirty())) save(state);
     name_item(names, "File/Save");
+    if (ImGui::MenuItem("Save As...", nullptr, false, doc != nullptr)) save_as_popup = true;
+    name_item(names, "File/Save As...");
     if (ImGui::MenuItem("Export package...", nullptr, false, doc != nullptr)) export_popup = true;
     name_item(names, "File/Export package...");
     ImGui::Separator();
@@ -396,15 +403,16 @@ int run_editor(const AppOptions& options) {
       start_widget_frame(state.widgets);
       ImGui::NewFrame();
       show_title(window, state);
-      bool open_popup = false, export_popup = false, quit = false;
+      bool open_popup = false, save_as_popup = false, export_popup = false, quit = false;
       if (state.import_job) {
         import_progress(state);  // until it ends, the Document is the import's
       } else {
         shortcuts(state);
-        main_menu(state, window, open_popup, export_popup);
+        main_menu(state, window, open_popup, save_as_popup, export_popup);
         panels(state, renderer);
         apply_requested_edits(state);
         open_dialog(state, open_popup);
+        save_as_dialog(state, save_as_popup);
         export_dialog(state, export_popup);
         const bool asked = confirm_quit(state, window);
         quit = unsaved_changes_dialog(state) || asked;

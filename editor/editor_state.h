@@ -58,6 +58,8 @@ struct EditorState {
   int new_keyframe_kind = 0;
   char open_path[1024] = "";  // File > Open
   FileBrowser open_browser;
+  char save_as_path[1024] = "";           // File > Save As
+  std::string save_as_error;              // why the last Save As failed, shown in its dialog
   char export_path[1024] = "";            // File > Export package
   std::string export_error;               // why the last export failed, shown in its dialog
   std::unique_ptr<ImportJob> import_job;  // while set, the Document is the job's

@@ -16,6 +16,8 @@ void examples_panel(EditorState& state);
 void validation_messages(EditorState& state, const Validation& validation);
 // File > Export package: the validation report first, then the package of the set as it is now.
 void export_dialog(EditorState& state, bool open);
+// File > Save As: the set as it is now, to a new file the editor then edits.
+void save_as_dialog(EditorState& state, bool open);
 void parameter_space_panel(EditorState& state);
 void viewport_panel(EditorState& state, Renderer& renderer);
 // Pen source, recording and the motion parameters while previewing.

@@ -96,5 +96,39 @@ TEST_F(EditorClicks, TheEditorUndoesAPenmimeSetEdit) {
   EXPECT_EQ(saved.manual, original.manual);
 }
 
+// File > Save As: the session goes to a new file, the one it came from is
+// left as it was (the way to keep edits when Save refuses to overwrite
+// another program's), and the next Save writes the new file.
+TEST_F(EditorClicks, SaveAsWritesANewFileTheNextSaveGoesTo) {
+  const ParameterRecord original = saved_parameter(set_, "walk_slow", Parameter::speed);
+  const std::string mine = (dir_ / "mine.pmset.sqlite").string();
+  click(3, "Viewport/Clips");
+  click(5, row("Examples/example walk_slow"));
+  type_into(8, "Examples/parameter speed", "0.65");
+  click(16, "Menu/File");
+  click(20, "File/Save As...");
+  state(23, "dialog");
+  type_into(25, "Save as/path", mine);  // Enter saves
+  state(33, "saved");
+  type_into(35, "Examples/parameter speed", "0.7");
+  at(43, {{"key", "ctrl+s"}});
+  state(46, "resaved");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.at.size(), 3u) << r.output;
+  EXPECT_EQ(r.at.at("dialog")["document"]["path"], set_);
+  EXPECT_TRUE(r.at.at("dialog")["widgets"].contains("Save as/path"));
+  const json& saved = r.at.at("saved");
+  EXPECT_EQ(saved["status"], "saved as " + mine);
+  EXPECT_EQ(saved["document"]["path"], mine);
+  EXPECT_FALSE(saved["document"]["dirty"].get<bool>());
+  EXPECT_FALSE(saved["widgets"].contains("Save as/path")) << "the dialog closes";
+  EXPECT_EQ(r.at.at("resaved")["status"], "saved " + mine);
+  EXPECT_DOUBLE_EQ(saved_parameter(mine, "walk_slow", Parameter::speed).value, 0.7);
+  const ParameterRecord left = saved_parameter(set_, "walk_slow", Parameter::speed);
+  EXPECT_DOUBLE_EQ(left.value, original.value) << "Save As wrote to the set it came from";
+  EXPECT_EQ(left.manual, original.manual);
+}
+
 }  // namespace
 }  // namespace penmime

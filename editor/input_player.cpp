@@ -5,6 +5,9 @@
 #include <backends/imgui_impl_glfw.h>
 
 #include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <thread>
 
 namespace penmime::editor {
 namespace {
@@ -23,6 +26,18 @@ std::vector<unsigned> code_points(const std::string& text) {
     i += k == size_t(extra) + 1 ? k : 1;
   }
   return out;
+}
+
+constexpr int kWaitSeconds = 60;
+
+// Whether the file at `path` came to exist within kWaitSeconds.
+bool wait_for(const std::string& path) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(kWaitSeconds);
+  while (!std::filesystem::exists(path)) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
 }
 
 }  // namespace
@@ -81,6 +96,12 @@ std::string InputPlayer::play(int frame, GLFWwindow* window, const WidgetMap& wi
       case InputKind::screenshot:
       case InputKind::state:
         break;  // taken once the frame is drawn
+      case InputKind::wait:
+        if (!wait_for(e.text))
+          return script_.name + ":" + std::to_string(e.line) + ": waited " +
+                 std::to_string(kWaitSeconds) + " s for " + e.text + " at frame " +
+                 std::to_string(frame);
+        break;
     }
   }
   // What the backend polled from the window, replaced by the script's pointer.

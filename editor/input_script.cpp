@@ -88,9 +88,9 @@ std::vector<int> keys(const json& v) {
 
 // The one action of a line besides its frame.
 std::string action_of(const json& line) {
-  static constexpr const char* kActions[] = {"move",   "down",  "up",         "click",
-                                             "drag",   "wheel", "key",        "key_down",
-                                             "key_up", "text",  "screenshot", "state"};
+  static constexpr const char* kActions[] = {"move",       "down",  "up",       "click",  "drag",
+                                             "wheel",      "key",   "key_down", "key_up", "text",
+                                             "screenshot", "state", "wait"};
   std::string found;
   for (const auto& [key, value] : line.items()) {
     if (key == "frame" || key == "button" || key == "frames") continue;
@@ -164,6 +164,8 @@ void add_line(const json& line, int number, std::vector<InputEvent>& out) {
   } else if (action == "text") {
     if (!value.is_string()) throw LineError("text: expected a string");
     add(frame, InputKind::text).text = value.get<std::string>();
+  } else if (action == "wait") {
+    add(frame, InputKind::wait).text = file_name(value, "wait");
   } else {
     add(frame, action == "screenshot" ? InputKind::screenshot : InputKind::state).text =
         file_name(value, action.c_str());
@@ -217,7 +219,7 @@ InputScript read_input_script(const std::string& path) {
   InputScript script = parse_input_script(text, path);
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   for (InputEvent& e : script.events)
-    if (e.kind == InputKind::screenshot || e.kind == InputKind::state)
+    if (e.kind == InputKind::screenshot || e.kind == InputKind::state || e.kind == InputKind::wait)
       e.text = (folder / e.text).string();
   return script;
 }

@@ -15,6 +15,8 @@
 //   {"frame": 5, "key_down": "shift"}, {"frame": 9, "key_up": "shift"}
 //   {"frame": 5, "text": "walk_new"}        typed characters
 //   {"frame": 5, "screenshot": "out.png"}, {"frame": 5, "state": "out.json"}
+//   {"frame": 5, "wait": "go"}              no further frame until the file `go` exists
+//                                           (a test's change from outside comes in between)
 // A widget is found where it was drawn in the frame before; the first frames
 // lay the windows out, so a script's first click comes at frame 3 or later. No window or
 // widget code here: the parser is tested without a display.
@@ -44,7 +46,8 @@ enum class InputKind {
   key_up,
   text,
   screenshot,
-  state
+  state,
+  wait
 };
 
 struct InputEvent {
@@ -56,7 +59,7 @@ struct InputEvent {
   int button = 0;      // ImGuiMouseButton: 0 left, 1 right, 2 middle
   float wheel = 0;     // notches
   int key = 0;         // GLFW key code
-  std::string text;    // typed text, or the file of a screenshot or state
+  std::string text;    // typed text, or the file of a screenshot, state or wait
 };
 
 struct InputScript {

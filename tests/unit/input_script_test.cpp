@@ -81,6 +81,17 @@ TEST(InputScript, KeysAreHeldTogetherAndEventsComeInFrameOrder) {
   EXPECT_EQ(s.events[9].line, 1);
 }
 
+// A wait holds the script at its frame until a file exists: a test changes
+// the set from outside at a known moment, and lets the editor go on.
+TEST(InputScript, AWaitNamesAFileInTheScriptsFolder) {
+  const InputScript s = parse(R"({"frame": 7, "wait": "edited"})");
+  ASSERT_TRUE(s) << s.error;
+  ASSERT_EQ(s.events.size(), 1u);
+  EXPECT_EQ(s.events[0].kind, InputKind::wait);
+  EXPECT_EQ(s.events[0].frame, 7);
+  EXPECT_EQ(s.events[0].text, "edited");
+}
+
 TEST(InputScript, ABadLineIsRefusedWithItsFileAndLine) {
   const std::pair<std::string, std::string> cases[] = {
       {"not json", "not a JSON object"},
@@ -106,6 +117,8 @@ TEST(InputScript, ABadLineIsRefusedWithItsFileAndLine) {
       {R"({"frame": 1, "screenshot": "/tmp/a.png"})", "is absolute"},
       {R"({"frame": 1, "state": "../a.json"})", "leaves the script's folder"},
       {R"({"frame": 1, "screenshot": "b/../../a.png"})", "leaves the script's folder"},
+      {R"({"frame": 1, "wait": "/tmp/go"})", "is absolute"},
+      {R"({"frame": 1, "wait": 3})", "expected a file name"},
       {R"({"frame": 1000000, "click": [1, 2]})", "past frame"},
   };
   for (const auto& [line, reason] : cases) {

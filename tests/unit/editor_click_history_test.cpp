@@ -2,6 +2,9 @@
 // an undo takes back an edit a closed session saved, and one `penmime set`
 // made; the result is read back from the set on disk.
 
+#include <chrono>
+#include <thread>
+
 #include "editor_clicks.h"
 #include "penmime/pipeline/motion_set_db.h"
 #include "test_support.h"
@@ -10,6 +13,7 @@ namespace penmime {
 namespace {
 
 using nlohmann::json;
+namespace fs = std::filesystem;
 
 // The value and source of an example's parameter in the set on disk.
 ParameterRecord saved_parameter(const std::string& set_path, const std::string& example,
@@ -94,6 +98,49 @@ TEST_F(EditorClicks, TheEditorUndoesAPenmimeSetEdit) {
   const ParameterRecord saved = saved_parameter(set_, "walk", Parameter::duck);
   EXPECT_DOUBLE_EQ(saved.value, original.value);
   EXPECT_EQ(saved.manual, original.manual);
+}
+
+// `penmime set param` on the set while the editor has it open, between two
+// frames (the script waits for the test's edit): Save refuses, the status
+// line says why, the edit stays on disk, and Save As keeps the session's.
+TEST_F(EditorClicks, SaveRefusesASetAnotherProgramEditedAndSaysWhy) {
+  const ParameterRecord speed = saved_parameter(set_, "walk_slow", Parameter::speed);
+  const std::string mine = (dir_ / "mine.pmset.sqlite").string();
+  click(3, "Viewport/Clips");
+  click(5, row("Examples/example walk_slow"));
+  type_into(8, "Examples/parameter speed", "0.65");
+  state(14, "edited");
+  at(15, {{"wait", "edited-on-disk"}});
+  at(17, {{"key", "ctrl+s"}});
+  state(20, "refused");
+  click(22, "Menu/File");
+  click(26, "File/Save As...");
+  type_into(30, "Save as/path", mine);
+  state(38, "kept");
+  test::CommandResult outside;
+  std::thread other_program([&] {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!fs::exists(dir_ / "edited.json") && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    outside = test::run_penmime("set param '" + set_ + "' walk duck 0.07");
+    std::ofstream(dir_ / "edited-on-disk") << "go\n";
+  });
+  const EditorRun r = play();
+  other_program.join();
+  ASSERT_EQ(outside.exit_code, 0) << outside.err;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.at.size(), 3u) << r.output;
+  const json& refused = r.at.at("refused");
+  EXPECT_EQ(refused["status"],
+            set_ +
+                " changed on disk since it was opened or last saved (another program edited "
+                "it): not saved; use File > Save As... to keep this version, or reopen");
+  EXPECT_TRUE(refused["document"]["dirty"].get<bool>());
+  const ParameterRecord duck = saved_parameter(set_, "walk", Parameter::duck);
+  EXPECT_DOUBLE_EQ(duck.value, 0.07) << "the save overwrote the other program's edit";
+  EXPECT_DOUBLE_EQ(saved_parameter(set_, "walk_slow", Parameter::speed).value, speed.value);
+  EXPECT_EQ(r.at.at("kept")["status"], "saved as " + mine);
+  EXPECT_DOUBLE_EQ(saved_parameter(mine, "walk_slow", Parameter::speed).value, 0.65);
 }
 
 // File > Save As: the session goes to a new file, the one it came from is

@@ -88,7 +88,7 @@ TEST_F(SetWorkingCopy, ASaveOverAnotherProgramsEditIsRefusedAndWritesNothing) {
               std::string::npos)
         << e.what();
   }
-  EXPECT_EQ(file_bytes(path_), before) << "a refused save wrote to the set";
+  EXPECT_TRUE(file_bytes(path_) == before) << "a refused save wrote to the set";
   EXPECT_DOUBLE_EQ(parameter(path_, "walk", Parameter::duck), 0.07);
   EXPECT_NE(parameter(path_, "walk_slow", Parameter::speed), 2.5);
   // An undo on disk changes the set too: the rows are not those of the copy either.
@@ -97,6 +97,37 @@ TEST_F(SetWorkingCopy, ASaveOverAnotherProgramsEditIsRefusedAndWritesNothing) {
     undo_edit(set);
   }
   EXPECT_THROW(save_working_copy(working, path_, state), SetChangedOnDisk);
+}
+
+// An older set is migrated in its first save's transaction: the copy's
+// state, taken after migrating the copy, is the migrated set's, so the save
+// goes through; a refused one leaves the older file as it was.
+TEST_F(SetWorkingCopy, AnOlderSetMigratesWithItsSaveOrNotAtAll) {
+  Database(path_, Database::Mode::read_write).exec(test::older_schema_sql(1));
+  const std::string older = file_bytes(path_);
+  MotionSetDb working = make_working_copy(path_, working_path_);
+  EXPECT_TRUE(file_bytes(path_) == older) << "making the copy wrote to the set";
+  uint64_t state = tables_fingerprint(working.db());
+  set_manual_parameter(working, "walk_slow", "speed", 2.5);
+  {
+    // Changed on disk: the older schema's own tables, by a tool that does not migrate.
+    Database db(path_, Database::Mode::read_write);
+    db.exec("UPDATE parameter SET value = value + 1");
+  }
+  const std::string changed = file_bytes(path_);
+  EXPECT_THROW(save_working_copy(working, path_, state), SetChangedOnDisk);
+  EXPECT_TRUE(file_bytes(path_) == changed) << "the refused save migrated the set";
+
+  fs::remove(working_path_);
+  fs::copy_file(PENMIME_STUDIO_SET, path_, fs::copy_options::overwrite_existing);
+  Database(path_, Database::Mode::read_write).exec(test::older_schema_sql(1));
+  working = make_working_copy(path_, working_path_);
+  state = tables_fingerprint(working.db());
+  set_manual_parameter(working, "walk_slow", "speed", 2.5);
+  ASSERT_NO_THROW(state = save_working_copy(working, path_, state));
+  EXPECT_DOUBLE_EQ(parameter(path_, "walk_slow", Parameter::speed), 2.5);
+  MotionSetDb saved = MotionSetDb::open(path_, false);  // current: no migration needed
+  EXPECT_EQ(tables_fingerprint(saved.db()), state);
 }
 
 TEST_F(SetWorkingCopy, SaveAsWritesANewSetNeverOverAnExistingFileOrAnInput) {
@@ -120,7 +151,7 @@ TEST_F(SetWorkingCopy, SaveAsWritesANewSetNeverOverAnExistingFileOrAnInput) {
   EXPECT_THROW(save_working_copy_as(working, path_, {path_, working_path_}), FileWriteError);
   EXPECT_THROW(save_working_copy_as(working, other, {path_, working_path_}), ImportError)
       << "an existing set is not replaced";
-  EXPECT_EQ(file_bytes(path_), before);
+  EXPECT_TRUE(file_bytes(path_) == before);
   for (const fs::directory_entry& f : fs::directory_iterator(dir_))
     EXPECT_FALSE(f.path().filename().string().starts_with(".penmime-"))
         << "a temporary was left: " << f.path();

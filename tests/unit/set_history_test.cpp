@@ -9,6 +9,7 @@
 #include "penmime/pipeline/motion_set_db.h"
 #include "penmime/pipeline/set_edits.h"
 #include "penmime/pipeline/set_history.h"
+#include "penmime/pipeline/set_tables.h"
 #include "test_support.h"
 
 namespace penmime {
@@ -16,30 +17,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Every row of the set's own tables (the history's left out), as text:
-// values quoted as SQLite quotes them, BLOBs byte for byte.
+// Every row of the set's own tables (the history's left out), as text,
+// BLOBs by size and hash.
 std::string dump(MotionSetDb& set) {
-  std::string out;
-  Database& db = set.db();
-  std::vector<std::string> tables;
-  Statement names = db.prepare(
-      "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%' AND name "
-      "NOT LIKE 'history%' ORDER BY name");
-  while (names.step()) tables.push_back(names.text(0));
-  for (const std::string& t : tables) {
-    std::string columns, order;
-    Statement info = db.prepare("SELECT name FROM pragma_table_info(?) ORDER BY cid");
-    info.bind(1, t);
-    while (info.step()) {
-      const std::string column = "\"" + info.text(0) + "\"";
-      columns += (columns.empty() ? "quote(" : " || ',' || quote(") + column + ")";
-      order += (order.empty() ? "" : ", ") + column;
-    }
-    out += "table " + t + "\n";
-    Statement rows = db.prepare("SELECT " + columns + " FROM \"" + t + "\" ORDER BY " + order);
-    while (rows.step()) out += rows.text(0) + "\n";
-  }
-  return out;
+  return dump_tables(set.db());
 }
 
 std::vector<std::string> step_names(MotionSetDb& set) {

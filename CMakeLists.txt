@@ -40,6 +40,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TinyGLTF REQUIRED)
+find_package(draco REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(CLI11 REQUIRED)

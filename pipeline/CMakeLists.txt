@@ -9,6 +9,7 @@ add_library(penmime_pipeline
   src/bvh_writer.cpp
   src/gltf_accessors.cpp
   src/gltf_animation.cpp
+  src/gltf_draco.cpp
   src/gltf_reader.cpp
   src/gltf_skeleton.cpp
   src/gltf_skinning.cpp
@@ -66,7 +67,8 @@ target_compile_definitions(penmime_pipeline PRIVATE PENMIME_VERSION="${PROJECT_V
 target_include_directories(penmime_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(penmime_pipeline
   PUBLIC penmime_runtime
-  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json PkgConfig::stb SQLite::SQLite3)
+  PRIVATE TinyGLTF::TinyGLTF draco::draco nlohmann_json::nlohmann_json PkgConfig::stb
+  SQLite::SQLite3)
 
 add_executable(penmime
   cli/main.cpp

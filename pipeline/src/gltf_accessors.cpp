@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <span>
 #include <string>
 #include <unordered_set>
 #include <vector>
@@ -73,20 +74,8 @@ Elements locate_elements(const tinygltf::Model& model, int index, const Accessor
                          const std::string& role) {
   const tinygltf::Accessor& accessor = checked_accessor(model, index, rule, role);
   const std::string name = role + ": accessor " + std::to_string(index);
-  if (size_t(accessor.bufferView) >= model.bufferViews.size())
-    fail(name + " refers to bufferView " + std::to_string(accessor.bufferView) +
-         ", but the file has " + std::to_string(model.bufferViews.size()));
+  const std::span<const unsigned char> bytes = buffer_view_bytes(model, accessor.bufferView, name);
   const tinygltf::BufferView& view = model.bufferViews[accessor.bufferView];
-  if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
-    fail("bufferView " + std::to_string(accessor.bufferView) + " refers to buffer " +
-         std::to_string(view.buffer) + ", but the file has " +
-         std::to_string(model.buffers.size()));
-  const std::vector<unsigned char>& data = model.buffers[view.buffer].data;
-  if (!range_inside(view.byteOffset, view.byteLength, data.size()))
-    fail("bufferView " + std::to_string(accessor.bufferView) + " (" +
-         std::to_string(view.byteLength) + " bytes at offset " + std::to_string(view.byteOffset) +
-         ") overruns buffer " + std::to_string(view.buffer) + " (" + std::to_string(data.size()) +
-         " bytes)");
   Elements out;
   out.components = tinygltf::GetNumComponentsInType(accessor.type);
   out.component_type = accessor.componentType;
@@ -108,7 +97,7 @@ Elements locate_elements(const tinygltf::Model& model, int index, const Accessor
          " bytes, stride " + std::to_string(out.stride) + ", offset " +
          std::to_string(accessor.byteOffset) + ") overruns bufferView " +
          std::to_string(accessor.bufferView) + " (" + std::to_string(view.byteLength) + " bytes)");
-  out.first = data.data() + view.byteOffset + accessor.byteOffset;
+  out.first = bytes.data() + accessor.byteOffset;
   return out;
 }
 
@@ -156,6 +145,24 @@ uint32_t component_as_uint(const unsigned char* p, int component_type) {
   fail("component type " + std::to_string(component_type) + " cannot be read as an index");
 }
 }  // namespace
+
+std::span<const unsigned char> buffer_view_bytes(const tinygltf::Model& model, int index,
+                                                 const std::string& role) {
+  if (index < 0 || size_t(index) >= model.bufferViews.size())
+    fail(role + " refers to bufferView " + std::to_string(index) + ", but the file has " +
+         std::to_string(model.bufferViews.size()));
+  const tinygltf::BufferView& view = model.bufferViews[index];
+  if (view.buffer < 0 || size_t(view.buffer) >= model.buffers.size())
+    fail("bufferView " + std::to_string(index) + " refers to buffer " +
+         std::to_string(view.buffer) + ", but the file has " +
+         std::to_string(model.buffers.size()));
+  const std::vector<unsigned char>& data = model.buffers[view.buffer].data;
+  if (!range_inside(view.byteOffset, view.byteLength, data.size()))
+    fail("bufferView " + std::to_string(index) + " (" + std::to_string(view.byteLength) +
+         " bytes at offset " + std::to_string(view.byteOffset) + ") overruns buffer " +
+         std::to_string(view.buffer) + " (" + std::to_string(data.size()) + " bytes)");
+  return {data.data() + view.byteOffset, view.byteLength};
+}
 
 // All components of all elements, element after element.
 std::vector<float> read_floats(const tinygltf::Model& model, int index, const AccessorRule& rule,

@@ -54,8 +54,10 @@ constexpr std::string_view kChannelPaths[] = {"translation", "rotation", "scale"
 // The importer reads skeletons, animations and skinned meshes; extensions of
 // materials, textures and lights change none of these, every other required
 // one may (Draco or meshopt compression, quantised attributes).
-constexpr std::string_view kIgnorableExtensionPrefixes[] = {"KHR_materials_", "KHR_texture_",
-                                                            "KHR_lights_"};
+// Required extensions the importer may pass over (materials, textures and
+// lights are not read) or decodes (Draco meshes, gltf_draco.cpp).
+constexpr std::string_view kReadableExtensionPrefixes[] = {
+    "KHR_materials_", "KHR_texture_", "KHR_lights_", "KHR_draco_mesh_compression"};
 
 std::string shown(const json& value) {
   std::string text = value.dump(-1, ' ', false, json::error_handler_t::replace);
@@ -259,13 +261,12 @@ std::string asset_problem(const json& doc) {
   if (!required->is_array()) return "extensionsRequired: expected a list of names";
   for (const json& name : *required) {
     const std::string text = name.is_string() ? name.get<std::string>() : shown(name);
-    if (std::none_of(std::begin(kIgnorableExtensionPrefixes), std::end(kIgnorableExtensionPrefixes),
+    if (std::none_of(std::begin(kReadableExtensionPrefixes), std::end(kReadableExtensionPrefixes),
                      [&](std::string_view prefix) { return text.starts_with(prefix); }))
       return "the file requires the extension " + shown(name) +
              ", which this importer does not read" +
-             (text == "KHR_draco_mesh_compression" || text == "EXT_meshopt_compression"
-                  ? " (save the model with uncompressed meshes first)"
-                  : "");
+             (text == "EXT_meshopt_compression" ? " (save the model with uncompressed meshes first)"
+                                                : "");
   }
   return "";
 }

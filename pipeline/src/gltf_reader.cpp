@@ -91,6 +91,32 @@ void check_glb_container(std::span<const unsigned char> bytes) {
   }
 }
 
+// The file with its JSON replaced by `json`: the whole of a .gltf, or a GLB
+// (checked by check_glb_container) with a new JSON chunk, padded with spaces
+// to 4 bytes, before the original's other chunks.
+std::vector<unsigned char> with_json(std::span<const unsigned char> bytes, bool glb,
+                                     const std::string& json) {
+  if (!glb) return {json.begin(), json.end()};
+  constexpr size_t kHeader = 12, kChunkHeader = 8;
+  const size_t rest = kHeader + kChunkHeader + read_u32(bytes, kHeader);
+  const size_t padded = (json.size() + 3) / 4 * 4;
+  const size_t length =
+      kHeader + kChunkHeader + padded + (bytes.size() - std::min(rest, bytes.size()));
+  if (length > std::numeric_limits<uint32_t>::max()) fail("the file is larger than 4 GiB");
+  std::vector<unsigned char> out(bytes.begin(), bytes.begin() + kHeader);
+  const auto put_u32 = [&](size_t at, uint32_t v) {
+    for (int k = 0; k < 4; ++k) out[at + k] = (v >> (8 * k)) & 0xff;
+  };
+  put_u32(8, uint32_t(length));
+  out.resize(kHeader + kChunkHeader);
+  put_u32(kHeader, uint32_t(padded));
+  std::memcpy(out.data() + kHeader + 4, "JSON", 4);
+  out.insert(out.end(), json.begin(), json.end());
+  out.resize(kHeader + kChunkHeader + padded, ' ');
+  if (rest < bytes.size()) out.insert(out.end(), bytes.begin() + rest, bytes.end());
+  return out;
+}
+
 // tinygltf's messages run over several lines and may quote a whole data URI.
 std::string first_line(const std::string& text) {
   constexpr size_t kMaxLength = 160;
@@ -114,12 +140,17 @@ tinygltf::Model parse_model(std::span<const unsigned char> bytes, const std::str
   const bool glb = has_glb_extension(path);
   if (glb) check_glb_container(bytes);
   std::optional<gltf::ExternalFiles> files;
+  std::vector<unsigned char> reshaped;  // the file with its Draco indices moved, when they are
   try {
     const std::string_view json = gltf::json_text(bytes, glb);
     gltf::check_json_depth(json);
-    const nlohmann::json doc = gltf::parse_json_document(json);
+    nlohmann::json doc = gltf::parse_json_document(json);
     if (const std::string problem = gltf_json_problem(doc); !problem.empty()) fail(problem);
     files.emplace(doc, path);
+    if (gltf::move_draco_indices(doc)) {
+      reshaped = with_json(bytes, glb, doc.dump());
+      bytes = reshaped;
+    }
   } catch (const std::invalid_argument& e) {
     fail(e.what());
   }

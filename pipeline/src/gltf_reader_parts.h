@@ -7,7 +7,11 @@
 
 #include <tiny_gltf.h>
 
+#include <nlohmann/json.hpp>
+
 #include <Eigen/Geometry>
+#include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -64,6 +68,43 @@ std::vector<float> read_floats(const tinygltf::Model& model, int index, const Ac
                                const std::string& role);
 std::vector<uint32_t> read_uints(const tinygltf::Model& model, int index, const AccessorRule& rule,
                                  const std::string& role);
+// The bytes of bufferView `index`, checked to lie inside its buffer.
+std::span<const unsigned char> buffer_view_bytes(const tinygltf::Model& model, int index,
+                                                 const std::string& role);
+
+// ---------------------------------------------------------------- Draco
+
+// A primitive's KHR_draco_mesh_compression bitstream, decoded by libdraco
+// (gltf_draco.cpp): its attributes and indices replace the accessors, which
+// keep only their types and counts.
+class DracoMesh;
+struct DracoMeshDeleter {
+  void operator()(DracoMesh* mesh) const;
+};
+using DracoMeshPtr = std::unique_ptr<DracoMesh, DracoMeshDeleter>;
+
+// tinygltf, built without Draco (as Debian's is), refuses an indices
+// accessor without a bufferView, which a Draco primitive's is: its
+// `indices` move into its KHR_draco_mesh_compression object before tinygltf
+// parses the file, and draco_indices checks them there. True when a
+// primitive needed it.
+bool move_draco_indices(nlohmann::json& doc);
+
+// The decoded mesh of `primitive`, or null when it is not Draco-compressed.
+DracoMeshPtr decode_draco(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
+                          const std::string& where);
+// Attribute `name` (POSITION, JOINTS_0, ...) per vertex, checked against
+// `rule` and its accessor, as read_floats and read_uints read accessors.
+std::vector<float> draco_floats(const DracoMesh& mesh, const tinygltf::Model& model,
+                                const tinygltf::Primitive& primitive, const std::string& name,
+                                const AccessorRule& rule, const std::string& role);
+std::vector<uint32_t> draco_uints(const DracoMesh& mesh, const tinygltf::Model& model,
+                                  const tinygltf::Primitive& primitive, const std::string& name,
+                                  const AccessorRule& rule, const std::string& role);
+// The triangles' vertex indices, three per face (as many as the primitive's
+// indices accessor counts, when it has one).
+std::vector<uint32_t> draco_indices(const DracoMesh& mesh, const tinygltf::Model& model,
+                                    const tinygltf::Primitive& primitive, const std::string& role);
 
 // ---------------------------------------------------------------- nodes and skeleton
 

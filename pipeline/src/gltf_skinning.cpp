@@ -65,12 +65,32 @@ void check_vertex_count(size_t count, size_t vertices, const std::string& what) 
          " vertices");
 }
 
-std::vector<uint32_t> triangle_indices(const tinygltf::Model& model,
-                                       const tinygltf::Primitive& primitive, size_t vertices,
+// Where a primitive's arrays come from: its accessors, or the Draco
+// bitstream that replaces them.
+struct PrimitiveArrays {
+  const tinygltf::Model& model;
+  const tinygltf::Primitive& primitive;
+  DracoMeshPtr draco;
+
+  std::vector<float> floats(const char* name, const AccessorRule& rule,
+                            const std::string& role) const {
+    return draco ? draco_floats(*draco, model, primitive, name, rule, role)
+                 : read_floats(model, attribute(primitive, name), rule, role);
+  }
+  std::vector<uint32_t> uints(const char* name, const AccessorRule& rule,
+                              const std::string& role) const {
+    return draco ? draco_uints(*draco, model, primitive, name, rule, role)
+                 : read_uints(model, attribute(primitive, name), rule, role);
+  }
+};
+
+std::vector<uint32_t> triangle_indices(const PrimitiveArrays& arrays, size_t vertices,
                                        const std::string& where) {
   std::vector<uint32_t> indices;
-  if (primitive.indices >= 0) {
-    indices = read_uints(model, primitive.indices, kIndices, where + " indices");
+  if (arrays.draco) {
+    indices = draco_indices(*arrays.draco, arrays.model, arrays.primitive, where + " indices");
+  } else if (arrays.primitive.indices >= 0) {
+    indices = read_uints(arrays.model, arrays.primitive.indices, kIndices, where + " indices");
   } else {  // non-indexed geometry: every three vertices make a triangle
     indices.resize(vertices);
     std::iota(indices.begin(), indices.end(), 0u);
@@ -84,29 +104,24 @@ std::vector<uint32_t> triangle_indices(const tinygltf::Model& model,
   return indices;
 }
 
-MeshPrimitive read_geometry(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
-                            const std::string& where) {
+MeshPrimitive read_geometry(const PrimitiveArrays& arrays, const std::string& where) {
   MeshPrimitive out;
-  const int positions = attribute(primitive, "POSITION");
-  if (positions < 0) fail(where + " has no POSITION attribute");
-  out.positions = as_vectors<3>(read_floats(model, positions, kPositions, where + " POSITION"));
-  if (const int normals = attribute(primitive, "NORMAL"); normals >= 0) {
-    out.normals = as_vectors<3>(read_floats(model, normals, kNormals, where + " NORMAL"));
+  if (attribute(arrays.primitive, "POSITION") < 0) fail(where + " has no POSITION attribute");
+  out.positions = as_vectors<3>(arrays.floats("POSITION", kPositions, where + " POSITION"));
+  if (attribute(arrays.primitive, "NORMAL") >= 0) {
+    out.normals = as_vectors<3>(arrays.floats("NORMAL", kNormals, where + " NORMAL"));
     check_vertex_count(out.normals.size(), out.positions.size(), where + " NORMAL");
   }
-  out.indices = triangle_indices(model, primitive, out.positions.size(), where);
+  out.indices = triangle_indices(arrays, out.positions.size(), where);
   return out;
 }
 
 // JOINTS_0 as skeleton joints and WEIGHTS_0 as floats summing to 1.
-void read_skinning(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
-                   const std::vector<uint16_t>& skin_map, const std::string& where,
-                   MeshPrimitive& mesh) {
-  const int weights = attribute(primitive, "WEIGHTS_0");
-  if (weights < 0) fail(where + " has JOINTS_0 but no WEIGHTS_0");
-  const std::vector<uint32_t> joints =
-      read_uints(model, attribute(primitive, "JOINTS_0"), kJoints, where + " JOINTS_0");
-  mesh.weights = as_vectors<4>(read_floats(model, weights, kWeights, where + " WEIGHTS_0"));
+void read_skinning(const PrimitiveArrays& arrays, const std::vector<uint16_t>& skin_map,
+                   const std::string& where, MeshPrimitive& mesh) {
+  if (attribute(arrays.primitive, "WEIGHTS_0") < 0) fail(where + " has JOINTS_0 but no WEIGHTS_0");
+  const std::vector<uint32_t> joints = arrays.uints("JOINTS_0", kJoints, where + " JOINTS_0");
+  mesh.weights = as_vectors<4>(arrays.floats("WEIGHTS_0", kWeights, where + " WEIGHTS_0"));
   check_vertex_count(joints.size() / 4, mesh.positions.size(), where + " JOINTS_0");
   check_vertex_count(mesh.weights.size(), mesh.positions.size(), where + " WEIGHTS_0");
   mesh.joints.resize(mesh.positions.size());
@@ -160,10 +175,11 @@ std::vector<MeshPrimitive> read_meshes(const tinygltf::Model& model, const std::
       if (primitives[p].mode != TINYGLTF_MODE_TRIANGLES) continue;
       const std::string where =
           "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(p);
-      MeshPrimitive mesh = read_geometry(model, primitives[p], where);
+      const PrimitiveArrays arrays{model, primitives[p], decode_draco(model, primitives[p], where)};
+      MeshPrimitive mesh = read_geometry(arrays, where);
       mesh.name = primitive_name(model, n.mesh, p);
       if (skin_map && attribute(primitives[p], "JOINTS_0") >= 0)
-        read_skinning(model, primitives[p], *skin_map, where, mesh);
+        read_skinning(arrays, *skin_map, where, mesh);
       else
         attach_rigid(model, parent, layout, int(node), mesh);
       out.push_back(std::move(mesh));

@@ -7,11 +7,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "penmime/forward_kinematics.h"
 #include "penmime/pipeline/gltf.h"
@@ -233,6 +236,89 @@ TEST(GltfCesiumMan, MeshIsSkinnedToTheSkeleton) {
     ASSERT_NEAR(m.weights[v].sum(), 1.0f, 1e-5f);
   }
   EXPECT_EQ(asset.inverse_bind_matrices.size(), 19u);
+}
+
+// The Draco-compressed CesiumMan (KHR_draco_mesh_compression, a .gltf with
+// its bin) is the same figure as the .glb: the same skeleton and clip, and a
+// skinned mesh whose triangles, decoded, lie on the .glb's (Draco quantises
+// positions to 14 bits: well under a millimetre on this 1.5 m figure).
+TEST(GltfCesiumMan, DracoCompressedFileIsTheSameFigure) {
+  PENMIME_SHARED_OR_SKIP(plain_path, "gltf/CesiumMan.glb");
+  PENMIME_SHARED_OR_SKIP(draco_path, "gltf/CesiumMan-draco/CesiumMan.gltf");
+  const Asset plain = read_gltf(plain_path), draco = read_gltf(draco_path);
+  ASSERT_EQ(draco.clips.size(), 1u);
+  const Clip &a = plain.clips.front(), &b = draco.clips.front();
+  ASSERT_EQ(b.joint_count(), a.joint_count());
+  ASSERT_EQ(b.frame_count, a.frame_count);
+  EXPECT_EQ(b.skeleton.parents, a.skeleton.parents);
+  for (int f = 0; f < a.frame_count; f += 6) {
+    const std::vector<Eigen::Affine3f> wa = world_at(a, f), wb = world_at(b, f);
+    for (int j = 0; j < a.joint_count(); ++j)
+      EXPECT_LT((wa[j].translation() - wb[j].translation()).norm(), 1e-5f) << "frame " << f;
+  }
+  ASSERT_EQ(draco.meshes.size(), 1u);
+  const MeshPrimitive &m = draco.meshes.front(), &ref = plain.meshes.front();
+  EXPECT_EQ(m.indices.size(), ref.indices.size());
+  // The encoder split the vertices along seams: 3273 decode as 3572.
+  ASSERT_GE(m.positions.size(), ref.positions.size());
+  ASSERT_EQ(m.normals.size(), m.positions.size());
+  ASSERT_EQ(m.joints.size(), m.positions.size());
+  ASSERT_EQ(m.weights.size(), m.positions.size());
+  EXPECT_EQ(draco.inverse_bind_matrices.size(), plain.inverse_bind_matrices.size());
+  // Draco reorders the vertices: each decoded one is matched to the nearest
+  // of the .glb's, and must carry that vertex's joints and weights.
+  float worst = 0, worst_weight = 0;
+  size_t same_joints = 0;
+  for (size_t v = 0; v < m.positions.size(); ++v) {
+    size_t nearest = 0;
+    float best = INFINITY;
+    for (size_t r = 0; r < ref.positions.size(); ++r)
+      if (const float d = (ref.positions[r] - m.positions[v]).squaredNorm(); d < best)
+        best = d, nearest = r;
+    worst = std::max(worst, std::sqrt(best));
+    worst_weight =
+        std::max(worst_weight, (m.weights[v] - ref.weights[nearest]).cwiseAbs().maxCoeff());
+    same_joints += m.joints[v] == ref.joints[nearest];
+  }
+  EXPECT_LT(worst, 1e-3f) << "m";
+  EXPECT_LT(worst_weight, 0.01f);
+  // Vertices on a seam share a position but not their joints' order.
+  EXPECT_GT(same_joints, m.positions.size() * 95 / 100);
+  std::cout << "[ draco ] farthest vertex " << worst * 1000 << " mm, weights within "
+            << worst_weight << ", joints alike on " << same_joints << " of " << m.positions.size()
+            << "\n";
+}
+
+// The same Draco file packed as one GLB (its buffer the BIN chunk, its
+// texture left out) reads as the .gltf does.
+TEST(GltfCesiumMan, DracoCompressedGlbReadsAsItsGltf) {
+  PENMIME_SHARED_OR_SKIP(path, "gltf/CesiumMan-draco/CesiumMan.gltf");
+  nlohmann::json doc = nlohmann::json::parse(test::file_contents(path));
+  std::string binary = test::file_contents(std::filesystem::path(path).parent_path() /
+                                           doc["buffers"][0]["uri"].get<std::string>());
+  doc["buffers"][0].erase("uri");
+  doc.erase("images");
+  doc.erase("textures");
+  for (nlohmann::json& m : doc["materials"]) m["pbrMetallicRoughness"].erase("baseColorTexture");
+  std::string text = doc.dump();
+  text.resize((text.size() + 3) / 4 * 4, ' ');
+  binary.resize((binary.size() + 3) / 4 * 4, '\0');
+  const auto u32 = [](size_t v) {
+    std::string b(4, '\0');
+    for (int k = 0; k < 4; ++k) b[k] = char((v >> (8 * k)) & 0xff);
+    return b;
+  };
+  const std::string chunks =
+      u32(text.size()) + "JSON" + text + u32(binary.size()) + std::string("BIN\0", 4) + binary;
+  const std::filesystem::path glb = test::fresh_test_dir("draco-glb") / "cesium.glb";
+  std::ofstream(glb, std::ios::binary) << "glTF" << u32(2) << u32(12 + chunks.size()) << chunks;
+  const Asset from_glb = read_gltf(glb.string()), from_gltf = read_gltf(path);
+  ASSERT_EQ(from_glb.meshes.size(), 1u);
+  EXPECT_EQ(from_glb.meshes[0].positions, from_gltf.meshes[0].positions);
+  EXPECT_EQ(from_glb.meshes[0].indices, from_gltf.meshes[0].indices);
+  ASSERT_EQ(from_glb.clips[0].rotations.size(), from_gltf.clips[0].rotations.size());
+  for (size_t k = 0; k < from_glb.clips[0].rotations.size(); ++k)
+    ASSERT_EQ(from_glb.clips[0].rotations[k].coeffs(), from_gltf.clips[0].rotations[k].coeffs());
 }
 
 // ---------------------------------------------------------------- cubic_rotation.gltf

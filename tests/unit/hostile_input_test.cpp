@@ -352,11 +352,28 @@ TEST_F(GltfJson, AMatrixWithTrsARootListedTwiceAndASecondBufferWithoutUriAreRefu
   }
 }
 
-TEST_F(GltfJson, DracoCompressedMeshesAreNamedAsTheReason) {
+// A Draco primitive whose bitstream is no Draco data, or whose extension
+// names no bufferView, is refused with the primitive it belongs to.
+TEST_F(GltfJson, DamagedDracoDataIsRefusedWithItsPrimitive) {
   const std::string path = test::shared_data("gltf/CesiumMan-draco/CesiumMan.gltf");
   if (!fs::exists(path)) GTEST_SKIP() << path;
-  expect_refused(run_penmime("inspect " + in_quotes(path)),
-                 "requires the extension \"KHR_draco_mesh_compression\"");
+  nlohmann::json doc = nlohmann::json::parse(test::file_contents(path));
+  const fs::path& dir = dir_;
+  fs::copy_file(fs::path(path).parent_path() / "0.bin", dir / "0.bin");
+  std::string bin = test::file_contents((dir / "0.bin").string());
+  const auto& extension =
+      doc["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"];
+  const auto& view = doc["bufferViews"][extension["bufferView"].get<int>()];
+  const size_t start = view.value("byteOffset", 0), length = view["byteLength"];
+  for (size_t i = start + length / 4; i < start + length; ++i) bin[i] = char(i * 37);
+  std::ofstream(dir / "0.bin", std::ios::binary) << bin;
+  std::ofstream(dir / "bad.gltf") << doc.dump();
+  expect_refused(run_penmime("inspect " + in_quotes((dir / "bad.gltf").string())),
+                 "mesh 0 primitive 0 KHR_draco_mesh_compression");
+  doc["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"].erase("bufferView");
+  std::ofstream(dir / "no_view.gltf") << doc.dump();
+  expect_refused(run_penmime("inspect " + in_quotes((dir / "no_view.gltf").string())),
+                 "expected an object with a bufferView and attributes");
 }
 
 // nlohmann-json's exception text never reaches the user (M1).

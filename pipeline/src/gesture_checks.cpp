@@ -154,6 +154,9 @@ struct Judge {
     if (!ok) fail(why);
   }
   double rest_height() const { return line.at(kRest).pelvis.y(); }
+  // How far the pelvis is below where it is at that moment standing still:
+  // a duck, apart from the idle's own bob.
+  double ducked(const FigureState& f) const { return still.at(f.t).pelvis.y() - f.pelvis.y(); }
   // From the pen event to the pelvis 5 cm on along the pen's direction.
   void time_departure() {
     const Eigen::Vector3f start = line.at(g.event).pelvis;
@@ -303,15 +306,14 @@ struct Judge {
         require(line.takeoffs(0, line.last().t + 1).empty() &&
                     !line.entered_any([](ModuleKind m) { return is_jump(m); }),
                 "jumped on a slow press");
-        const double low = line.spread(g.event_end - 0.2, g.event_end,
-                                       [](const FigureState& f) { return f.pelvis.y(); })
-                               .mean;
-        require(low <= rest_height() - 0.04, "did not duck");
+        const double depth = line.spread(g.event_end - 0.2, g.event_end,
+                                         [&](const FigureState& f) { return ducked(f); })
+                                 .mean;
+        require(depth >= 0.04, "did not duck");
         break;
       }
       case Family::held_duck:
-        held([&](const FigureState& f) { return rest_height() - f.pelvis.y(); }, 0.03,
-             "did not duck 3 cm");
+        held([&](const FigureState& f) { return ducked(f); }, 0.03, "did not duck 3 cm");
         break;
       case Family::held_tilt_left:
         held([&](const FigureState& f) { return rest.lean_right - f.lean_right; }, 4,
@@ -424,8 +426,8 @@ GestureOutcome judge_gesture(const MotionSet& set, const GestureInstance& gestur
   for (PenSample& p : upright) p.tilt_x = p.tilt_y = 0;
   const GestureRun untilted_run =
       gesture.family == Family::lean_walk ? run_gesture(set, upright) : run;
-  const GestureRun still_run =
-      is_held(gesture.family) ? run_gesture(set, {}, run.frames.back().t) : run;
+  const bool ducks = is_held(gesture.family) || gesture.family == Family::slow_press;
+  const GestureRun still_run = ducks ? run_gesture(set, {}, run.frames.back().t) : run;
   const Timeline line(run), untilted(untilted_run), still(still_run);
   Judge j{gesture, line, untilted, still, {}};
   j.judge();

@@ -19,6 +19,7 @@ constexpr double kSettle = 0.5;          // s a held input is given before it mu
 constexpr double kHeldPelvis = 0.015;    // m: a held input's pelvis height, off where it holds
 constexpr double kHeldLean = 3;          // degrees: a held input's trunk lean, off where it holds
 constexpr double kFacing = 15;           // degrees: facing the way asked
+constexpr double kFacingWindow = 0.5;    // s a step's facing is averaged over
 constexpr double kStill = 0.025;         // m of character-frame travel per kStillWindow: at rest
 constexpr double kStillWindow = 0.25;    // s
 constexpr double kTurnAroundTime = 1.5;  // s from the reversal to facing the new way
@@ -273,11 +274,18 @@ struct Judge {
         time_departure();
         require(line.entered(step), "did not step");
         require(!line.entered_any(is_turn), "turned instead of stepping");
+        // The facing is the yaw over kFacingWindow: a real pelvis twists
+        // within each step (Bandai's active style: +-9.5 degrees in a back
+        // step), which turns no one.
+        const auto yaw = [&](const FigureState& f) { return wrapped_degrees(f.yaw - rest.yaw); };
         const double yaw_range =
             line.spread(0, line.last().t,
-                        [&](const FigureState& f) { return wrapped_degrees(f.yaw - rest.yaw); })
+                        [&](const FigureState& f) {
+                          return line.spread(f.t - kFacingWindow / 2, f.t + kFacingWindow / 2, yaw)
+                              .mean;
+                        })
                 .range;
-        require(yaw_range < 15, "did not keep its facing");
+        require(yaw_range < kFacing, "did not keep its facing");
         require((line.last().ground - rest.ground).dot(g.direction) >= 0.1,
                 "did not move the pen's way");
         break;

@@ -145,19 +145,8 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
     set_mode(mode_ == PenMode::relative ? PenMode::absolute : PenMode::relative);
   if (mode_ == PenMode::absolute) return absolute_tick(pen, figure, current);
   PenIntent& out = intent_;
-  // A stroke starts at rest: re-entering range or a gap carries no motion over.
-  if (!pen.in_range || !out.in_range) {
-    x_.reset(pen.x);
-    y_.reset(pen.y);
-  } else {
-    x_.step(pen.x);
-    y_.step(pen.y);
-  }
-  pen_position_ = {pen.x, pen.y};
+  const float pressure = step_filters(pen);
   out.recent_speed = recent_speed(pen);
-  const float pressure = pen.in_range ? pen.pressure : 0.0f;
-  pressure_slow_.step(pressure);
-  pressure_fast_.step(pressure);
   out.jump = released_jump(pressure) || out.jump;
 
   // Tablet +x is world -X, tablet +y (toward the user) is world -Z (DESIGN §2).
@@ -171,14 +160,8 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
   out.pressure_fast = pressure_fast_.value();
   const float angle = wrapped_degrees(pen_heading() - figure.yaw);
 
-  // Pen tilt as a lean of the figure: toward its facing bends, sideways tilts.
-  const Eigen::Vector2f lean(-pen.tilt_x, -pen.tilt_y);  // world (x, z), degrees
-  const Eigen::Vector2f facing(std::sin(figure.yaw), std::cos(figure.yaw));
-  const Eigen::Vector2f right(-std::cos(figure.yaw), std::sin(figure.yaw));
   ParameterValues& p = out.parameters;
-  const bool leaning = pen.in_range;
-  p[int(Parameter::tilt)] = leaning ? config_.tilt_gain * lean.dot(right) : 0.0f;
-  p[int(Parameter::bend_stretch)] = leaning ? config_.tilt_gain * lean.dot(facing) : 0.0f;
+  set_lean(pen, figure.yaw, p);
   p[int(Parameter::duck)] = config_.duck_gain * std::max(0.0f, out.pressure_slow);
   p[int(Parameter::speed)] = config_.speed_gain * out.pen_speed;
 
@@ -209,10 +192,11 @@ bool PenInterface::barrel_pressed(const PenSample& pen) {
 // figure follows to its goal; hovering shows the floor point and moves
 // nothing. Pressure is the tip here, so it neither ducks nor jumps; tilt
 // still leans, as in relative mode.
-void PenInterface::absolute_tick(const PenSample& pen, const CharacterFrame& figure,
-                                 ModuleKind current) {
-  PenIntent& out = intent_;
-  if (!pen.in_range || !out.in_range) {
+// The position and pressure filters, one tick on. A stroke starts at rest:
+// re-entering range or a gap carries no motion over. Returns the pressure
+// (0 out of range).
+float PenInterface::step_filters(const PenSample& pen) {
+  if (!pen.in_range || !intent_.in_range) {
     x_.reset(pen.x);
     y_.reset(pen.y);
   } else {
@@ -223,6 +207,22 @@ void PenInterface::absolute_tick(const PenSample& pen, const CharacterFrame& fig
   const float pressure = pen.in_range ? pen.pressure : 0.0f;
   pressure_slow_.step(pressure);
   pressure_fast_.step(pressure);
+  return pressure;
+}
+
+// Pen tilt as a lean of the figure: toward its facing bends, sideways tilts.
+void PenInterface::set_lean(const PenSample& pen, float figure_yaw, ParameterValues& p) const {
+  const Eigen::Vector2f lean(-pen.tilt_x, -pen.tilt_y);  // world (x, z), degrees
+  const Eigen::Vector2f facing(std::sin(figure_yaw), std::cos(figure_yaw));
+  const Eigen::Vector2f right(-std::cos(figure_yaw), std::sin(figure_yaw));
+  p[int(Parameter::tilt)] = pen.in_range ? config_.tilt_gain * lean.dot(right) : 0.0f;
+  p[int(Parameter::bend_stretch)] = pen.in_range ? config_.tilt_gain * lean.dot(facing) : 0.0f;
+}
+
+void PenInterface::absolute_tick(const PenSample& pen, const CharacterFrame& figure,
+                                 ModuleKind current) {
+  PenIntent& out = intent_;
+  const float pressure = step_filters(pen);
   previous_pressure_ = pressure;  // no jump from a press made in this mode
   out.in_range = pen.in_range;
   out.pen_speed = out.recent_speed = 0;
@@ -247,11 +247,7 @@ void PenInterface::absolute_tick(const PenSample& pen, const CharacterFrame& fig
   out.steering = steering_.active();
   out.goal = steering_.goal();
   ParameterValues& p = out.parameters;
-  const Eigen::Vector2f lean(-pen.tilt_x, -pen.tilt_y);  // world (x, z), degrees
-  const Eigen::Vector2f facing(std::sin(figure.yaw), std::cos(figure.yaw));
-  const Eigen::Vector2f right(-std::cos(figure.yaw), std::sin(figure.yaw));
-  p[int(Parameter::tilt)] = pen.in_range ? config_.tilt_gain * lean.dot(right) : 0.0f;
-  p[int(Parameter::bend_stretch)] = pen.in_range ? config_.tilt_gain * lean.dot(facing) : 0.0f;
+  set_lean(pen, figure.yaw, p);
   p[int(Parameter::duck)] = 0;
   p[int(Parameter::speed)] = c.speed;
   p[int(Parameter::angle)] = c.angle;

@@ -78,6 +78,8 @@ class PenInterface {
   void tick(const PenSample& pen, const CharacterFrame& figure, ModuleKind current);
   bool barrel_pressed(const PenSample& pen);
   void absolute_tick(const PenSample& pen, const CharacterFrame& figure, ModuleKind current);
+  float step_filters(const PenSample& pen);
+  void set_lean(const PenSample& pen, float figure_yaw, ParameterValues& p) const;
   PenSample pen_at(double t) const;
   bool released_jump(float pressure);
   float recent_speed(const PenSample& pen);

@@ -7,6 +7,7 @@
 
 #include "penmime/forward_kinematics.h"
 #include "penmime/leg_ik.h"
+#include "penmime/pipeline/body_root.h"
 #include "penmime/pipeline/foot_contacts.h"
 
 namespace penmime {
@@ -504,6 +505,45 @@ float solve_legs(const Legs& legs, const Transforms& sw, const std::array<bool, 
   return std::min(drop, kMostDrop * to.leg_length);
 }
 
+// An IK rig's body root (the robot's Bone, holding its pelvis Body, its
+// detached feet and the spine) above the pelvis; -1 when the body root is the
+// pelvis (every ordinary skeleton) or not above it: nothing to carry.
+int carrying_root(const RetargetProfile& p) {
+  const int root = find_body_root(p.skeleton).joint;
+  return root != p.roles.pelvis && p.skeleton.descends_from(p.roles.pelvis, root) ? root : -1;
+}
+
+// The character frame is read from the body root: it takes the figure's
+// heading (the pelvis's yaw from the reference, which faces +Z) and travel
+// (straight under the point between the hips, which goes where the source's
+// does, scaled), at its own height in the base pose. Its `carried` children
+// (the pelvis's branch, the detached feet) are set back where they were, so
+// those joints keep their world place: the pelvis its height, tilt and sway,
+// the feet where the IK planted them. Its other children (the robot's knee
+// pole targets) keep their base pose under it, turning with the figure.
+void carry_on_body_root(const RetargetProfile& p, int root, float root_height,
+                        const std::vector<bool>& carried, const Eigen::Vector3f& facing, Pose& pose,
+                        Transforms& world) {
+  const Skeleton& s = p.skeleton;
+  if (facing.norm() < 1e-6f) return;
+  const Eigen::Quaternionf heading(
+      Eigen::AngleAxisf(std::atan2(facing.x(), facing.z()), Eigen::Vector3f::UnitY()));
+  Eigen::Vector3f position = hip_centre(world, p);
+  position.y() = root_height;
+  const Transforms before = world;
+  const Quats before_q = world_rotations(s, pose);
+  const Eigen::Quaternionf root_q = (heading * p.reference_world[root]).normalized();
+  set_world_rotation(s, root, root_q, before_q, pose);
+  place(s, root, position, pose, world);
+  fk(s, pose, world);
+  for (int j = 0; j < s.joint_count(); ++j) {
+    if (s.parents[j] != root || !carried[j]) continue;
+    pose.rotations[j] = (root_q.conjugate() * before_q[j]).normalized();
+    pose.translations[j] = world[root].inverse() * at(before, j);
+  }
+  fk(s, pose, world);
+}
+
 }  // namespace
 
 Clip retarget_clip(const Clip& source, const RetargetProfile& from, const RetargetProfile& target,
@@ -521,6 +561,17 @@ Clip retarget_clip(const Clip& source, const RetargetProfile& from, const Retarg
   for (const auto& [t, s] : mapped_joints(to.roles, from.roles)) partner[t] = s;
 
   const std::array<std::vector<bool>, 2> planted = planted_frames(source, from);
+  const int body_root = carrying_root(to);
+  float body_root_height = 0;
+  std::vector<bool> carried(ts.joint_count(), false);
+  if (body_root >= 0) {
+    Transforms base;
+    fk(ts, to.base, base);
+    body_root_height = at(base, body_root).y();
+    for (int j = 0; j < ts.joint_count(); ++j)
+      for (int k : {to.roles.pelvis, to.legs[0].ankle, to.legs[1].ankle})
+        carried[j] = carried[j] || j == k || ts.descends_from(k, j);
+  }
   std::array<FootState, 2> feet;
   Pose sp, tp;
   sp.resize(source.joint_count(), source.has_scales());
@@ -573,6 +624,8 @@ Clip retarget_clip(const Clip& source, const RetargetProfile& from, const Retarg
       attach_ankles(to, tp, tw);
       solve_legs(legs, sw, planted_now, bend, feet, tp, tw);
     }
+    if (body_root >= 0)
+      carry_on_body_root(to, body_root, body_root_height, carried, facing, tp, tw);
     const size_t row = static_cast<size_t>(f) * ts.joint_count();
     std::copy(tp.rotations.begin(), tp.rotations.end(), out.rotations.begin() + row);
     std::copy(tp.translations.begin(), tp.translations.end(), out.translations.begin() + row);

@@ -20,6 +20,7 @@
 #include "penmime/pipeline/import.h"
 #include "penmime/pipeline/joint_roles.h"
 #include "penmime/pipeline/retarget.h"
+#include "penmime/pipeline/root_motion.h"
 #include "penmime/pipeline/studio_motions.h"
 #include "penmime/pipeline/world_frame.h"
 #include "test_support.h"
@@ -281,6 +282,51 @@ TEST(Retarget, StudioMotionsOnSharedSkeletonsKeepFeetBonesAndHeight) {
     }
   }
   EXPECT_EQ(checked, 40);
+}
+
+// The character frame's turn over a clip, degrees (the yaw unwrapped frame to frame).
+double frame_turn_degrees(const RootMotion& r) {
+  double turn = 0;
+  for (size_t f = 1; f < r.frames.size(); ++f)
+    turn += std::remainder(double(r.frames[f].frame.yaw) - r.frames[f - 1].frame.yaw, 2 * M_PI);
+  return turn * 180 / M_PI;
+}
+
+Eigen::Vector2f frame_travel(const RootMotion& r) {
+  return r.frames.back().frame.ground_position - r.frames.front().frame.ground_position;
+}
+
+// Issue 20: the robot's body root (Bone) holds its pelvis (Body) and its
+// detached feet, and the character frame is read from it: a borrowed turn or
+// step carries the source's yaw and travel (scaled) on Bone, its feet still
+// planted. Before, the turning went onto Body alone and every turn turned the
+// frame by 0 deg.
+TEST(Retarget, IkRigBodyRootCarriesTheSourcesTurnAndTravel) {
+  PENMIME_SHARED_OR_SKIP(path, "gltf/RobotExpressive.glb");
+  const RetargetProfile studio = make_profile(studio_clips().at("stand"));
+  const RetargetProfile robot = make_profile(shared_clip(path));
+  for (const char* m : {"turn_left_45", "turn_left_90", "turn_right_90", "turn_left_180",
+                        "turn_right_180", "step_left", "step_right", "step_back"}) {
+    const Clip& source = studio_clips().at(m);
+    const Clip out = retarget_clip(source, studio, robot);
+    const RootMotion s = decompose_clip_root(source), t = decompose_clip_root(out);
+    ASSERT_EQ(out.skeleton.names[t.pelvis], "Bone");
+    const RetargetQuality q = measure_retarget(source, out, studio, robot);
+    const double turn_s = frame_turn_degrees(s), turn_t = frame_turn_degrees(t);
+    const Eigen::Vector2f travel_s = q.leg_ratio * frame_travel(s), travel_t = frame_travel(t);
+    std::printf(
+        "robot %-15s turn %7.2f deg (source %7.2f)  travel %.3f m (source %.3f scaled), %.3f m "
+        "apart  slide %.3f cm mean  height %.2f cm\n",
+        m, turn_t, turn_s, travel_t.norm(), travel_s.norm(), (travel_t - travel_s).norm(),
+        q.slide_cm_mean, q.contact_height_cm_max);
+    EXPECT_NEAR(turn_t, turn_s, 3.0) << m;
+    EXPECT_LE((travel_t - travel_s).norm(), 0.05 + 0.1 * travel_s.norm()) << m;
+    const Limits l = limits("robot", m);
+    EXPECT_LE(q.contact_height_cm_max - q.leg_ratio * q.source_contact_height_cm_max, l.height_cm)
+        << m;
+    EXPECT_LE(q.slide_cm_mean - q.leg_ratio * q.source_slide_cm_mean, l.slide_cm) << m;
+    EXPECT_EQ(q.frames_with_changed_bones, 0) << m;
+  }
 }
 
 TEST(Retarget, RoundTripThroughBandaiGivesTheRotationsBack) {

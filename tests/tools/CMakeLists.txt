@@ -77,8 +77,11 @@ penmime_recipe_check(cmu_131 cmu/subject131.json 0 ${PENMIME_SHARED_DATA}/mocap 
 # The robot is 4.45 m tall: its Walking, in place, gets 3.84 m/s from its
 # feet, and a 1 m/s request is outside its gait (the correction stops at
 # half the blend's speed): the module checks, and the in-place detection.
+# Its turns and steps are borrowed from the studio (issue 20).
 penmime_recipe_check(robot robot/robot_expressive.json 0 ${PENMIME_SHARED_DATA} ${traces}
-                     slow_stroke:locomotion quick_press_release:standing_jump)
+                     slow_stroke:locomotion quick_press_release:standing_jump
+                     opposite_stroke:turn_left sideways_left:step_left
+                     sideways_right:step_right toward_user:step_back)
 if(EXISTS ${PENMIME_SHARED_DATA}/gltf/RobotExpressive.glb)
   add_test(NAME recipe/robot_walking_in_place
            COMMAND ${CMAKE_COMMAND} -E env PENMIME=$<TARGET_FILE:penmime>

@@ -25,6 +25,8 @@ constexpr double kStillWindow = 0.25;    // s
 constexpr double kTurnAroundTime = 1.5;  // s from the reversal to facing the new way
 constexpr double kWalkBackTime = 2.0;    // s from the reversal to walking the new way
 constexpr double kStopTime = 1.5;        // s from the pen at rest to the figure at rest
+// m per m of hip height a turn in place may travel: 1 m at the studio's 0.97 m hips.
+constexpr double kWalkOffPerHipHeight = 1.0 / 0.97;
 
 double wrapped_degrees(double radians) {
   return std::remainder(radians, 2 * M_PI) / kDegree;
@@ -256,7 +258,8 @@ struct Judge {
         require(line.entered(turn), "did not turn in place");
         require(facing_error(line.last(), g.direction) <= kFacing, "does not face the pen's way");
         // The flick may start a step or two; walking off (2.7 m before issue 18) is not a turn.
-        require((line.last().ground - rest.ground).norm() <= 1.0,
+        // Steps are as long as the legs: the studio's 1 m grows with the hips' height.
+        require((line.last().ground - rest.ground).norm() <= kWalkOffPerHipHeight * rest_height(),
                 "walked away instead of turning in place");
         break;
       }

@@ -35,7 +35,7 @@ target_compile_definitions(cli_test PRIVATE
   PENMIME_TRACES="${CMAKE_CURRENT_SOURCE_DIR}/traces")
 add_dependencies(cli_test studio_motion_set)
 penmime_test(package_test unit/package_test.cpp)
-penmime_test(analysis_test unit/analysis_test.cpp)
+penmime_test(analysis_test unit/analysis_test.cpp unit/in_place_travel_test.cpp)
 penmime_test(motion_set_db_test unit/motion_set_db_test.cpp)
 target_link_libraries(motion_set_db_test PRIVATE SQLite::SQLite3)
 penmime_test(set_history_test unit/set_history_test.cpp)

@@ -79,7 +79,12 @@ double add_travel_from_feet(Clip& clip, const std::vector<FootContact>& contacts
                             const std::array<Leg, 2>& legs) {
   const auto steps = planted_steps(clip, contacts, legs);
   const Eigen::Matrix3f to_root = clip.root_parent.linear().inverse();
+  // Between contacts the root keeps the last planted step's pace; before the
+  // clip's first contact that is its last one (a cycle: RobotExpressive's
+  // Running touches down only in frames 7 and 18 of 24).
   Eigen::Vector2f travel = Eigen::Vector2f::Zero(), last = Eigen::Vector2f::Zero();
+  for (const auto& step : steps)
+    if (step) last = -*step;
   for (int f = 0; f < clip.frame_count; ++f) {
     if (f > 0) {
       if (steps[f - 1]) last = -*steps[f - 1];

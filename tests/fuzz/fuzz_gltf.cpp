@@ -24,6 +24,15 @@ std::string g_model_folder = "/nonexistent-penmime-fuzz";
 constexpr float kSecretValue = 12345.678f;  // every float of secret.bin
 constexpr std::string_view kSecretSize = "7919";
 
+// Whether `text` holds `number` as a whole number, not inside a longer one
+// (a truncated 79,195-byte GLB is no leak of the secret's 7919 bytes).
+bool tells_number(std::string_view text, std::string_view number) {
+  const auto digit = [&](size_t i) { return i < text.size() && text[i] >= '0' && text[i] <= '9'; };
+  for (size_t at = text.find(number); at != std::string_view::npos; at = text.find(number, at + 1))
+    if ((at == 0 || !digit(at - 1)) && !digit(at + number.size())) return true;
+  return false;
+}
+
 bool secret(const Eigen::Vector3f& v) {
   return (v.array() == kSecretValue).any();
 }
@@ -76,9 +85,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const penmime::ImportError& e) {
     penmime::fuzz::check_one_line(e.what());
     const std::string_view message = e.what();
-    penmime::fuzz::check(message.find(kSecretSize) == std::string_view::npos ||
-                             input.find(kSecretSize) != std::string_view::npos,
-                         "a message that tells the size of a file outside the model's folder");
+    penmime::fuzz::check(
+        !tells_number(message, kSecretSize) || input.find(kSecretSize) != std::string_view::npos,
+        "a message that tells the size of a file outside the model's folder");
   }
   return 0;
 }

@@ -54,19 +54,13 @@ bool range_inside(size_t offset, size_t length, size_t size) {
   return offset <= size && length <= size - offset;
 }
 
+// Accessor `index` with a bufferView of its own (compressed data has none).
 const tinygltf::Accessor& checked_accessor(const tinygltf::Model& model, int index,
                                            const AccessorRule& rule, const std::string& role) {
-  if (index < 0 || size_t(index) >= model.accessors.size())
-    fail(role + " refers to accessor " + std::to_string(index) + ", but the file has " +
-         std::to_string(model.accessors.size()));
-  const tinygltf::Accessor& accessor = model.accessors[index];
+  const tinygltf::Accessor& accessor = typed_accessor(model, index, rule, role);
   const std::string name = role + ": accessor " + std::to_string(index);
   if (accessor.sparse.isSparse) fail(name + " is sparse, which penmime does not read");
   if (accessor.bufferView < 0) fail(name + " has no bufferView (compressed data is not supported)");
-  if (accessor.type != rule.type)
-    fail(name + " is " + type_name(accessor.type) + ", expected " + type_name(rule.type));
-  if ((component_bit(accessor.componentType) & rule.component_types) == 0)
-    fail(name + " has unsupported component type " + std::to_string(accessor.componentType));
   return accessor;
 }
 
@@ -145,6 +139,20 @@ uint32_t component_as_uint(const unsigned char* p, int component_type) {
   fail("component type " + std::to_string(component_type) + " cannot be read as an index");
 }
 }  // namespace
+
+const tinygltf::Accessor& typed_accessor(const tinygltf::Model& model, int index,
+                                         const AccessorRule& rule, const std::string& role) {
+  if (index < 0 || size_t(index) >= model.accessors.size())
+    fail(role + " refers to accessor " + std::to_string(index) + ", but the file has " +
+         std::to_string(model.accessors.size()));
+  const tinygltf::Accessor& accessor = model.accessors[index];
+  const std::string name = role + ": accessor " + std::to_string(index);
+  if (accessor.type != rule.type)
+    fail(name + " is " + type_name(accessor.type) + ", expected " + type_name(rule.type));
+  if ((component_bit(accessor.componentType) & rule.component_types) == 0)
+    fail(name + " has unsupported component type " + std::to_string(accessor.componentType));
+  return accessor;
+}
 
 std::span<const unsigned char> buffer_view_bytes(const tinygltf::Model& model, int index,
                                                  const std::string& role) {

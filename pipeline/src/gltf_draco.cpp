@@ -44,14 +44,7 @@ const draco::PointAttribute& attribute_of(const DracoMesh& m, const tinygltf::Mo
                                           const std::string& role) {
   const auto accessor_index = primitive.attributes.find(name);
   if (accessor_index == primitive.attributes.end()) fail(role + " is missing");
-  if (accessor_index->second < 0 || size_t(accessor_index->second) >= model.accessors.size())
-    fail(role + " refers to accessor " + std::to_string(accessor_index->second) +
-         ", but the file has " + std::to_string(model.accessors.size()));
-  const tinygltf::Accessor& accessor = model.accessors[accessor_index->second];
-  const std::string accessor_name = role + ": accessor " + std::to_string(accessor_index->second);
-  if (accessor.type != rule.type ||
-      (component_bit(accessor.componentType) & rule.component_types) == 0)
-    fail(accessor_name + " has a type or component type its attribute does not allow");
+  typed_accessor(model, accessor_index->second, rule, role);
   if (!m.attributes->Has(name) || !m.attributes->Get(name).IsInt())
     fail(role + ": the " + kExtension + " extension gives no Draco attribute id for it");
   const int id = m.attributes->Get(name).GetNumberAsInt();

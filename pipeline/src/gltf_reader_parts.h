@@ -68,6 +68,10 @@ std::vector<float> read_floats(const tinygltf::Model& model, int index, const Ac
                                const std::string& role);
 std::vector<uint32_t> read_uints(const tinygltf::Model& model, int index, const AccessorRule& rule,
                                  const std::string& role);
+// Accessor `index`, checked to exist and to have a type and component type
+// `rule` allows; read_floats and read_uints also need its bufferView.
+const tinygltf::Accessor& typed_accessor(const tinygltf::Model& model, int index,
+                                         const AccessorRule& rule, const std::string& role);
 // The bytes of bufferView `index`, checked to lie inside its buffer.
 std::span<const unsigned char> buffer_view_bytes(const tinygltf::Model& model, int index,
                                                  const std::string& role);

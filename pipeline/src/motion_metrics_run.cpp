@@ -6,6 +6,7 @@
 
 #include "motion_metrics_parts.h"
 #include "penmime/forward_kinematics.h"
+#include "penmime/leg_ik.h"
 
 namespace penmime::metrics {
 namespace {
@@ -83,8 +84,7 @@ RunRecorder::RunRecorder(const MotionSet& set, float transition_time)
   // A detached foot (leg_ik.h) hangs off the root: its bone is the shin's.
   bone_start_ = set.skeleton.parents;
   for (const Leg& leg : set.legs)
-    if (leg.knee > 0 && leg.ankle > 0 && !set.skeleton.descends_from(leg.ankle, leg.knee))
-      bone_start_[leg.ankle] = leg.knee;
+    if (leg.knee > 0 && ankle_detached(set.skeleton, leg)) bone_start_[leg.ankle] = leg.knee;
   bone_min_.assign(joints, INFINITY);
   bone_max_.assign(joints, 0);
   Pose pose, previous;

@@ -24,12 +24,16 @@ std::optional<LegChain> leg_chain(const Skeleton& skeleton, const Leg& leg,
   if (!skeleton.descends_from(leg.knee, leg.hip)) return std::nullopt;
   LegChain chain{leg, descendants(skeleton, leg.hip), std::nullopt};
   if (skeleton.descends_from(leg.ankle, leg.knee)) return chain;
-  if (skeleton.descends_from(leg.ankle, leg.hip)) return std::nullopt;
+  if (!ankle_detached(skeleton, leg)) return std::nullopt;
   chain.ankle_in_knee = reference[leg.knee].inverse() * reference[leg.ankle].translation();
   chain.below_hip.push_back(leg.ankle);
   for (int j : descendants(skeleton, leg.ankle)) chain.below_hip.push_back(j);
   std::sort(chain.below_hip.begin(), chain.below_hip.end());
   return chain;
+}
+
+bool ankle_detached(const Skeleton& skeleton, const Leg& leg) {
+  return leg.hip >= 0 && leg.ankle >= 0 && !skeleton.descends_from(leg.ankle, leg.hip);
 }
 
 Eigen::Vector3f shin_end(const LegChain& chain, std::span<const Eigen::Affine3f> world) {

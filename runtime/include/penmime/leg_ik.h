@@ -35,6 +35,10 @@ struct LegChain {
 std::optional<LegChain> leg_chain(const Skeleton& skeleton, const Leg& leg,
                                   std::span<const Eigen::Affine3f> reference);
 
+// Whether the ankle of `leg` hangs outside the hip's subtree (an IK target):
+// the knee does not carry it, and its bone is the knee's to it.
+bool ankle_detached(const Skeleton& skeleton, const Leg& leg);
+
 // Where the shin ends (the ankle's point) in `world`.
 Eigen::Vector3f shin_end(const LegChain& chain, std::span<const Eigen::Affine3f> world);
 

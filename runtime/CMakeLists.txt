@@ -20,6 +20,7 @@ add_library(penmime_runtime
   src/transitions.cpp
   src/input_file.cpp
   src/pen_trace.cpp
+  src/intent_filter.cpp
   src/pen_interface.cpp
   src/pen_path.cpp
   src/pen_target_steering.cpp

@@ -67,6 +67,14 @@ penmime_test(gesture_test unit/gesture_test.cpp)
 target_compile_definitions(gesture_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg")
 add_dependencies(gesture_test studio_motion_set)
+penmime_test(c_api_test unit/c_api_test.cpp)
+target_compile_definitions(c_api_test PRIVATE
+  PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg")
+add_dependencies(c_api_test studio_motion_set)
+penmime_test(intent_filter_test unit/intent_filter_test.cpp)
+target_compile_definitions(intent_filter_test PRIVATE
+  PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg")
+add_dependencies(intent_filter_test studio_motion_set)
 penmime_test(absolute_mode_test unit/absolute_mode_test.cpp)
 target_compile_definitions(absolute_mode_test PRIVATE
   PENMIME_STUDIO_PACKAGE="${CMAKE_BINARY_DIR}/motionsets/studio.pmpkg"

@@ -1,4 +1,5 @@
-// `penmime gestures PKG [--json] [--family NAME] [--seed N] [--count N] [--failures DIR]`:
+// `penmime gestures PKG [--json] [--family NAME] [--intent-filter on|off] [--seed N]
+//  [--count N] [--failures DIR]`:
 // the success rate of each gesture family over generated, varied pen input
 // (DESIGN §10, issue 18); the failing instances written as pen traces.
 
@@ -26,6 +27,7 @@ namespace {
 struct GesturesArgs {
   std::string package, failures;
   std::optional<std::string> family;  // every family when not given
+  std::string intent_filter;          // "on" or "off" overrides the package's config
   bool json = false;
   uint64_t seed = 1;
   int count = 100;
@@ -107,11 +109,13 @@ int run(const GesturesArgs& a) {
     families.push_back(*f);
   } else {
     std::string known;
-    for (gestures::Family f : gestures::all_families())
-      known += (known.empty() ? "" : ", ") + std::string(gestures::family_name(f));
+    for (int k = 0; k <= int(gestures::Family::unintended_walk); ++k)
+      known +=
+          (known.empty() ? "" : ", ") + std::string(gestures::family_name(gestures::Family(k)));
     throw UsageError("--family: unknown family '" + *a.family + "' (one of " + known + ")");
   }
-  const MotionSet set = load_package_input(a.package);
+  MotionSet set = load_package_input(a.package);
+  if (!a.intent_filter.empty()) set.config.intent_filter = a.intent_filter == "on" ? 1 : 0;
   if (!a.failures.empty()) prepare_failures_folder(a.failures);
   std::vector<gestures::FamilyReport> reports;
   try {
@@ -135,7 +139,12 @@ void add_gestures_command(CLI::App& app, CommandBody& body) {
       app.add_subcommand("gestures", "success rate of each pen gesture family on generated input");
   cmd->add_option("PKG", a->package, "a .pmpkg runtime package")->required();
   cmd->add_flag("--json", a->json, "print JSON instead of a table");
-  cmd->add_option("--family", a->family, "run only this family");
+  cmd->add_option("--family", a->family,
+                  "run only this family (unintended_walk, the intent filter's measure, runs "
+                  "only when named)");
+  cmd->add_option("--intent-filter", a->intent_filter,
+                  "on or off: the intent filter, instead of the package's config intent_filter")
+      ->check(CLI::IsMember({"on", "off"}));
   // CLI11 reads a uint64 with strtoull, which wraps -1 and saturates past
   // 2^64; checked as a signed number (which saturates beyond this range),
   // such values are refused instead of silently changed.

@@ -34,13 +34,14 @@ nlohmann::ordered_json frame_line(const Figure& f) {
   for (int k = 0; k < kParameterCount; ++k)
     params[std::string(parameter_name(Parameter(k)))] = rounded(p[k]);
   const auto contacts = f.contacts();
-  return {{"t", rounded(f.time(), 1e6)},
-          {"module", module_name(f.module())},
-          {"phase", rounded(f.phase())},
-          {"root", {rounded(root.x()), rounded(root.y()), rounded(root.z())}},
-          {"yaw", rounded(f.character_frame().yaw * 180.0 / M_PI, 1e3)},
-          {"params", params},
-          {"contacts", {{"left", contacts[0]}, {"right", contacts[1]}}}};
+  ordered_json line = {{"t", rounded(f.time(), 1e6)},
+                       {"module", module_name(f.module())},
+                       {"phase", rounded(f.phase())},
+                       {"root", {rounded(root.x()), rounded(root.y()), rounded(root.z())}},
+                       {"yaw", rounded(f.character_frame().yaw * 180.0 / M_PI, 1e3)},
+                       {"params", params},
+                       {"contacts", {{"left", contacts[0]}, {"right", contacts[1]}}}};
+  return line;
 }
 
 nlohmann::ordered_json event_line(const MotionEvent& e) {
@@ -81,6 +82,7 @@ struct RunArgs {
   std::string mode = "relative";
   AbsoluteModeConfig absolute;  // the floor's mapping in absolute mode
   std::vector<float> start_on_tablet;
+  std::string intent_filter;  // "on" or "off" overrides the package's config
   double fps = 60;
   double max_duration = kMaxRunSeconds;
 };
@@ -101,6 +103,10 @@ int run(const RunArgs& a) {
   options.absolute.mode = a.mode == "absolute" ? PenMode::absolute : PenMode::relative;
   if (a.start_on_tablet.size() == 2)
     options.absolute.start_on_tablet = {a.start_on_tablet[0], a.start_on_tablet[1]};
+  if (!a.intent_filter.empty()) {
+    options.config = set.config;
+    options.config->intent_filter = a.intent_filter == "on" ? 1 : 0;
+  }
   Figure figure(set, options);
   const double dt = 1.0 / a.fps;
   const double start = samples.empty() ? 0 : samples.front().t;
@@ -158,6 +164,10 @@ void add_run_command(CLI::App& app, CommandBody& body) {
       ->delimiter(',')
       ->expected(2)
       ->check(finite_range(-10000, 10000));
+  cmd->add_option("--intent-filter", a->intent_filter,
+                  "on: ignore the small tilt and light pressure new users make unawares; "
+                  "off: as the paper (default: the package's config intent_filter)")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--fps", a->fps, "animation frames per second")->check(finite_range(1, 1000));
   cmd->add_option("--max-duration", a->max_duration,
                   "refuse a trace longer than this, in seconds (default 3600)")

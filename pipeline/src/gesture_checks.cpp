@@ -14,17 +14,19 @@ namespace penmime::gestures {
 namespace {
 
 constexpr double kDegree = M_PI / 180;
-constexpr double kRest = 0.3;            // s: every trace hovers still until at least 0.5 s
-constexpr double kSettle = 0.5;          // s a held input is given before it must hold still
-constexpr double kHeldPelvis = 0.015;    // m: a held input's pelvis height, off where it holds
-constexpr double kHeldLean = 3;          // degrees: a held input's trunk lean, off where it holds
-constexpr double kFacing = 15;           // degrees: facing the way asked
-constexpr double kFacingWindow = 0.5;    // s a step's facing is averaged over
-constexpr double kStill = 0.025;         // m of character-frame travel per kStillWindow: at rest
-constexpr double kStillWindow = 0.25;    // s
-constexpr double kTurnAroundTime = 1.5;  // s from the reversal to facing the new way
-constexpr double kWalkBackTime = 2.0;    // s from the reversal to walking the new way
-constexpr double kStopTime = 1.5;        // s from the pen at rest to the figure at rest
+constexpr double kRest = 0.3;             // s: every trace hovers still until at least 0.5 s
+constexpr double kSettle = 0.5;           // s a held input is given before it must hold still
+constexpr double kHeldPelvis = 0.015;     // m: a held input's pelvis height, off where it holds
+constexpr double kHeldLean = 3;           // degrees: a held input's trunk lean, off where it holds
+constexpr double kUnintendedLean = 3;     // degrees: unintended tilt, ignored
+constexpr double kUnintendedDrop = 0.01;  // m: light pressure, ignored
+constexpr double kFacing = 15;            // degrees: facing the way asked
+constexpr double kFacingWindow = 0.5;     // s a step's facing is averaged over
+constexpr double kStill = 0.025;          // m of character-frame travel per kStillWindow: at rest
+constexpr double kStillWindow = 0.25;     // s
+constexpr double kTurnAroundTime = 1.5;   // s from the reversal to facing the new way
+constexpr double kWalkBackTime = 2.0;     // s from the reversal to walking the new way
+constexpr double kStopTime = 1.5;         // s from the pen at rest to the figure at rest
 // m per m of hip height a turn in place may travel: 1 m at the studio's 0.97 m hips.
 constexpr double kWalkOffPerHipHeight = 1.0 / 0.97;
 
@@ -146,7 +148,7 @@ bool is_held(Family f) {
 struct Judge {
   const GestureInstance& g;
   const Timeline& line;
-  const Timeline& untilted;  // the same trace with the pen held upright
+  const Timeline& untilted;  // the trace's intended_only
   const Timeline& still;     // the figure standing as long, no pen: its own sway
   GestureOutcome out;
 
@@ -357,6 +359,27 @@ struct Judge {
         require(lean >= 3, "did not lean while walking");
         break;
       }
+      case Family::unintended_walk: {
+        const double from = g.event, to = g.event_end + 0.5;
+        out.lean = line.spread(from, to,
+                               [&](const FigureState& f) {
+                                 const FigureState& u = untilted.at(f.t);
+                                 return std::hypot(f.lean_forward - u.lean_forward,
+                                                   f.lean_right - u.lean_right);
+                               })
+                       .high;
+        out.drop = line.spread(from, to,
+                               [&](const FigureState& f) {
+                                 return untilted.at(f.t).pelvis.y() - f.pelvis.y();
+                               })
+                       .high;
+        require(line.takeoffs(0, line.last().t + 1).empty() &&
+                    !line.entered_any([](ModuleKind m) { return is_jump(m); }),
+                "jumped on a light touch");
+        require(out.lean <= kUnintendedLean, "leaned with the unintended tilt");
+        require(out.drop <= kUnintendedDrop, "ducked under the light pressure");
+        break;
+      }
       case Family::leave_range:
         if (auto t = line.settled(g.event)) out.latency = *t - g.event;
         require(out.latency <= 2.0, "did not come to rest after the pen left");
@@ -433,10 +456,9 @@ GestureRun run_gesture(const MotionSet& set, std::span<const PenSample> samples,
 GestureOutcome judge_gesture(const MotionSet& set, const GestureInstance& gesture) {
   const GestureRun run = run_gesture(set, gesture.samples);
   if (run.frames.empty()) return {false, "no frames", NAN};
-  std::vector<PenSample> upright = gesture.samples;
-  for (PenSample& p : upright) p.tilt_x = p.tilt_y = 0;
-  const GestureRun untilted_run =
-      gesture.family == Family::lean_walk ? run_gesture(set, upright) : run;
+  const bool against_intended =
+      gesture.family == Family::lean_walk || gesture.family == Family::unintended_walk;
+  const GestureRun untilted_run = against_intended ? run_gesture(set, intended_only(gesture)) : run;
   const bool ducks = is_held(gesture.family) || gesture.family == Family::slow_press;
   const GestureRun still_run = ducks ? run_gesture(set, {}, run.frames.back().t) : run;
   const Timeline line(run), untilted(untilted_run), still(still_run);

@@ -35,7 +35,7 @@ constexpr std::array kFamilies = {
     Family::lean_walk,
     Family::leave_range,
 };
-constexpr std::array<std::string_view, kFamilies.size()> kNames = {
+constexpr std::array<std::string_view, kFamilies.size() + 1> kNames = {
     "start_walk",
     "stop",
     "run",
@@ -58,6 +58,7 @@ constexpr std::array<std::string_view, kFamilies.size()> kNames = {
     "held_stretch",
     "lean_walk",
     "leave_range",
+    "unintended_walk",
 };
 
 constexpr std::array<double, 4> kRates = {100, 133, 200, 240};  // Hz
@@ -165,6 +166,14 @@ class Pen {
       sample();
     }
   }
+  // Unawares: the pen's tilt swings by up to `tilt` degrees along a
+  // direction at `tilt_hz`; its pressure swings between `low` and `high` at
+  // `pressure_hz` (touching the tablet now and then when `low` is 0).
+  struct Wobble {
+    double tilt = 0, tilt_hz = 1, tilt_direction = 0, tilt_phase = 0;
+    double low = 0, high = 0, pressure_hz = 1, pressure_phase = 0;
+  };
+  void wobble(const Wobble& w) { wobble_ = w; }
   void set_in_range(bool in_range) { in_range_ = in_range; }
   // A motion under whatever else the pen does (a press while walking).
   void drift(double heading, double speed) { drift_ = speed * tablet_direction(heading); }
@@ -183,13 +192,18 @@ class Pen {
       const auto& [frequency, phase] = tremor_[axis];
       tremor[axis] = kTremor * std::sin(2 * M_PI * frequency * t + phase);
     }
+    const Wobble& w = wobble_;
+    const double swing = w.tilt * std::sin(2 * M_PI * w.tilt_hz * t + w.tilt_phase);
+    const double press = 0.5 + 0.5 * std::sin(2 * M_PI * w.pressure_hz * t + w.pressure_phase);
+    const double touch =
+        w.low > 0 ? w.low + (w.high - w.low) * press : std::max(0.0, w.high * (2 * press - 1));
     PenSample s;
     s.t = t;
     s.x = float(position_.x() + tremor.x());
     s.y = float(position_.y() + tremor.y());
-    s.pressure = std::clamp(pressure_, 0.0f, 1.0f);
-    s.tilt_x = tilt_x_;
-    s.tilt_y = tilt_y_;
+    s.pressure = std::clamp(pressure_ + float(touch), 0.0f, 1.0f);
+    s.tilt_x = tilt_x_ + float(swing * std::cos(w.tilt_direction));
+    s.tilt_y = tilt_y_ + float(swing * std::sin(w.tilt_direction));
     s.buttons = s.pressure > 0 ? 1 : 0;
     s.in_range = in_range_;
     samples_.push_back(s);
@@ -201,6 +215,7 @@ class Pen {
   int64_t n_ = 0;                                      // samples written or lost
   Eigen::Vector2d position_{150, 150}, drift_ = Eigen::Vector2d::Zero();
   float pressure_ = 0, tilt_x_ = 0, tilt_y_ = 0;
+  Wobble wobble_;
   bool in_range_ = true;
   std::vector<PenSample> samples_;
 };
@@ -372,6 +387,24 @@ void generate(Family family, Pen& pen, Random& r, GestureInstance& g) {
       g.tilt = tilt;
       break;
     }
+    case Family::unintended_walk: {
+      // The hands: tilt within 10 degrees at 1-3 Hz, pressure
+      // 0.05-0.2, resting on the tablet or touching it now and then.
+      Pen::Wobble w;
+      w.tilt = r.uniform(5, 10);
+      w.tilt_hz = r.uniform(1, 3);
+      w.tilt_direction = r.uniform(0, 2 * M_PI);
+      w.tilt_phase = r.uniform(0, 2 * M_PI);
+      w.high = r.uniform(0.1, 0.2);
+      w.low = r.chance(0.5) ? r.uniform(0.05, w.high) : 0;
+      w.pressure_hz = r.uniform(1, 3);
+      w.pressure_phase = r.uniform(0, 2 * M_PI);
+      pen.wobble(w);
+      walk(pen, r, g, 60, 3.0, 0.25);
+      pen.hold(0.5);
+      pen.wobble({});
+      break;
+    }
     case Family::leave_range:
       walk(pen, r, g, 65, 2.0, 0);
       g.event = pen.now();
@@ -393,13 +426,24 @@ std::span<const Family> all_families() {
   return kFamilies;
 }
 
+std::vector<PenSample> intended_only(const GestureInstance& gesture) {
+  std::vector<PenSample> out = gesture.samples;
+  for (PenSample& p : out) {
+    p.tilt_x = p.tilt_y = 0;
+    if (gesture.family != Family::unintended_walk) continue;
+    p.pressure = 0;
+    p.buttons = 0;
+  }
+  return out;
+}
+
 std::string_view family_name(Family f) {
   return kNames[static_cast<size_t>(f)];
 }
 
 std::optional<Family> parse_family(std::string_view name) {
   for (size_t k = 0; k < kNames.size(); ++k)
-    if (kNames[k] == name) return kFamilies[k];
+    if (kNames[k] == name) return Family(k);
   return std::nullopt;
 }
 

@@ -61,6 +61,15 @@ pm_status pm_figure_update(pm_figure* figure, double dt);
 pm_status pm_figure_joint_transforms(const pm_figure* figure, float* out, size_t capacity);
 pm_status pm_figure_get_state(const pm_figure* figure, pm_figure_state* out);
 
+/* The pen mode (DESIGN §7): relative, the default, moves the figure with the
+ * pen's motion; absolute sends it to the floor point under the pen's tip.
+ * The pen's barrel button toggles it too. */
+typedef enum pm_pen_mode { PM_PEN_RELATIVE = 0, PM_PEN_ABSOLUTE = 1 } pm_pen_mode;
+pm_status pm_figure_set_pen_mode(pm_figure* figure, pm_pen_mode mode);
+/* 1: ignore the small tilt and light pressure new users make unawares (the
+ * intent filter); 0: off. The package's config `intent_filter` by default. */
+pm_status pm_figure_set_intent_filter(pm_figure* figure, int32_t on);
+
 #ifdef __cplusplus
 }
 #endif

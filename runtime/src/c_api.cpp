@@ -150,4 +150,17 @@ pm_status pm_figure_get_state(const pm_figure* figure, pm_figure_state* out) {
   return PM_OK;
 }
 
+pm_status pm_figure_set_pen_mode(pm_figure* figure, pm_pen_mode mode) {
+  if (!figure || (mode != PM_PEN_RELATIVE && mode != PM_PEN_ABSOLUTE)) return PM_INVALID_ARGUMENT;
+  figure->figure.set_pen_mode(mode == PM_PEN_ABSOLUTE ? penmime::PenMode::absolute
+                                                      : penmime::PenMode::relative);
+  return PM_OK;
+}
+
+pm_status pm_figure_set_intent_filter(pm_figure* figure, int32_t on) {
+  if (!figure || (on != 0 && on != 1)) return PM_INVALID_ARGUMENT;
+  figure->figure.set_intent_filter(on == 1);
+  return PM_OK;
+}
+
 }  // extern "C"

@@ -88,6 +88,9 @@ std::string config_range_problem(const InterfaceConfigField& field, double value
     std::snprintf(text, sizeof text, "%g", v);
     return std::string(text);
   };
+  if (field.is_switch)
+    return std::string(field.name) + ": " + number(value) + " is neither " + number(field.min) +
+           " (off) nor " + number(field.max) + " (on)";
   return std::string(field.name) + ": " + number(value) + " is outside " + number(field.min) +
          " to " + number(field.max);
 }

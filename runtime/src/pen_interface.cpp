@@ -71,6 +71,11 @@ void PenInterface::set_mode(PenMode mode) {
   intent_.shows_target = intent_.steering = false;
 }
 
+void PenInterface::set_intent_filter(bool on) {
+  config_.intent_filter = on ? 1 : 0;
+  intent_filter_ = {};  // its gates start closed
+}
+
 void PenInterface::push(std::span<const PenSample> samples) {
   for (const PenSample& s : samples) {
     if (!finite(s)) {
@@ -162,7 +167,7 @@ void PenInterface::tick(const PenSample& pen, const CharacterFrame& figure, Modu
 
   ParameterValues& p = out.parameters;
   set_lean(pen, figure.yaw, p);
-  p[int(Parameter::duck)] = config_.duck_gain * std::max(0.0f, out.pressure_slow);
+  p[int(Parameter::duck)] = duck(out.pressure_slow);
   p[int(Parameter::speed)] = config_.speed_gain * out.pen_speed;
 
   if (out.jump) p[int(Parameter::height)] = out.jump_height;
@@ -188,10 +193,6 @@ bool PenInterface::barrel_pressed(const PenSample& pen) {
   return pressed;
 }
 
-// Absolute mode: the tip down (its switch, or pressure) draws the trail the
-// figure follows to its goal; hovering shows the floor point and moves
-// nothing. Pressure is the tip here, so it neither ducks nor jumps; tilt
-// still leans, as in relative mode.
 // The position and pressure filters, one tick on. A stroke starts at rest:
 // re-entering range or a gap carries no motion over. Returns the pressure
 // (0 out of range).
@@ -211,14 +212,21 @@ float PenInterface::step_filters(const PenSample& pen) {
 }
 
 // Pen tilt as a lean of the figure: toward its facing bends, sideways tilts.
-void PenInterface::set_lean(const PenSample& pen, float figure_yaw, ParameterValues& p) const {
-  const Eigen::Vector2f lean(-pen.tilt_x, -pen.tilt_y);  // world (x, z), degrees
+void PenInterface::set_lean(const PenSample& pen, float figure_yaw, ParameterValues& p) {
+  Eigen::Vector2f tilt(pen.tilt_x, pen.tilt_y);
+  if (config_.intent_filter != 0)
+    tilt = intent_filter_.tilt(pen.in_range ? tilt : Eigen::Vector2f::Zero(), float(kTick));
+  const Eigen::Vector2f lean = -tilt;  // world (x, z), degrees
   const Eigen::Vector2f facing(std::sin(figure_yaw), std::cos(figure_yaw));
   const Eigen::Vector2f right(-std::cos(figure_yaw), std::sin(figure_yaw));
   p[int(Parameter::tilt)] = pen.in_range ? config_.tilt_gain * lean.dot(right) : 0.0f;
   p[int(Parameter::bend_stretch)] = pen.in_range ? config_.tilt_gain * lean.dot(facing) : 0.0f;
 }
 
+// Absolute mode: the tip down (its switch, or pressure) draws the trail the
+// figure follows to its goal; hovering shows the floor point and moves
+// nothing. Pressure is the tip here, so it neither ducks nor jumps; tilt
+// still leans, as in relative mode.
 void PenInterface::absolute_tick(const PenSample& pen, const CharacterFrame& figure,
                                  ModuleKind current) {
   PenIntent& out = intent_;
@@ -251,6 +259,13 @@ void PenInterface::absolute_tick(const PenSample& pen, const CharacterFrame& fig
   p[int(Parameter::duck)] = 0;
   p[int(Parameter::speed)] = c.speed;
   p[int(Parameter::angle)] = c.angle;
+}
+
+// The pelvis drop the slow pressure asks for (m).
+float PenInterface::duck(float pressure_slow) {
+  const float pressure = std::max(0.0f, pressure_slow);
+  if (config_.intent_filter == 0) return config_.duck_gain * pressure;
+  return config_.duck_gain * intent_filter_.duck_pressure(pressure, float(kTick));
 }
 
 // The pen's speed over the last kStopTicks (mm/s): it falls to nothing
@@ -286,6 +301,7 @@ bool PenInterface::released_jump(float pressure) {
   if (down) return false;
   const bool quick = clock_ - press_start_ <= config_.jump_max_press;
   if (!quick || press_high_pass_ <= config_.jump_threshold) return false;
+  if (config_.intent_filter != 0 && !IntentFilter::deliberate_press(press_peak_)) return false;
   intent_.jump_height = config_.jump_gain * press_peak_;
   return true;
 }

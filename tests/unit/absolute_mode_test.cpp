@@ -441,6 +441,8 @@ TEST_F(AbsoluteMode, PenmimeRunTakesTheModeAndTheFloorMapping) {
       EXPECT_GT(off, 0.3) << "relative mode has its own way";
   }
   test::expect_refused(test::run_penmime("run " + common + "x.jsonl --mode sideways"), "--mode");
+  test::expect_refused(test::run_penmime("run " + common + "x.jsonl --intent-filter maybe"),
+                       "--intent-filter");
 }
 
 }  // namespace

@@ -295,7 +295,9 @@ TEST_F(MotionSetCommands, BadRequestsChangeNothing) {
       {"set config " + in_quotes(set) + " speed_gian 1",
        "penmime: 'speed_gian' is no config key (keys: filter_alpha, responsive_alpha, speed_gain, "
        "move_threshold, jump_threshold, jump_gain, duck_gain, tilt_gain, turn_angle_threshold, "
-       "turn_gain, jump_max_press, turn_flick_distance, turn_flick_window)"},
+       "turn_gain, jump_max_press, turn_flick_distance, turn_flick_window, intent_filter)"},
+      {"set config " + in_quotes(set) + " intent_filter 0.5",
+       "penmime: config intent_filter: 0.5 is neither 0 (off) nor 1 (on)"},
       {"set mark " + in_quotes(set) + " --example walk --keyframes right_down:1,left_down:x",
        "penmime: --keyframes: 'left_down:x' is not KIND:FRAME (kinds: left_down, left_up, "
        "right_down, right_up, takeoff, landing)"},

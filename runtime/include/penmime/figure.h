@@ -37,6 +37,9 @@ class Figure {
   void place(const CharacterFrame& frame) { engine_.place(frame); }
   // Relative or absolute pen mode (DESIGN §7); the barrel button toggles it.
   void set_pen_mode(PenMode mode) { pen_.set_mode(mode); }
+  // Ignore the small tilt and light pressure new users make unawares
+  // (intent_filter.h), or not; the set's config intent_filter by default.
+  void set_intent_filter(bool on) { pen_.set_intent_filter(on); }
 
   const Pose& pose() const { return engine_.local_pose(); }
   std::span<const Eigen::Affine3f> world_transforms() const { return engine_.world_transforms(); }

@@ -183,6 +183,9 @@ struct InterfaceConfig {
   // followed within turn_flick_window seconds by a sideways one.
   float turn_flick_distance = 15.0f;
   float turn_flick_window = 0.6f;
+  // 1: ignore the small tilt and light pressure new users make unawares
+  // (intent_filter.h); 0: off, as the paper.
+  float intent_filter = 0;
 };
 
 struct InterfaceConfigField {
@@ -191,10 +194,12 @@ struct InterfaceConfigField {
   // The values it may take: beyond them the filters diverge or the figure's
   // parameters leave any range the examples could cover.
   float min, max;
+  bool is_switch = false;  // only min (off) or max (on)
   // Compared as the float the field holds: 0.001 is the documented minimum
   // of a field whose min is 0.001f (a little above the double 0.001).
   bool allows(double v) const {
     const float f = static_cast<float>(v);
+    if (is_switch) return f == min || f == max;
     return f >= min && f <= max;  // false for NaN
   }
 };
@@ -214,6 +219,7 @@ inline constexpr InterfaceConfigField kInterfaceConfigFields[] = {
     {"jump_max_press", &InterfaceConfig::jump_max_press, 0.05f, 5},
     {"turn_flick_distance", &InterfaceConfig::turn_flick_distance, 0, 100},
     {"turn_flick_window", &InterfaceConfig::turn_flick_window, 0, 5},
+    {"intent_filter", &InterfaceConfig::intent_filter, 0, 1, true},
 };
 // "name: v is outside min to max", for a value a field does not allow.
 std::string config_range_problem(const InterfaceConfigField& field, double value);

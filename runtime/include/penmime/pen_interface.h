@@ -11,6 +11,7 @@
 #include <span>
 
 #include "penmime/character_frame.h"
+#include "penmime/intent_filter.h"
 #include "penmime/motion_set.h"
 #include "penmime/pen_filter.h"
 #include "penmime/pen_sample.h"
@@ -69,6 +70,8 @@ class PenInterface {
   // Relative or absolute (DESIGN §7); the pen's barrel button toggles it too.
   void set_mode(PenMode mode);
   PenMode mode() const { return mode_; }
+  // The intent filter (config intent_filter): on for new users.
+  void set_intent_filter(bool on);
 
   const PenIntent& intent() const { return intent_; }
   const PenInputCounts& counts() const { return counts_; }
@@ -79,7 +82,8 @@ class PenInterface {
   bool barrel_pressed(const PenSample& pen);
   void absolute_tick(const PenSample& pen, const CharacterFrame& figure, ModuleKind current);
   float step_filters(const PenSample& pen);
-  void set_lean(const PenSample& pen, float figure_yaw, ParameterValues& p) const;
+  void set_lean(const PenSample& pen, float figure_yaw, ParameterValues& p);
+  float duck(float pressure_slow);
   PenSample pen_at(double t) const;
   bool released_jump(float pressure);
   float recent_speed(const PenSample& pen);
@@ -90,6 +94,7 @@ class PenInterface {
 
   InterfaceConfig config_;
   PenFilter x_, y_, pressure_slow_, pressure_fast_;
+  IntentFilter intent_filter_;  // used when config_.intent_filter is on
   // Accepted samples not yet passed by the clock, oldest first (a ring: no allocation).
   static constexpr int kRing = 256;
   std::array<PenSample, kRing> ring_{};

@@ -46,10 +46,13 @@ struct GestureOutcome {
   std::string failure;   // what the figure did wrong
   double latency = NAN;  // s from the pen event to the family's reaction (NAN: none measured)
   double height = NAN;   // a standing jump's: the pelvis's highest rise above rest, m
+  // unintended_walk: the most the trunk leaned (degrees) and the pelvis
+  // dropped (m) beyond the same walk with the pen upright and hovering.
+  double lean = NAN, drop = NAN;
 };
 
-// Replays the gesture on `set` (and, for a lean, the same trace with the pen
-// upright) and judges what the figure did.
+// Replays the gesture on `set` (and, for a lean or unintended input, the same
+// trace without them: intended_only) and judges what the figure did.
 GestureOutcome judge_gesture(const MotionSet& set, const GestureInstance& gesture);
 
 struct FamilyReport {

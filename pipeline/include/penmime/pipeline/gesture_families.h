@@ -40,8 +40,13 @@ enum class Family : uint8_t {
   held_stretch,
   lean_walk,
   leave_range,
+  // Not a gesture but its absence (issue 23): a walk with the small tilt and
+  // light pressure new users make unawares, which the intent filter
+  // (intent_filter.h) ignores. Run by name, not among all_families().
+  unintended_walk,
 };
 
+// The paper's gestures, each of which a set should do.
 std::span<const Family> all_families();
 std::string_view family_name(Family f);
 std::optional<Family> parse_family(std::string_view name);
@@ -62,6 +67,10 @@ struct GestureInstance {
   float pen_speed = 0;              // mm/s of the stroke's cruise
   float tilt = 0;                   // lean_walk: the pen's tilt_x held, degrees
 };
+
+// The trace with the pen upright (lean_walk) and, for unintended_walk,
+// hovering with no pressure: what the figure should do if it ignores them.
+std::vector<PenSample> intended_only(const GestureInstance& gesture);
 
 GestureInstance make_gesture(Family family, uint64_t seed, int index);
 

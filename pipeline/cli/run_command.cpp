@@ -26,6 +26,16 @@ double rounded(double v, double scale = 1e4) {
   return std::round(v * scale) / scale;
 }
 
+// Absolute mode's floor points (world x, z): under the pen while it is in
+// range, and the goal the figure is on its way to; null when there is none.
+nlohmann::ordered_json absolute_fields(const PenIntent& pen) {
+  const auto point = [](bool shown, const Eigen::Vector2f& p) {
+    return shown ? nlohmann::ordered_json{rounded(p.x()), rounded(p.y())}
+                 : nlohmann::ordered_json(nullptr);
+  };
+  return {{"target", point(pen.shows_target, pen.target)}, {"goal", point(pen.steering, pen.goal)}};
+}
+
 nlohmann::ordered_json frame_line(const Figure& f) {
   using nlohmann::ordered_json;
   const Eigen::Vector3f root = f.root_position();
@@ -41,6 +51,7 @@ nlohmann::ordered_json frame_line(const Figure& f) {
                        {"yaw", rounded(f.character_frame().yaw * 180.0 / M_PI, 1e3)},
                        {"params", params},
                        {"contacts", {{"left", contacts[0]}, {"right", contacts[1]}}}};
+  if (f.pen().mode == PenMode::absolute) line["absolute"] = absolute_fields(f.pen());
   return line;
 }
 

@@ -435,10 +435,15 @@ TEST_F(AbsoluteMode, PenmimeRunTakesTheModeAndTheFloorMapping) {
     const nlohmann::json end = last_frame(log);
     // The corridor ends at (0, 7) m on the floor (make_traces.py).
     const double off = std::hypot(end["root"][0].get<double>(), end["root"][2].get<double>() - 7);
-    if (std::string(mode) == "absolute")
+    if (std::string(mode) == "absolute") {
       EXPECT_LT(off, 0.3) << "absolute mode ends where the stroke did";
-    else
+      // The goal reached, the pen out of range after the trace: no target shown.
+      ASSERT_TRUE(end.contains("absolute")) << end.dump();
+      EXPECT_TRUE(end["absolute"]["target"].is_null()) << end.dump();
+    } else {
       EXPECT_GT(off, 0.3) << "relative mode has its own way";
+      EXPECT_FALSE(end.contains("absolute")) << "relative lines are as before";
+    }
   }
   test::expect_refused(test::run_penmime("run " + common + "x.jsonl --mode sideways"), "--mode");
   test::expect_refused(test::run_penmime("run " + common + "x.jsonl --intent-filter maybe"),

@@ -4,23 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "frame_axis.h"
 #include "panels.h"
 
 namespace penmime::editor {
 namespace {
 
 constexpr float kLabelWidth = 80, kSpanRow = 20, kFootRow = 14, kKeyRow = 26;
-
-// Frame <-> screen x over the canvas.
-struct FrameAxis {
-  float x0, width;
-  int frame_count;
-  float x(double frame) const { return x0 + float(frame / std::max(frame_count - 1, 1)) * width; }
-  double frame(float screen_x) const {
-    return std::clamp(double(screen_x - x0) / width * (frame_count - 1), 0.0,
-                      double(frame_count - 1));
-  }
-};
 
 const char* short_name(KeyframeKind kind) {
   switch (kind) {

@@ -369,7 +369,8 @@ int run_editor(const AppOptions& options) {
     register_layout_settings(state.panel_layout);  // before the first frame reads the ini file
     // Without a trace a screenshot plays the first example, as before the preview.
     if (options.pen) {
-      start_replay(state, std::move(trace.samples));
+      state.preview.preview.set_performance(std::move(trace.samples));
+      replay_from(state, 0);
     } else if (options.screenshot) {
       set_preview(state, false);
       state.playing = true;

@@ -41,10 +41,17 @@ void source_status(EditorState& state) {
       }
       break;
     case PenSource::replay:
-      ImGui::Text("replay %.1f / %.1f s%s", std::min(p.replay_elapsed, p.replay.duration()),
-                  p.replay.duration(), p.replay.finished() ? " (done)" : "");
+      ImGui::Text("replay %.2f s%s", p.replay_elapsed, p.replay_held ? " (held)" : "");
       break;
   }
+}
+
+// The trim as the status line says it: "0.50-2.00 s".
+std::string trim_text(const FrameRange& trim) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f-%.2f s", trim.first / kPerformanceFps,
+                trim.last / kPerformanceFps);
+  return text;
 }
 
 // `path` as the user typed it, with a refusal in the status line when empty.
@@ -62,13 +69,14 @@ void export_motion(EditorState& state) {
   try {
     if (ext != ".bvh" && ext != ".glb")
       throw std::runtime_error("expected a .bvh or .glb file name");
-    const Clip motion = performance_motion(*p.preview.motion_set(), p.preview.performance(), 60);
+    const Clip motion =
+        performance_motion(*p.preview.motion_set(), p.preview.performance(), p.preview.trim());
     if (ext == ".bvh")
       write_bvh(motion, path);  // to a temporary name, then renamed
     else
       write_glb(motion, path);
-    state.status =
-        "wrote " + path + " (" + std::to_string(motion.frame_count) + " frames at 60 fps)";
+    state.status = "wrote " + path + " (" + trim_text(p.preview.trim()) + ": " +
+                   std::to_string(motion.frame_count) + " frames at 60 fps)";
   } catch (const std::exception& e) {
     state.status = "export motion: " + path + ": " + e.what();
   }
@@ -78,9 +86,10 @@ void export_trace(EditorState& state) {
   PreviewState& p = state.preview;
   if (!export_path(state, p.trace_path, "save trace")) return;
   try {
-    write_file_atomically(p.trace_path, format_pen_trace(p.preview.performance()));
-    state.status = "wrote " + std::string(p.trace_path) + " (" +
-                   std::to_string(p.preview.performance().size()) + " samples)";
+    const std::vector<PenSample> trace = trim_trace(p.preview.performance(), p.preview.trim());
+    write_file_atomically(p.trace_path, format_pen_trace(trace));
+    state.status = "wrote " + std::string(p.trace_path) + " (" + trim_text(p.preview.trim()) +
+                   ": " + std::to_string(trace.size()) + " samples)";
   } catch (const std::exception& e) {
     state.status = std::string("save trace: ") + e.what();
   }
@@ -94,7 +103,7 @@ void load_trace(EditorState& state) {
     return;
   }
   p.preview.set_performance(trace.samples);
-  start_replay(state, trace.samples);
+  replay_from(state, 0);
   state.status = "replaying " + std::string(p.trace_path);
 }
 
@@ -117,7 +126,7 @@ void recording(EditorState& state) {
   ImGui::SameLine();
   const bool have = !preview.performance().empty();
   ImGui::BeginDisabled(!have);
-  if (ImGui::Button("Replay")) start_replay(state, preview.performance());
+  if (ImGui::Button("Replay")) replay_from(state, preview.trim().first);
   name_item(state.widgets, "Pen/Replay");
   ImGui::EndDisabled();
   ImGui::SameLine();
@@ -125,8 +134,7 @@ void recording(EditorState& state) {
   name_item(state.widgets, "Pen/Restart");
   if (have) {
     ImGui::SameLine();
-    const double length = preview.performance().back().t;
-    ImGui::TextDisabled("%.1f s", length);
+    ImGui::TextDisabled("%.1f s", preview.performance_frames() / kPerformanceFps);
   }
   ImGui::SetNextItemWidth(-90);
   ImGui::InputText("##motion", p.motion_path, sizeof p.motion_path);

@@ -10,6 +10,10 @@
 namespace penmime::editor {
 namespace {
 
+// A playhead summed from steps of 1/60 s lands a rounding error off a frame:
+// within this, it is on it.
+constexpr double kFrameSlack = 1e-6;
+
 // The first connected gamepad (GLFW's mapping database knows its axes), or -1.
 int first_gamepad() {
   for (int id = GLFW_JOYSTICK_1; id <= GLFW_JOYSTICK_LAST; ++id)
@@ -46,6 +50,20 @@ float figure_height(const Figure* figure) {
   return std::clamp(hi - lo, 0.3f, 20.0f);
 }
 
+// The playhead moves on by `dt` and the figure is stepped to its frame; past
+// the trim it stops there.
+void advance_replay(PreviewState& p, double dt) {
+  const FrameRange trim = p.preview.trim();
+  if (!p.replay_held) p.replay_elapsed += dt;
+  if (replay_frame(p) > trim.last + kFrameSlack) {
+    p.replay_elapsed = trim.last / kPerformanceFps;
+    p.replay_held = true;
+  }
+  const std::span<const PenSample> fed =
+      p.preview.seek(int(std::floor(replay_frame(p) + kFrameSlack)));
+  if (!fed.empty()) p.pen = fed.back();
+}
+
 }  // namespace
 
 void set_preview(EditorState& state, bool active) {
@@ -72,16 +90,20 @@ void choose_source(EditorState& state, PenSource source) {
   p.source = source;
   if (source == PenSource::tablet && !p.tablet) p.tablet = std::make_unique<TabletSource>();
   if (source != PenSource::tablet) p.tablet.reset();  // frees the device for other programs
-  if (source == PenSource::replay) start_replay(state, p.preview.performance());
+  if (source == PenSource::replay) replay_from(state, p.preview.trim().first);
 }
 
-void start_replay(EditorState& state, std::vector<PenSample> samples) {
+void replay_from(EditorState& state, int frame) {
   PreviewState& p = state.preview;
   p.source = PenSource::replay;
   p.tablet.reset();
-  p.replay = TraceReplay(std::move(samples));
-  p.replay_elapsed = 0;
-  p.preview.restart();
+  p.replay_elapsed = frame / kPerformanceFps;
+  p.replay_held = false;
+  p.preview.seek(frame);
+}
+
+double replay_frame(const PreviewState& p) {
+  return p.replay_elapsed * kPerformanceFps;
 }
 
 void advance_preview(EditorState& state, double dt, double now) {
@@ -103,11 +125,11 @@ void advance_preview(EditorState& state, double dt, double now) {
       if (p.tablet) p.tablet->drain(p.fresh);
       break;
     case PenSource::replay:
-      p.replay_elapsed += dt;
-      for (const PenSample& s : p.replay.take(p.replay_elapsed)) p.fresh.push_back(s);
+      advance_replay(p, dt);
       break;
   }
   p.mouse_input = MouseInput{p.mouse_input.left, p.mouse_input.middle, p.mouse_input.right};
+  if (p.source == PenSource::replay) return;  // it stepped the figure frame by frame
   if (!p.fresh.empty()) p.pen = p.fresh.back();
   p.preview.update(dt, p.fresh);
 }

@@ -11,8 +11,10 @@ namespace penmime::editor {
 void set_preview(EditorState& state, bool active);
 // Chooses where pen samples come from; a replay starts the figure again.
 void choose_source(EditorState& state, PenSource source);
-// Replays `samples` (a trace, times from any origin) from a fresh figure.
-void start_replay(EditorState& state, std::vector<PenSample> samples);
+// Replays the performance from `frame` (of kPerformanceFps) on.
+void replay_from(EditorState& state, int frame);
+// The replay's playhead in frames of the performance.
+double replay_frame(const PreviewState& p);
 // Advances the preview by `dt` seconds; `now` is the pen clock (seconds).
 void advance_preview(EditorState& state, double dt, double now);
 

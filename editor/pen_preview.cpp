@@ -22,8 +22,14 @@ std::span<const PenSample> TraceReplay::take(double elapsed) {
   return std::span(samples_).subspan(first, next_ - first);
 }
 
-double TraceReplay::duration() const {
-  return samples_.empty() ? 0 : samples_.back().t - samples_.front().t;
+int performance_frames(std::span<const PenSample> samples) {
+  const double duration = samples.empty() ? 0 : samples.back().t - samples.front().t;
+  return std::max(1, int(std::ceil((duration + kSettleTime) * kPerformanceFps)));
+}
+
+void PerformanceStepper::step(Figure& figure) {
+  ++frame_;
+  figure.update(1 / kPerformanceFps, replay_.take(frame_ / kPerformanceFps));
 }
 
 bool PenPreview::sync(Document& document) {
@@ -54,10 +60,12 @@ void PenPreview::restart() {
   weight_history_.clear();
   for (const Module& m : set_->modules) weight_history_.emplace_back(m.examples.size(), History{});
   next_history_time_ = 0;
+  stepper_.reset();
 }
 
 void PenPreview::update(double dt, std::span<const PenSample> samples) {
   if (!figure_) return;
+  stepper_.reset();
   figure_->update(dt, samples);
   if (recording_) performance_.insert(performance_.end(), samples.begin(), samples.end());
   record_history();
@@ -65,6 +73,7 @@ void PenPreview::update(double dt, std::span<const PenSample> samples) {
 
 void PenPreview::drive(double dt, ModuleKind module, const ParameterValues& parameters) {
   if (!figure_) return;
+  stepper_.reset();
   figure_->drive(dt, module, parameters);
   record_history();
 }
@@ -95,32 +104,75 @@ std::span<const History> PenPreview::weight_history(ModuleKind kind) const {
 }
 
 void PenPreview::start_recording() {
-  performance_.clear();
+  set_performance({});
   recording_ = true;
 }
 
 void PenPreview::stop_recording() {
   recording_ = false;
   // A trace starts at 0 (as `penmime tablet record` writes them).
-  const double t0 = performance_.empty() ? 0 : performance_.front().t;
-  for (PenSample& s : performance_) s.t -= t0;
+  std::vector<PenSample> samples = std::move(performance_);
+  const double t0 = samples.empty() ? 0 : samples.front().t;
+  for (PenSample& s : samples) s.t -= t0;
+  set_performance(std::move(samples));
 }
 
-Clip performance_motion(const MotionSet& set, std::span<const PenSample> samples, double fps) {
+void PenPreview::set_performance(std::vector<PenSample> samples) {
+  performance_ = std::move(samples);
+  trim_ = {0, performance_frames()};
+  stepper_.reset();
+}
+
+void PenPreview::set_trim(FrameRange range) {
+  const int end = performance_frames();
+  trim_.first = std::clamp(range.first, 0, end - 1);
+  trim_.last = std::clamp(range.last, trim_.first + 1, end);
+}
+
+std::span<const PenSample> PenPreview::seek(int frame) {
+  if (!figure_) return {};
+  frame = std::clamp(frame, 0, performance_frames());
+  if (!stepper_ || stepper_->frame() > frame) {
+    restart();
+    stepper_.emplace(performance_);
+  }
+  const size_t from = stepper_->samples_taken();
+  while (stepper_->frame() < frame) {
+    stepper_->step(*figure_);
+    record_history();
+  }
+  return std::span(performance_).subspan(from, stepper_->samples_taken() - from);
+}
+
+Clip performance_motion(const MotionSet& set, std::span<const PenSample> samples,
+                        FrameRange range) {
   Figure figure(set);
-  const double dt = 1 / fps;
-  TraceReplay replay(std::vector<PenSample>(samples.begin(), samples.end()));
-  const int frames = std::max(1, int(std::ceil((replay.duration() + kSettleTime) * fps)));
+  PerformanceStepper stepper(samples);
+  while (stepper.frame() < range.first) stepper.step(figure);
   Clip motion;
   motion.name = "penmime-editor performance";
   motion.skeleton = set.skeleton;
-  motion.frame_time = dt;
-  motion.allocate(frames, false);
-  for (int k = 0; k < frames; ++k) {
-    figure.update(dt, replay.take((k + 1) * dt));
+  motion.frame_time = 1 / kPerformanceFps;
+  motion.allocate(std::max(1, range.last - range.first + 1), false);
+  for (int k = 0; k < motion.frame_count; ++k) {
+    if (k > 0) stepper.step(figure);
     record_frame(figure, motion, k);
   }
   return motion;
+}
+
+std::vector<PenSample> trim_trace(std::span<const PenSample> samples, FrameRange range) {
+  std::vector<PenSample> out;
+  if (samples.empty()) return out;
+  // A sample stamped on the first or last frame is in, however its time rounded.
+  constexpr double kSlack = 1e-9;
+  const double t0 = samples.front().t, first = range.first / kPerformanceFps - kSlack,
+               last = range.last / kPerformanceFps + kSlack;
+  for (const PenSample& s : samples)
+    if (s.t - t0 >= first && s.t - t0 <= last) out.push_back(s);
+  const double shift = out.empty() ? 0 : out.front().t;
+  for (PenSample& s : out) s.t -= shift;
+  return out;
 }
 
 }  // namespace penmime::editor

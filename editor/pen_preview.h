@@ -5,6 +5,7 @@
 // performance. No window or widget code: tests run it without a display.
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -34,12 +35,41 @@ class TraceReplay {
   explicit TraceReplay(std::vector<PenSample> samples) : samples_(std::move(samples)) {}
   // The samples at or before `elapsed` seconds since the replay started.
   std::span<const PenSample> take(double elapsed);
-  bool finished() const { return next_ == samples_.size(); }
-  double duration() const;
+  size_t taken() const { return next_; }  // how many samples were handed over
 
  private:
   std::vector<PenSample> samples_;
   size_t next_ = 0;
+};
+
+// Performance time counts frames of kPerformanceFps: the exported motion, the
+// scrubbed preview and the trim markers step the figure alike, so the pose at
+// a frame is the same in all three.
+inline constexpr double kPerformanceFps = 60;
+
+// Frames of a performance, first and last included; frame k is the figure
+// after k steps from a fresh one.
+struct FrameRange {
+  int first = 0, last = 0;
+};
+
+// The frames of the motion `samples` make: theirs and the second after them
+// in which the figure comes to rest.
+int performance_frames(std::span<const PenSample> samples);
+
+// A figure replaying a performance at fixed steps of 1 / kPerformanceFps.
+class PerformanceStepper {
+ public:
+  explicit PerformanceStepper(std::span<const PenSample> samples)
+      : replay_(std::vector<PenSample>(samples.begin(), samples.end())) {}
+  // Advances `figure` by one frame with the samples due in it.
+  void step(Figure& figure);
+  int frame() const { return frame_; }
+  size_t samples_taken() const { return replay_.taken(); }
+
+ private:
+  TraceReplay replay_;
+  int frame_ = 0;
 };
 
 class PenPreview {
@@ -71,7 +101,17 @@ class PenPreview {
   bool recording() const { return recording_; }
   // The last recording, times from 0 at its first sample.
   const std::vector<PenSample>& performance() const { return performance_; }
-  void set_performance(std::vector<PenSample> samples) { performance_ = std::move(samples); }
+  // A new performance, untrimmed.
+  void set_performance(std::vector<PenSample> samples);
+  int performance_frames() const { return penmime::editor::performance_frames(performance_); }
+  // The part of the performance exported and looped.
+  const FrameRange& trim() const { return trim_; }
+  // Clamped into the performance, at least one frame long.
+  void set_trim(FrameRange range);
+  // Shows the figure at `frame` of the performance: stepped on from the last
+  // seek when that is earlier, re-simulated from the start otherwise (the
+  // runtime is deterministic). Returns the samples it fed the figure.
+  std::span<const PenSample> seek(int frame);
 
  private:
   void sample_history();
@@ -86,12 +126,21 @@ class PenPreview {
   double next_history_time_ = 0;
   bool recording_ = false;
   std::vector<PenSample> performance_;
+  FrameRange trim_;
+  std::optional<PerformanceStepper> stepper_;  // of the last seek, while the figure is its own
 };
 
-// The motion a figure makes under `samples` replayed at `fps` from the
-// origin, and one more second to come to rest: what `penmime run -o` writes
-// for the same trace. Local transforms come from the figure's world ones, so
-// the clip is exactly what the figure showed.
-Clip performance_motion(const MotionSet& set, std::span<const PenSample> samples, double fps);
+// The motion a figure makes under `samples` replayed from the origin, as
+// frames `range` of it at kPerformanceFps. The figure runs from the
+// performance's start, so the first frame is the pose the performance had at
+// range.first; frames 1 to performance_frames are what `penmime run -o`
+// writes for the same trace (frame 0 is the figure before the first step).
+// Local transforms come from the figure's world ones, so the clip is exactly
+// what the figure showed.
+Clip performance_motion(const MotionSet& set, std::span<const PenSample> samples, FrameRange range);
+
+// The samples of `samples` within frames `range`, times from 0 at the first
+// of them: the trimmed performance as a trace.
+std::vector<PenSample> trim_trace(std::span<const PenSample> samples, FrameRange range);
 
 }  // namespace penmime::editor

@@ -32,8 +32,10 @@ struct PreviewState {
   GamepadPen gamepad;
   std::string gamepad_name;              // of the gamepad in use, "" when none is connected
   std::unique_ptr<TabletSource> tablet;  // opened when chosen
-  TraceReplay replay;
+  // The replay's playhead, seconds into the performance; held, it stays
+  // where the track was scrubbed to or where a replay without loop ended.
   double replay_elapsed = 0;
+  bool replay_held = false;
   std::vector<PenSample> fresh;  // the samples of this frame
   PenSample pen;                 // the latest sample, for the gizmos
   std::optional<PlotDrive> plot_drive;

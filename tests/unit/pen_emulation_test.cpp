@@ -172,7 +172,7 @@ TEST_F(StudioFigure, PerformanceMotionCoversTheTraceAndComesToRest) {
   GamepadPen pen;
   std::vector<PenSample> samples;
   for (int k = 0; k < 120; ++k) samples.push_back(pen.update(k * kFrame, kFrame, {.left_y = -1}));
-  const Clip motion = performance_motion(*package_.set, samples, 60);
+  const Clip motion = performance_motion(*package_.set, samples, {0, performance_frames(samples)});
   // 2 s of samples (119 frames apart) plus the second that settles the figure.
   EXPECT_NEAR(motion.frame_count, 179, 1);
   EXPECT_EQ(motion.joint_count(), package_.set->skeleton.joint_count());
@@ -246,16 +246,54 @@ TEST(PenPreviewSync, TheStudioSetStandsReadyAndFollowsEdits) {
   EXPECT_DOUBLE_EQ(preview.performance().front().t, 0) << "a recorded trace starts at 0";
 }
 
+// The trimmed export and the scrubbed preview step the figure alike: the
+// motion's frames are the poses seek shows, forward or back.
+TEST(PenPreviewSeek, TheScrubbedPoseIsTheExportedOne) {
+  if (!std::filesystem::exists(PENMIME_STUDIO_SET))
+    GTEST_SKIP() << "the studio set is not built: " PENMIME_STUDIO_SET;
+  Document document(PENMIME_STUDIO_SET);
+  PenPreview preview;
+  ASSERT_TRUE(preview.sync(document)) << preview.error();
+  std::vector<PenSample> stroke(120);
+  for (int k = 0; k < 120; ++k) {
+    stroke[k].t = k * kFrame;
+    stroke[k].in_range = true;
+    stroke[k].pressure = 0.5f;
+    stroke[k].y = -65 * static_cast<float>(stroke[k].t);  // walks forward
+  }
+  preview.set_performance(stroke);
+  EXPECT_EQ(preview.trim().last, performance_frames(stroke)) << "a new performance is whole";
+  preview.set_trim({30, 90});
+  const Clip motion =
+      performance_motion(*preview.motion_set(), preview.performance(), preview.trim());
+  ASSERT_EQ(motion.frame_count, 61);
+  const auto root = [&] { return preview.figure()->world_transforms()[0].translation(); };
+  preview.seek(90);
+  preview.seek(30);  // back: simulated again from the start
+  EXPECT_LT((root() - motion.translation(0, 0)).norm(), 1e-5f);
+  EXPECT_NEAR(preview.seek(60).size(), 30, 1) << "forward: 30 frames on, a sample each";
+  EXPECT_LT((root() - motion.translation(30, 0)).norm(), 1e-5f);
+  EXPECT_GT(motion.translation(60, 0).z(), motion.translation(0, 0).z() + 0.3f) << "it walked";
+  // The trace of the trim: the samples in 0.5..1.5 s, from 0.
+  const std::vector<PenSample> trace = trim_trace(stroke, preview.trim());
+  ASSERT_EQ(trace.size(), 61u);
+  EXPECT_DOUBLE_EQ(trace.front().t, 0);
+  EXPECT_NEAR(trace.back().t, 1.0, 1e-9);
+  EXPECT_FLOAT_EQ(trace.front().y, stroke[30].y);
+  preview.set_trim({500, 10});
+  EXPECT_EQ(preview.trim().first, performance_frames(stroke) - 1) << "clamped into the motion";
+  EXPECT_EQ(preview.trim().last, performance_frames(stroke));
+}
+
 TEST(TraceReplay, HandsOverSamplesAsTheClockPasses) {
   std::vector<PenSample> samples(10);
   for (int k = 0; k < 10; ++k) samples[k].t = 5 + 0.1 * k;
   TraceReplay replay(samples);
   EXPECT_EQ(replay.take(0.05).size(), 1u);
   EXPECT_EQ(replay.take(0.35).size(), 3u);
-  EXPECT_FALSE(replay.finished());
+  EXPECT_EQ(replay.taken(), 4u);
   EXPECT_EQ(replay.take(100).size(), 6u);
-  EXPECT_TRUE(replay.finished());
-  EXPECT_NEAR(replay.duration(), 0.9, 1e-12);
+  EXPECT_EQ(replay.taken(), samples.size());
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ add_executable(penmime-editor
   panel_export.cpp
   save_as_dialog.cpp
   panel_pen.cpp
+  performance_track.cpp
   pen_gizmos.cpp
   pen_input.cpp
   tablet_source.cpp

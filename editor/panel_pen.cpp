@@ -1,6 +1,6 @@
 // The pen preview panel: where the pen comes from and how it is doing, the
-// recording of a performance (record, replay, export the motion and the
-// trace), and the motion parameters over the last seconds.
+// recording of a performance (record, replay, trim, export the motion and
+// the trace), and the motion parameters over the last seconds.
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +13,7 @@
 #include "penmime/pipeline/bvh.h"
 #include "penmime/pipeline/file_write.h"
 #include "penmime/pipeline/gltf_writer.h"
+#include "performance_track.h"
 
 namespace penmime::editor {
 namespace {
@@ -41,7 +42,10 @@ void source_status(EditorState& state) {
       }
       break;
     case PenSource::replay:
-      ImGui::Text("replay %.2f s%s", p.replay_elapsed, p.replay_held ? " (held)" : "");
+      ImGui::Text("replay %.2f s%s", p.replay_elapsed,
+                  p.replay_held ? " (held)"
+                  : p.loop      ? " (loop)"
+                                : "");
       break;
   }
 }
@@ -132,10 +136,11 @@ void recording(EditorState& state) {
   ImGui::SameLine();
   if (ImGui::Button("Restart")) preview.restart();
   name_item(state.widgets, "Pen/Restart");
-  if (have) {
-    ImGui::SameLine();
-    ImGui::TextDisabled("%.1f s", preview.performance_frames() / kPerformanceFps);
-  }
+  ImGui::SameLine();
+  // Replay goes round the trim rather than stopping at its end.
+  ImGui::Checkbox("Loop", &p.loop);
+  name_item(state.widgets, "Pen/Loop");
+  if (have) performance_track(state);
   ImGui::SetNextItemWidth(-90);
   ImGui::InputText("##motion", p.motion_path, sizeof p.motion_path);
   name_item(state.widgets, "Pen/motion path");

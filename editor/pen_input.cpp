@@ -51,13 +51,17 @@ float figure_height(const Figure* figure) {
 }
 
 // The playhead moves on by `dt` and the figure is stepped to its frame; past
-// the trim it stops there.
+// the trim it wraps (loop) or stops there.
 void advance_replay(PreviewState& p, double dt) {
   const FrameRange trim = p.preview.trim();
   if (!p.replay_held) p.replay_elapsed += dt;
   if (replay_frame(p) > trim.last + kFrameSlack) {
-    p.replay_elapsed = trim.last / kPerformanceFps;
-    p.replay_held = true;
+    if (p.loop) {
+      p.replay_elapsed -= (trim.last - trim.first + 1) / kPerformanceFps;
+    } else {
+      p.replay_elapsed = trim.last / kPerformanceFps;
+      p.replay_held = true;
+    }
   }
   const std::span<const PenSample> fed =
       p.preview.seek(int(std::floor(replay_frame(p) + kFrameSlack)));
@@ -100,6 +104,11 @@ void replay_from(EditorState& state, int frame) {
   p.replay_elapsed = frame / kPerformanceFps;
   p.replay_held = false;
   p.preview.seek(frame);
+}
+
+void scrub_to(EditorState& state, int frame) {
+  replay_from(state, frame);
+  state.preview.replay_held = true;
 }
 
 double replay_frame(const PreviewState& p) {

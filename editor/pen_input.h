@@ -13,6 +13,8 @@ void set_preview(EditorState& state, bool active);
 void choose_source(EditorState& state, PenSource source);
 // Replays the performance from `frame` (of kPerformanceFps) on.
 void replay_from(EditorState& state, int frame);
+// Shows the performance held at `frame`: the track's playhead dragged there.
+void scrub_to(EditorState& state, int frame);
 // The replay's playhead in frames of the performance.
 double replay_frame(const PreviewState& p);
 // Advances the preview by `dt` seconds; `now` is the pen clock (seconds).

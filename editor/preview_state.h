@@ -36,6 +36,7 @@ struct PreviewState {
   // where the track was scrubbed to or where a replay without loop ended.
   double replay_elapsed = 0;
   bool replay_held = false;
+  bool loop = false;             // the replay wraps from the trim's last frame to its first
   std::vector<PenSample> fresh;  // the samples of this frame
   PenSample pen;                 // the latest sample, for the gizmos
   std::optional<PlotDrive> plot_drive;

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pen_input.h"
 #include "penmime/pipeline/file_write.h"
 
 namespace penmime::editor {
@@ -78,6 +79,19 @@ json plot_axes_report(const EditorState& state) {
   return out;
 }
 
+// The performance's track, in frames of kPerformanceFps: its length, the
+// trim, the replay's playhead and whether it holds or loops.
+json performance_report(const PreviewState& p) {
+  const FrameRange& trim = p.preview.trim();
+  return {{"fps", kPerformanceFps},
+          {"frames", p.preview.performance_frames()},
+          {"in", trim.first},
+          {"out", trim.last},
+          {"playhead", replay_frame(p)},
+          {"held", p.replay_held},
+          {"loop", p.loop}};
+}
+
 }  // namespace
 
 bool write_state_report(const std::string& path, EditorState& state, int frame) {
@@ -109,6 +123,7 @@ bool write_state_report(const std::string& path, EditorState& state, int frame) 
               {"import_module", import_module},
               {"recording", p.preview.recording()},
               {"performance_samples", p.preview.performance().size()},
+              {"performance", performance_report(p)},
               {"widgets", widgets}};
   // Which window has the mouse, for a script whose click went elsewhere.
   const ImGuiContext& g = *ImGui::GetCurrentContext();

@@ -130,6 +130,10 @@ if(PENMIME_EDITOR)
     PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite"
     PENMIME_STUDIO_CLIPS="${CMAKE_BINARY_DIR}/motionsets/studio-clips")
   add_dependencies(editor_click_forms_test penmime-editor studio_motion_set)
+  penmime_test(editor_click_track_test unit/editor_click_track_test.cpp)
+  target_compile_definitions(editor_click_track_test PRIVATE PENMIME_EDITOR_BIN="$<TARGET_FILE:penmime-editor>"
+    PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite")
+  add_dependencies(editor_click_track_test penmime-editor studio_motion_set)
   penmime_test(editor_click_history_test unit/editor_click_history_test.cpp)
   target_compile_definitions(editor_click_history_test PRIVATE PENMIME_EDITOR_BIN="$<TARGET_FILE:penmime-editor>"
     PENMIME_STUDIO_SET="${CMAKE_BINARY_DIR}/motionsets/studio.pmset.sqlite")

@@ -111,6 +111,18 @@ void load_trace(EditorState& state) {
   state.status = "replaying " + std::string(p.trace_path);
 }
 
+// The "Beginner" preset: the intent filter for new users.
+void beginner_box(EditorState& state) {
+  PenPreview& preview = state.preview.preview;
+  bool beginner = preview.beginner();
+  if (ImGui::Checkbox("Beginner", &beginner)) preview.set_beginner(beginner);
+  name_item(state.widgets, "Pen/Beginner");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "The intent filter: small tilts and light pressure are ignored,\n"
+        "and only a firm press jumps.");
+}
+
 void recording(EditorState& state) {
   PreviewState& p = state.preview;
   PenPreview& preview = p.preview;
@@ -216,6 +228,7 @@ void pen_panel(EditorState& state) {
   const float controls = std::clamp(room.x * 0.48f, 200.0f, 320.0f);
   ImGui::BeginChild("controls", ImVec2(controls, 0));
   source_status(state);
+  beginner_box(state);
   ImGui::Separator();
   recording(state);
   ImGui::EndChild();

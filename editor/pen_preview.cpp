@@ -43,6 +43,8 @@ bool PenPreview::sync(Document& document) {
   error_.clear();
   try {
     set_ = std::make_unique<MotionSet>(assemble_motion_set(document.set(), 0));
+    set_intent_filter_ = set_->config.intent_filter;
+    if (beginner_) set_->config.intent_filter = 1;
     restart();
     if (at) figure_->place(*at);
   } catch (const std::exception& e) {
@@ -51,6 +53,14 @@ bool PenPreview::sync(Document& document) {
     error_ = e.what();
   }
   return figure_ != nullptr;
+}
+
+void PenPreview::set_beginner(bool on) {
+  beginner_ = on;
+  if (!set_) return;
+  set_->config.intent_filter = on ? 1 : set_intent_filter_;
+  figure_->set_intent_filter(set_->config.intent_filter != 0);
+  stepper_.reset();  // a scrub re-simulates with it
 }
 
 void PenPreview::restart() {

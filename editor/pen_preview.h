@@ -89,6 +89,10 @@ class PenPreview {
 
   const Figure* figure() const { return figure_.get(); }
   const MotionSet* motion_set() const { return set_.get(); }
+  // The "Beginner" preset: the intent filter on (intent_filter.h) over the
+  // set's own config, for this figure, its scrubbing and its exports.
+  void set_beginner(bool on);
+  bool beginner() const { return beginner_; }
   const std::string& error() const { return error_; }
 
   // Per parameter (Parameter order).
@@ -119,6 +123,8 @@ class PenPreview {
 
   int revision_ = -1;
   std::unique_ptr<MotionSet> set_;
+  bool beginner_ = false;
+  float set_intent_filter_ = 0;  // the set's own config intent_filter
   std::unique_ptr<Figure> figure_;
   std::string error_;
   std::vector<History> parameter_history_;

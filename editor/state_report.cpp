@@ -122,6 +122,7 @@ bool write_state_report(const std::string& path, EditorState& state, int frame) 
               {"plot_axes", plot_axes_report(state)},
               {"import_module", import_module},
               {"recording", p.preview.recording()},
+              {"beginner", p.preview.beginner()},
               {"performance_samples", p.preview.performance().size()},
               {"performance", performance_report(p)},
               {"widgets", widgets}};

@@ -311,6 +311,36 @@ TEST_F(EditorClicks, AMouseStrokeInTheViewportWalksTheFigureAndRecords) {
             << r.at.at("walking")["figure"]["parameters"]["speed"] << " m/s\n";
 }
 
+TEST_F(EditorClicks, TheBeginnerBoxIgnoresALightPressThePlainPenDucksUnder) {
+  // Three wheel notches: the mouse pen touches at 0.15, a new user's light
+  // press; the left button held still in the viewport keeps it down.
+  at(5, {{"move", "Viewport/view"}});
+  at(6, {{"wheel", 3}});
+  drag(8, "Viewport/view", {0.5, 0.5}, {0.5, 0.5}, 90);
+  state(90, "plain");
+  click(105, "Pen/Beginner");
+  state(108, "ticked");
+  drag(110, "Viewport/view", {0.5, 0.5}, {0.5, 0.5}, 90);
+  state(192, "beginner");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.at.size(), 3u) << r.output;
+  const auto duck = [&](const std::string& report) {
+    return r.at.at(report)["figure"]["parameters"]["duck"].get<double>();
+  };
+  const auto root_height = [&](const std::string& report) {
+    return r.at.at(report)["figure"]["root"][1].get<double>();
+  };
+  EXPECT_FALSE(r.at.at("plain")["beginner"].get<bool>());
+  EXPECT_TRUE(r.at.at("ticked")["beginner"].get<bool>());
+  EXPECT_GT(duck("plain"), 0.04) << "0.4 m of duck per unit of pressure";
+  EXPECT_EQ(duck("beginner"), 0);
+  EXPECT_GT(root_height("beginner") - root_height("plain"), 0.03) << "the pelvis stays up";
+  std::cout << "[ beginner ] light press: duck " << duck("plain") << " m, pelvis "
+            << root_height("plain") << " m; with the box ticked " << duck("beginner")
+            << " m, pelvis " << root_height("beginner") << " m\n";
+}
+
 TEST_F(EditorClicks, DraggingTheParameterSpaceDrivesTheFigure) {
   // The figure stands; the plot is switched to locomotion and dragged near
   // its fast end (x is speed): the figure runs without any pen, then, released,

@@ -68,4 +68,17 @@ void frame_points(Camera& camera, std::span<const Eigen::Vector3f> points) {
   camera.distance = radius / std::sin(camera.fov_y / 2) * 1.1f;
 }
 
+std::optional<Eigen::Vector2f> floor_under(const Camera& camera, float aspect,
+                                           const Eigen::Vector2f& ndc) {
+  const Eigen::Matrix4f unproject = (camera.projection(aspect) * camera.view()).inverse();
+  const auto at_depth = [&](float z) {
+    const Eigen::Vector4f p = unproject * Eigen::Vector4f(ndc.x(), ndc.y(), z, 1);
+    return Eigen::Vector3f(p.head<3>() / p.w());
+  };
+  const Eigen::Vector3f near = at_depth(-1), ray = at_depth(1) - near;
+  if (ray.y() > -1e-6f * ray.norm()) return std::nullopt;  // up or along the floor
+  const Eigen::Vector3f hit = near + (-near.y() / ray.y()) * ray;
+  return Eigen::Vector2f(hit.x(), hit.z());
+}
+
 }  // namespace penmime::editor

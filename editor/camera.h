@@ -2,6 +2,7 @@
 // The viewport camera: orbits a target point (Blender-like orbit / pan / zoom).
 
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 
 namespace penmime::editor {
@@ -17,6 +18,11 @@ struct Camera {
   Eigen::Matrix4f view() const;
   Eigen::Matrix4f projection(float aspect) const;
 };
+
+// The floor point (world x, z) seen at `ndc` (-1..1, y up) of a view of
+// `aspect`; none above the horizon.
+std::optional<Eigen::Vector2f> floor_under(const Camera& camera, float aspect,
+                                           const Eigen::Vector2f& ndc);
 
 // Mouse motion in pixels turned into camera motion.
 void orbit(Camera& camera, float dx, float dy);

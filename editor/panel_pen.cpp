@@ -73,8 +73,8 @@ void export_motion(EditorState& state) {
   try {
     if (ext != ".bvh" && ext != ".glb")
       throw std::runtime_error("expected a .bvh or .glb file name");
-    const Clip motion =
-        performance_motion(*p.preview.motion_set(), p.preview.performance(), p.preview.trim());
+    const Clip motion = performance_motion(*p.preview.motion_set(), p.preview.performance(),
+                                           p.preview.trim(), p.preview.performance_mode());
     if (ext == ".bvh")
       write_bvh(motion, path);  // to a temporary name, then renamed
     else

@@ -105,6 +105,16 @@ void mouse_pen_input(EditorState& state, bool navigating) {
   in.right = active && io.MouseDown[ImGuiMouseButton_Right];
   if (active) in.dx += io.MouseDelta.x, in.dy += io.MouseDelta.y;
   if (ImGui::IsItemHovered() && !io.KeyAlt && !io.KeyCtrl) in.wheel += io.MouseWheel;
+  in.aim.reset();
+  const Figure& figure = *state.preview.preview.figure();
+  if (figure.pen().mode != PenMode::absolute || navigating ||
+      !(ImGui::IsItemHovered() || ImGui::IsItemActive()))
+    return;
+  const ImVec2 lo = ImGui::GetItemRectMin(), size = ImGui::GetItemRectSize();
+  const Eigen::Vector2f ndc(2 * (io.MousePos.x - lo.x) / size.x - 1,
+                            1 - 2 * (io.MousePos.y - lo.y) / size.y);
+  if (const auto floor = floor_under(state.camera, size.x / std::max(size.y, 1.0f), ndc))
+    in.aim = figure.tablet_point_over(*floor);
 }
 
 // Numpad views and framing keys, while the mouse is over the view.
@@ -115,6 +125,10 @@ void view_keys(EditorState& state, const FigureDrawing& figure) {
   if (ImGui::IsKeyPressed(GLFW_KEY_KP_3, false)) c.yaw = float(M_PI / 2), c.pitch = 0;
   if (ImGui::IsKeyPressed(GLFW_KEY_KP_7, false)) c.pitch = 1.5f;  // top
   if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) state.frame_figure = true;
+  PenPreview& preview = state.preview.preview;
+  if (ImGui::IsKeyPressed(GLFW_KEY_M, false) && state.preview.active && preview.figure())
+    preview.set_pen_mode(preview.pen_mode() == PenMode::relative ? PenMode::absolute
+                                                                 : PenMode::relative);
   if (ImGui::IsKeyPressed(GLFW_KEY_HOME, false) && !figure.joints.empty()) {
     std::vector<Eigen::Vector3f> all = figure.joints;
     all.push_back(Eigen::Vector3f::Zero());
@@ -181,10 +195,13 @@ void toolbar(EditorState& state) {
   }
   ImGui::Checkbox("follow", &state.follow);
   name_item(state.widgets, "Viewport/follow");
-  const char* hint = mouse_is_pen(state)
-                         ? "mouse = pen: LMB move  RMB tilt  MMB press  wheel pressure  "
-                           "(Alt: view)"
-                         : "view: MMB orbit  Shift pan  Ctrl/wheel zoom  numpad 1 3 7  Home  F";
+  const bool absolute = p.preview.pen_mode() == PenMode::absolute;
+  const char* hint =
+      !mouse_is_pen(state) ? "view: MMB orbit  Shift pan  Ctrl/wheel zoom  numpad 1 3 7  Home  F"
+      : absolute           ? "absolute pen: point at the floor, LMB go / draw a path  "
+                             "(M: relative, Alt: view)"
+                 : "mouse = pen: LMB move  RMB tilt  MMB press  wheel pressure  (M: absolute, "
+                   "Alt: view)";
   // Beside the controls if it fits, else under them, where they start.
   ImGui::SameLine();
   if (ImGui::CalcTextSize(hint).x > ImGui::GetContentRegionAvail().x - 8) {

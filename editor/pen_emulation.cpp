@@ -26,6 +26,14 @@ PenSample MousePen::update(double t, const MouseInput& input) {
   pressure_level_ = std::clamp(pressure_level_ + input.wheel * m.wheel_pressure_step, 0.0f, 1.0f);
   PenSample s;
   s.t = t;
+  if (input.aim) {
+    s.x = input.aim->x();
+    s.y = input.aim->y();
+    s.in_range = true;
+    s.pressure = input.left ? 0.5f : 0.0f;
+    s.buttons = input.left ? 1u : 0u;
+    return s;
+  }
   s.in_range = input.left || input.middle || input.right;
   if (!s.in_range) {
     // Lifted: the next stroke starts upright at the centre.

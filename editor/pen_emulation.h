@@ -6,6 +6,9 @@
 // screen is the same motion of a pen on the tablet. No window or widget code
 // here, so the mappings are tested without a display.
 
+#include <Eigen/Core>
+#include <optional>
+
 #include "penmime/pen_sample.h"
 
 namespace penmime::editor {
@@ -33,6 +36,9 @@ struct MouseInput {
   bool left = false, middle = false, right = false;  // held, in a gesture begun in the viewport
   float dx = 0, dy = 0;                              // pixels moved since the last sample
   float wheel = 0;                                   // notches since the last sample
+  // Absolute mode: the tablet point (mm) over the floor under the pointer,
+  // while it is over the view; the left button puts the tip down there.
+  std::optional<Eigen::Vector2f> aim;
 };
 
 class MousePen {

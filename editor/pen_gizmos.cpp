@@ -13,6 +13,7 @@ namespace {
 const ImU32 kTiltColor = IM_COL32(255, 210, 60, 255);
 const ImU32 kVelocityColor = IM_COL32(70, 200, 255, 255);
 const ImU32 kFacingColor = IM_COL32(255, 90, 160, 255);
+const ImU32 kTargetColor = IM_COL32(255, 220, 80, 255);
 const ImU32 kText = IM_COL32(225, 225, 225, 255);
 const ImU32 kPanelBack = IM_COL32(20, 21, 24, 200);
 
@@ -60,6 +61,20 @@ void bar(ImDrawList* draw, ImVec2 at, float height, float value, ImU32 color, co
     draw->AddLine(ImVec2(at.x - 3, y), ImVec2(at.x + width + 3, y), IM_COL32_WHITE, 1);
   }
   draw->AddText(ImVec2(at.x - 4, at.y + height + 3), kText, label);
+}
+
+// A circle on the floor around `centre` (world x, z).
+void ground_ring(ImDrawList* draw, const Projection& project, const Eigen::Vector2f& centre,
+                 float radius, ImU32 color) {
+  constexpr int kSegments = 24;
+  for (int k = 0; k < kSegments; ++k) {
+    const auto at = [&](int i) {
+      const float a = float(2 * M_PI * i / kSegments);
+      return Eigen::Vector3f(centre.x() + radius * std::cos(a), 0.01f,
+                             centre.y() + radius * std::sin(a));
+    };
+    line(draw, project, at(k), at(k + 1), color, 2);
+  }
 }
 
 void pressure_bars(ImDrawList* draw, const PenIntent& pen, const InterfaceConfig& config,
@@ -134,6 +149,11 @@ void draw_pen_gizmos(const PreviewState& preview, const Camera& camera, ImVec2 c
     line(draw, project, ground, ground + up, kTiltColor, 4);
     if (const auto top = project(ground + up)) draw->AddCircleFilled(*top, 5, kTiltColor);
   }
+  // Absolute mode: the floor point under the pen, and the goal the figure walks to.
+  if (pen.mode == PenMode::absolute && pen.shows_target)
+    ground_ring(draw, project, pen.target, 0.12f, kTargetColor);
+  if (pen.mode == PenMode::absolute && pen.steering)
+    ground_ring(draw, project, pen.goal, 0.25f, kFacingColor);
   pressure_bars(draw, pen, figure->motion_set().config, corner, size);
   module_text(draw, *figure, pen, corner, size);
   legend(draw, corner, size);

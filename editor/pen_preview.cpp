@@ -63,9 +63,16 @@ void PenPreview::set_beginner(bool on) {
   stepper_.reset();  // a scrub re-simulates with it
 }
 
+void PenPreview::set_pen_mode(PenMode mode) {
+  mode_ = mode;
+  if (figure_) figure_->set_pen_mode(mode);
+}
+
 void PenPreview::restart() {
   if (!set_) return;
+  mode_ = pen_mode();
   figure_ = std::make_unique<Figure>(*set_);
+  figure_->set_pen_mode(mode_);
   parameter_history_.assign(kParameterCount, History{});
   weight_history_.clear();
   for (const Module& m : set_->modules) weight_history_.emplace_back(m.examples.size(), History{});
@@ -124,11 +131,14 @@ void PenPreview::stop_recording() {
   std::vector<PenSample> samples = std::move(performance_);
   const double t0 = samples.empty() ? 0 : samples.front().t;
   for (PenSample& s : samples) s.t -= t0;
+  const PenMode mode = performance_mode_;  // the mode it began in
   set_performance(std::move(samples));
+  performance_mode_ = mode;
 }
 
 void PenPreview::set_performance(std::vector<PenSample> samples) {
   performance_ = std::move(samples);
+  performance_mode_ = pen_mode();
   trim_ = {0, performance_frames()};
   stepper_.reset();
 }
@@ -144,6 +154,7 @@ std::span<const PenSample> PenPreview::seek(int frame) {
   frame = std::clamp(frame, 0, performance_frames());
   if (!stepper_ || stepper_->frame() > frame) {
     restart();
+    figure_->set_pen_mode(performance_mode_);
     stepper_.emplace(performance_);
   }
   const size_t from = stepper_->samples_taken();
@@ -154,9 +165,10 @@ std::span<const PenSample> PenPreview::seek(int frame) {
   return std::span(performance_).subspan(from, stepper_->samples_taken() - from);
 }
 
-Clip performance_motion(const MotionSet& set, std::span<const PenSample> samples,
-                        FrameRange range) {
+Clip performance_motion(const MotionSet& set, std::span<const PenSample> samples, FrameRange range,
+                        PenMode mode) {
   Figure figure(set);
+  figure.set_pen_mode(mode);
   PerformanceStepper stepper(samples);
   while (stepper.frame() < range.first) stepper.step(figure);
   Clip motion;

@@ -93,6 +93,12 @@ class PenPreview {
   // set's own config, for this figure, its scrubbing and its exports.
   void set_beginner(bool on);
   bool beginner() const { return beginner_; }
+  // Relative or absolute pen mode (the viewport's M key; a tablet's barrel
+  // button toggles it too). A new figure keeps the mode; a performance
+  // replays in the mode its recording began in.
+  void set_pen_mode(PenMode mode);
+  PenMode pen_mode() const { return figure_ ? figure_->pen().mode : mode_; }
+  PenMode performance_mode() const { return performance_mode_; }
   const std::string& error() const { return error_; }
 
   // Per parameter (Parameter order).
@@ -124,6 +130,7 @@ class PenPreview {
   int revision_ = -1;
   std::unique_ptr<MotionSet> set_;
   bool beginner_ = false;
+  PenMode mode_ = PenMode::relative, performance_mode_ = PenMode::relative;
   float set_intent_filter_ = 0;  // the set's own config intent_filter
   std::unique_ptr<Figure> figure_;
   std::string error_;
@@ -143,7 +150,8 @@ class PenPreview {
 // writes for the same trace (frame 0 is the figure before the first step).
 // Local transforms come from the figure's world ones, so the clip is exactly
 // what the figure showed.
-Clip performance_motion(const MotionSet& set, std::span<const PenSample> samples, FrameRange range);
+Clip performance_motion(const MotionSet& set, std::span<const PenSample> samples, FrameRange range,
+                        PenMode mode = PenMode::relative);
 
 // The samples of `samples` within frames `range`, times from 0 at the first
 // of them: the trimmed performance as a trace.

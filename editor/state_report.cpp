@@ -31,7 +31,15 @@ json figure_report(const Figure& figure) {
   for (int k = 0; k < kParameterCount; ++k)
     parameters[std::string(parameter_name(Parameter(k)))] = figure.parameters()[k];
   const CharacterFrame frame = figure.character_frame();
+  const PenIntent& pen = figure.pen();
+  const auto point = [](bool shown, const Eigen::Vector2f& p) {
+    return shown ? json{p.x(), p.y()} : json(nullptr);
+  };
   return {{"module", std::string(module_name(figure.module()))},
+          {"pen",
+           {{"mode", pen.mode == PenMode::absolute ? "absolute" : "relative"},
+            {"target", point(pen.shows_target, pen.target)},
+            {"goal", point(pen.steering, pen.goal)}}},
           {"ground_position", {frame.ground_position.x(), frame.ground_position.y()}},
           {"yaw", frame.yaw},
           {"root", vector3(figure.world_transforms()[0].translation())},

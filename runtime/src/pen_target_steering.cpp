@@ -50,6 +50,11 @@ Eigen::Vector2f floor_point(const AbsoluteModeConfig& config, const Eigen::Vecto
   return start - config.metres_per_mm * (pen_mm - config.start_on_tablet);
 }
 
+Eigen::Vector2f tablet_point(const AbsoluteModeConfig& config, const Eigen::Vector2f& start,
+                             const Eigen::Vector2f& floor) {
+  return config.start_on_tablet + (start - floor) / config.metres_per_mm;
+}
+
 // The aim's yaw minus the figure's, wrapped to (-pi, pi].
 float heading_error(const CharacterFrame& figure, const Eigen::Vector2f& aim) {
   const Eigen::Vector2f d = aim - figure.ground_position;

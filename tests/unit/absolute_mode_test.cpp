@@ -331,6 +331,9 @@ TEST(PenTargetSteering, TheFloorPointFollowsTheTabletToWorldMapping) {
   EXPECT_TRUE(floor_point(c, start, {108, 67.5f}).isApprox(start));
   EXPECT_TRUE(floor_point(c, start, {118, 67.5f}).isApprox(Eigen::Vector2f(0.8f, 2)));
   EXPECT_TRUE(floor_point(c, start, {108, 57.5f}).isApprox(Eigen::Vector2f(1, 2.2f)));
+  // tablet_point undoes it, anywhere on the floor.
+  for (const Eigen::Vector2f floor : {Eigen::Vector2f(-3, 4), Eigen::Vector2f(0.5f, -1.25f)})
+    EXPECT_TRUE(floor_point(c, start, tablet_point(c, start, floor)).isApprox(floor, 1e-5f));
 }
 
 TEST(PenTargetSteering, PursuitTurnsOnTheArcThroughTheAim) {

@@ -341,6 +341,38 @@ TEST_F(EditorClicks, TheBeginnerBoxIgnoresALightPressThePlainPenDucksUnder) {
             << " m, pelvis " << root_height("beginner") << " m\n";
 }
 
+TEST_F(EditorClicks, TheMKeyTurnsTheMouseIntoAnAbsolutePenThatSendsTheFigure) {
+  // In absolute mode the pointer aims at the floor; a click sends the figure
+  // there (issue 23 part 1's editor key).
+  const json aim = {{"widget", "Viewport/view"}, {"at", {0.7, 0.62}}};
+  at(5, {{"move", aim}});
+  at(6, {{"key", "m"}});
+  state(9, "absolute");
+  click(10, aim);
+  state(13, "clicked");
+  at(14, {{"move", {{"widget", "Viewport/view"}, {"at", {0.5, 0.05}}}}});
+  state(460, "arrived");
+  at(461, {{"key", "m"}});
+  state(463, "relative");
+  const EditorRun r = play();
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.at.size(), 4u) << r.output;
+  const auto pen = [&](const std::string& report) { return r.at.at(report)["figure"]["pen"]; };
+  EXPECT_EQ(pen("absolute")["mode"], "absolute");
+  ASSERT_TRUE(pen("absolute")["target"].is_array()) << "hovering shows the floor point";
+  ASSERT_TRUE(pen("clicked")["goal"].is_array()) << pen("clicked").dump();
+  const double gx = pen("clicked")["goal"][0], gz = pen("clicked")["goal"][1];
+  EXPECT_NEAR(gx, pen("absolute")["target"][0].get<double>(), 0.05) << "the goal is the aim";
+  EXPECT_NEAR(gz, pen("absolute")["target"][1].get<double>(), 0.05);
+  EXPECT_GT(std::hypot(gx, gz), 1.0) << "an aim away from the figure";
+  const json& ground = r.at.at("arrived")["figure"]["ground_position"];
+  const double off = std::hypot(ground[0].get<double>() - gx, ground[1].get<double>() - gz);
+  EXPECT_LT(off, 0.15) << "the figure walked to the floor point it was sent to";
+  EXPECT_EQ(pen("relative")["mode"], "relative");
+  std::cout << "[ absolute ] sent to (" << gx << ", " << gz << ") m, stopped " << off
+            << " m from it\n";
+}
+
 TEST_F(EditorClicks, DraggingTheParameterSpaceDrivesTheFigure) {
   // The figure stands; the plot is switched to locomotion and dragged near
   // its fast end (x is speed): the figure runs without any pen, then, released,

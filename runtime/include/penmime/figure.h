@@ -37,6 +37,14 @@ class Figure {
   void place(const CharacterFrame& frame) { engine_.place(frame); }
   // Relative or absolute pen mode (DESIGN §7); the barrel button toggles it.
   void set_pen_mode(PenMode mode) { pen_.set_mode(mode); }
+  // The tablet point (mm) over the floor point `floor` in absolute mode (an
+  // editor's mouse pen aims with it): floor_point's inverse about the
+  // figure's start, or where it stands before its first pen sample.
+  Eigen::Vector2f tablet_point_over(const Eigen::Vector2f& floor) const {
+    const auto start = pen_.floor_start();
+    return tablet_point(pen_.absolute_config(), start ? *start : character_frame().ground_position,
+                        floor);
+  }
   // Ignore the small tilt and light pressure new users make unawares
   // (intent_filter.h), or not; the set's config intent_filter by default.
   void set_intent_filter(bool on) { pen_.set_intent_filter(on); }

@@ -70,6 +70,10 @@ class PenInterface {
   // Relative or absolute (DESIGN §7); the pen's barrel button toggles it too.
   void set_mode(PenMode mode);
   PenMode mode() const { return mode_; }
+  // Absolute mode's floor mapping, and the place it is centred on (the
+  // figure's at the first tick; none before it).
+  const AbsoluteModeConfig& absolute_config() const { return absolute_; }
+  const std::optional<Eigen::Vector2f>& floor_start() const { return start_; }
   // The intent filter (config intent_filter): on for new users.
   void set_intent_filter(bool on);
 

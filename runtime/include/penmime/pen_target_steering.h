@@ -38,6 +38,9 @@ SteeringLimits steering_limits(const MotionSet& set);
 //   floor = start - metres_per_mm (pen_mm - start_on_tablet).
 Eigen::Vector2f floor_point(const AbsoluteModeConfig& config, const Eigen::Vector2f& start,
                             const Eigen::Vector2f& pen_mm);
+// The tablet point (mm) over the floor point `floor`: floor_point's inverse.
+Eigen::Vector2f tablet_point(const AbsoluteModeConfig& config, const Eigen::Vector2f& start,
+                             const Eigen::Vector2f& floor);
 // The signed angle (radians, positive = to the left) from the figure's
 // facing to the direction of `aim`.
 float heading_error(const CharacterFrame& figure, const Eigen::Vector2f& aim);

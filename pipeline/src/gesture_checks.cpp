@@ -84,6 +84,25 @@ class Timeline {
       }
     return n ? Spread{high - low, sum / n, high} : Spread{};
   }
+  // The range, over the frames, of `value`'s mean over the `window` s centred
+  // on each (the frames within it, as spread takes them): running sums, one
+  // pass.
+  double centred_mean_range(double window,
+                            const std::function<double(const FigureState&)>& value) const {
+    const auto& frames = run_.frames;
+    std::vector<double> sum(frames.size() + 1, 0.0);  // sum[k]: of the frames before k
+    for (size_t k = 0; k < frames.size(); ++k) sum[k + 1] = sum[k] + value(frames[k]);
+    double low = INFINITY, high = -INFINITY;
+    size_t first = 0, end = 0;  // the window's frames: [first, end)
+    for (const FigureState& f : frames) {
+      while (first < frames.size() && frames[first].t < f.t - window / 2) ++first;
+      while (end < frames.size() && frames[end].t <= f.t + window / 2) ++end;
+      const double mean = (sum[end] - sum[first]) / double(end - first);
+      low = std::min(low, mean);
+      high = std::max(high, mean);
+    }
+    return frames.empty() ? 0 : high - low;
+  }
   double highest_pelvis(double from, double to) const {
     double top = -INFINITY;
     for (const FigureState& f : run_.frames)
@@ -283,13 +302,7 @@ struct Judge {
         // within each step (Bandai's active style: +-9.5 degrees in a back
         // step), which turns no one.
         const auto yaw = [&](const FigureState& f) { return wrapped_degrees(f.yaw - rest.yaw); };
-        const double yaw_range =
-            line.spread(0, line.last().t,
-                        [&](const FigureState& f) {
-                          return line.spread(f.t - kFacingWindow / 2, f.t + kFacingWindow / 2, yaw)
-                              .mean;
-                        })
-                .range;
+        const double yaw_range = line.centred_mean_range(kFacingWindow, yaw);
         require(yaw_range < kFacing, "did not keep its facing");
         require((line.last().ground - rest.ground).dot(g.direction) >= 0.1,
                 "did not move the pen's way");

@@ -30,6 +30,13 @@ void main() {
 }
 )";
 
+// The figure's shadow on the floor: flat and translucent, each pixel
+// darkened once (the stencil), however many parts cover it.
+const char* const kShadowFragmentShader = R"(#version 330 core
+out vec4 out_color;
+void main() { out_color = vec4(0.0, 0.0, 0.0, 0.3); }
+)";
+
 // One instance per bone or joint ball: the unit ball's lower half is moved to
 // `a`, its upper half to `b`, and the ring between them becomes the side.
 const char* const kCapsuleVertexShader = R"(#version 330 core
@@ -199,6 +206,18 @@ const Eigen::Vector3f kBoneColor(0.85f, 0.82f, 0.76f), kContactColor(1.0f, 0.55f
     kMeshColor(0.80f, 0.78f, 0.74f);
 constexpr float kBoneRadius = 0.022f;
 
+// Projects the world onto the floor along the key light (kLitFragmentShader's
+// direction), a millimetre up so that it does not fight the grid.
+Eigen::Matrix4f floor_shadow() {
+  const Eigen::Vector3f light = Eigen::Vector3f(0.4f, 0.9f, 0.5f).normalized();
+  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+  m(0, 1) = -light.x() / light.y();
+  m(1, 1) = 0;
+  m(1, 3) = 0.001f;
+  m(2, 1) = -light.z() / light.y();
+  return m;
+}
+
 }  // namespace
 
 Renderer::Renderer() {
@@ -214,6 +233,8 @@ Renderer::Renderer() {
   capsule_program_ = program(kCapsuleVertexShader, kLitFragmentShader);
   mesh_program_ = program(kMeshVertexShader, kLitFragmentShader);
   line_program_ = program(kLineVertexShader, kLineFragmentShader);
+  capsule_shadow_program_ = program(kCapsuleVertexShader, kShadowFragmentShader);
+  mesh_shadow_program_ = program(kMeshVertexShader, kShadowFragmentShader);
 
   std::vector<CapsuleVertex> vertices;
   std::vector<uint16_t> indices;
@@ -248,7 +269,8 @@ Renderer::~Renderer() {
   for (GLuint b : {capsule_vertices_, capsule_indices_, instance_buffer_, lines_buffer_})
     glDeleteBuffers(1, &b);
   for (GLuint a : {capsule_vao_, lines_vao_}) glDeleteVertexArrays(1, &a);
-  for (const Program* p : {&capsule_program_, &mesh_program_, &line_program_})
+  for (const Program* p : {&capsule_program_, &mesh_program_, &line_program_,
+                           &capsule_shadow_program_, &mesh_shadow_program_})
     glDeleteProgram(p->id);
 }
 
@@ -300,7 +322,8 @@ void Renderer::upload_mesh(const std::shared_ptr<const SkinnedMesh>& mesh) {
   uploaded_mesh_ = mesh;
 }
 
-bool Renderer::draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& view_projection) {
+bool Renderer::draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& view_projection,
+                         const Program& program) {
   const std::shared_ptr<const SkinnedMesh>& mesh = figure.mesh;
   if (!mesh || figure.world.size() != mesh->inverse_binds.size()) return false;
   if (mesh != uploaded_mesh_) upload_mesh(mesh);
@@ -309,12 +332,12 @@ bool Renderer::draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& vie
   glBindBuffer(GL_TEXTURE_BUFFER, skin_.matrices);
   glBufferSubData(GL_TEXTURE_BUFFER, 0, joint_matrices_.size() * sizeof(Eigen::Matrix4f),
                   joint_matrices_.data());
-  glUseProgram(mesh_program_.id);
-  glUniformMatrix4fv(mesh_program_.view_projection, 1, GL_FALSE, view_projection.data());
-  glUniform3fv(mesh_program_.color, 1, kMeshColor.data());
+  glUseProgram(program.id);
+  glUniformMatrix4fv(program.view_projection, 1, GL_FALSE, view_projection.data());
+  glUniform3fv(program.color, 1, kMeshColor.data());
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_BUFFER, skin_.texture);
-  glUniform1i(mesh_program_.joint_matrices, 0);
+  glUniform1i(program.joint_matrices, 0);
   glBindVertexArray(skin_.vao);
   glDrawElements(GL_TRIANGLES, skin_.index_count, GL_UNSIGNED_INT, nullptr);
   glBindTexture(GL_TEXTURE_BUFFER, 0);
@@ -344,6 +367,21 @@ void Renderer::add_skeleton(const FigureDrawing& figure, bool feet_only) {
     const Eigen::Vector3f& parent = figure.joints[figure.parents[j]];
     if ((p - parent).norm() >= 1e-4f) capsule(parent, p, kBoneRadius, kBoneColor);
   }
+}
+
+void Renderer::draw_capsules(const Program& program, const Eigen::Matrix4f& view_projection,
+                             bool fine) {
+  if (instances_.empty()) return;
+  glUseProgram(program.id);
+  glUniformMatrix4fv(program.view_projection, 1, GL_FALSE, view_projection.data());
+  const GLsizei count = fine ? fine_capsule_index_count_ : coarse_capsule_index_count_;
+  const size_t first = fine ? size_t(coarse_capsule_index_count_) * sizeof(uint16_t) : 0;
+  glBindVertexArray(capsule_vao_);
+  glDrawElementsInstanced(GL_TRIANGLES, count, GL_UNSIGNED_SHORT,
+                          reinterpret_cast<const void*>(first),
+                          static_cast<GLsizei>(instances_.size()));
+  ++stats_.draw_calls;
+  stats_.triangles += long(count / 3) * long(instances_.size());
 }
 
 void Renderer::queue(const Camera& camera, FigureDrawing figure, int x, int y, int width,
@@ -376,33 +414,22 @@ void Renderer::draw_queued() {
     glUseProgram(p->id);
     glUniform3fv(p->eye, 1, eye.data());
   }
-  const bool mesh_drawn = draw_mesh(figure, view_projection);
+  const bool mesh_drawn = draw_mesh(figure, view_projection, mesh_program_);
   instances_.clear();
   add_skeleton(figure, mesh_drawn);
-  if (!instances_.empty()) {
-    glEnable(GL_CULL_FACE);
-    glUseProgram(capsule_program_.id);
-    glUniformMatrix4fv(capsule_program_.view_projection, 1, GL_FALSE, view_projection.data());
-    glBindBuffer(GL_ARRAY_BUFFER, instance_buffer_);
-    if (instances_.size() > instance_capacity_) {
-      instance_capacity_ = instances_.size();
-      glBufferData(GL_ARRAY_BUFFER, instance_capacity_ * sizeof(Capsule), nullptr, GL_STREAM_DRAW);
-    }
-    glBufferSubData(GL_ARRAY_BUFFER, 0, instances_.size() * sizeof(Capsule), instances_.data());
-    // The bones' radius in pixels at the camera's target, where the figure is.
-    const float bone_pixels =
-        kBoneRadius * float(height) / (2 * camera.distance * std::tan(camera.fov_y / 2));
-    const bool fine = bone_pixels >= kFineCapsuleFromPixels;
-    const GLsizei count = fine ? fine_capsule_index_count_ : coarse_capsule_index_count_;
-    const size_t first = fine ? size_t(coarse_capsule_index_count_) * sizeof(uint16_t) : 0;
-    glBindVertexArray(capsule_vao_);
-    glDrawElementsInstanced(GL_TRIANGLES, count, GL_UNSIGNED_SHORT,
-                            reinterpret_cast<const void*>(first),
-                            static_cast<GLsizei>(instances_.size()));
-    glDisable(GL_CULL_FACE);
-    ++stats_.draw_calls;
-    stats_.triangles += long(count / 3) * long(instances_.size());
+  glBindBuffer(GL_ARRAY_BUFFER, instance_buffer_);
+  if (instances_.size() > instance_capacity_) {
+    instance_capacity_ = instances_.size();
+    glBufferData(GL_ARRAY_BUFFER, instance_capacity_ * sizeof(Capsule), nullptr, GL_STREAM_DRAW);
   }
+  glBufferSubData(GL_ARRAY_BUFFER, 0, instances_.size() * sizeof(Capsule), instances_.data());
+  // The bones' radius in pixels at the camera's target, where the figure is.
+  const float bone_pixels =
+      kBoneRadius * float(height) / (2 * camera.distance * std::tan(camera.fov_y / 2));
+  const bool fine = bone_pixels >= kFineCapsuleFromPixels;
+  glEnable(GL_CULL_FACE);
+  draw_capsules(capsule_program_, view_projection, fine);
+  glDisable(GL_CULL_FACE);
 
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
@@ -412,6 +439,18 @@ void Renderer::draw_queued() {
   glBindVertexArray(lines_vao_);
   glDrawArrays(GL_LINES, 0, line_vertex_count_);
   ++stats_.draw_calls;
+
+  // The shadow over the grid, under the figure (the depth test; no writes).
+  glEnable(GL_STENCIL_TEST);
+  glClear(GL_STENCIL_BUFFER_BIT);
+  glStencilFunc(GL_EQUAL, 0, 0xff);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+  glDepthMask(GL_FALSE);
+  const Eigen::Matrix4f shadow = view_projection * floor_shadow();
+  draw_mesh(figure, shadow, mesh_shadow_program_);
+  draw_capsules(capsule_shadow_program_, shadow, fine);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_STENCIL_TEST);
 
   glBindVertexArray(0);
   glUseProgram(0);

@@ -66,11 +66,15 @@ class Renderer {
     int x = 0, y = 0, width = 0, height = 0;
   };
   void add_skeleton(const FigureDrawing& figure, bool feet_only);
-  bool draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& view_projection);
+  bool draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& view_projection,
+                 const Program& program);
+  // The instances_ added, with `program` (lit, or the shadow's).
+  void draw_capsules(const Program& program, const Eigen::Matrix4f& view_projection, bool fine);
   void upload_mesh(const std::shared_ptr<const SkinnedMesh>& mesh);
   void release_mesh();
 
   Program capsule_program_, mesh_program_, line_program_;
+  Program capsule_shadow_program_, mesh_shadow_program_;
   GLuint capsule_vao_ = 0, capsule_vertices_ = 0, capsule_indices_ = 0, instance_buffer_ = 0;
   GLsizei coarse_capsule_index_count_ = 0, fine_capsule_index_count_ = 0;  // coarse first
   size_t instance_capacity_ = 0;

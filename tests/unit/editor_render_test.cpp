@@ -6,6 +6,8 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -67,6 +69,33 @@ TEST_F(EditorRender, SkinnedMeshCoversMoreThanItsSkeleton) {
   const size_t at = text.find("\"viewport_triangles\":");
   ASSERT_NE(at, std::string::npos) << text;
   EXPECT_GE(std::stol(text.substr(at + 21)), 3237) << text;
+}
+
+// Pixels of the floor in the figure's shadow: the background (renderer.cpp's
+// kBackground, 41 43 48) darkened to 70 %, within 4 levels.
+int shadow_pixels(const test::Image& image, int x0, int y0, int x1, int y1) {
+  const int shaded[3] = {29, 30, 34};
+  int n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const unsigned char* c = image.at(x, y);
+      n += std::abs(c[0] - shaded[0]) <= 4 && std::abs(c[1] - shaded[1]) <= 4 &&
+           std::abs(c[2] - shaded[2]) <= 4;
+    }
+  return n;
+}
+
+TEST_F(EditorRender, TheFigureCastsAShadowOnTheFloor) {
+  for (const std::string& set : {robot_, skeleton_}) {
+    const std::string png = (dir_ / (fs::path(set).stem().string() + "-shadow.png")).string();
+    ASSERT_EQ(test::editor_screenshot(set, png, 20), 0);
+    const test::Image image = test::load_png(png);
+    ASSERT_EQ(image.width, 1280);
+    // Right of the pressure bars, the viewport's middle.
+    const int pixels = shadow_pixels(image, 560, 80, 940, 520);
+    std::printf("%s: %d shadow pixels\n", fs::path(set).stem().c_str(), pixels);
+    EXPECT_GT(pixels, 300) << set;
+  }
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
 #pragma once
 // Reading a whole file a user named (pen traces, packages, every importer):
-// what is not a regular file is refused before it is opened (a FIFO without
-// a writer would block, /dev/zero never ends), and so is a file larger than
-// kMaxInputBytes. A UTF-8 byte-order mark at the start is dropped.
+// what is not a regular file is refused before it is read (a FIFO without a
+// writer would block, /dev/zero never ends), and so is a file larger than
+// kMaxInputBytes. The check is made on the file opened, so a name swapped for
+// another file between the check and the read cannot slip past it. A UTF-8
+// byte-order mark at the start is dropped.
 
 #include <string>
 #include <string_view>

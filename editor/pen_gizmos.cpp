@@ -13,6 +13,7 @@ namespace {
 const ImU32 kTiltColor = IM_COL32(255, 210, 60, 255);
 const ImU32 kVelocityColor = IM_COL32(70, 200, 255, 255);
 const ImU32 kFacingColor = IM_COL32(255, 90, 160, 255);
+constexpr float kTiltBeside = 0.5f;  // m from the figure's ground point to the tilt stick
 const ImU32 kTargetColor = IM_COL32(255, 220, 80, 255);
 const ImU32 kText = IM_COL32(225, 225, 225, 255);
 const ImU32 kPanelBack = IM_COL32(20, 21, 24, 200);
@@ -143,11 +144,15 @@ void draw_pen_gizmos(const PreviewState& preview, const Camera& camera, ImVec2 c
                  kVelocityColor);
   if (preview.pen.in_range) {
     // The pen's top leans to tablet +x (world -X) and toward the user (world -Z).
+    // Beside the figure as the camera sees it, so that it hides no limb.
     const float tx = float(preview.pen.tilt_x * M_PI / 180),
                 ty = float(preview.pen.tilt_y * M_PI / 180);
     const Eigen::Vector3f up = Eigen::Vector3f(-std::sin(tx), 1, -std::sin(ty)).normalized() * 0.7f;
-    line(draw, project, ground, ground + up, kTiltColor, 4);
-    if (const auto top = project(ground + up)) draw->AddCircleFilled(*top, 5, kTiltColor);
+    Eigen::Vector3f screen_right = camera.view().block<1, 3>(0, 0).transpose();
+    screen_right.y() = 0;
+    const Eigen::Vector3f foot = ground + kTiltBeside * screen_right.normalized();
+    line(draw, project, foot, foot + up, kTiltColor, 4);
+    if (const auto top = project(foot + up)) draw->AddCircleFilled(*top, 5, kTiltColor);
   }
   // Absolute mode: the floor point under the pen, and the goal the figure walks to.
   if (pen.mode == PenMode::absolute && pen.shows_target)

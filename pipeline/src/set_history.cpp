@@ -4,6 +4,7 @@
 #include <set>
 
 #include "penmime/pipeline/set_edits.h"
+#include "penmime/pipeline/set_integrity.h"
 #include "penmime/pipeline/set_tables.h"
 
 namespace penmime {
@@ -136,6 +137,16 @@ std::optional<ReplayedStep> replay(MotionSetDb& set, const std::optional<History
   for (auto c = changes.rbegin(); c != changes.rend(); ++c) {
     change_back(db, *c, layout_of(db, c->table, layouts));
     tables.insert(c->table);
+  }
+  // The history is the file's too: the rows it brings back are checked as
+  // an open checks the set's, before the replay is committed.
+  try {
+    check_set_integrity(set);
+  } catch (const DatabaseError& e) {
+    const std::string damaged = set.path() + ": the set is damaged: ";
+    std::string what = e.what();
+    if (what.starts_with(damaged)) what.erase(0, damaged.size());
+    throw DatabaseError(damaged + "its history holds what the set may not: " + what);
   }
   db.prepare("UPDATE history SET state = ? WHERE id = ?")
       .bind(1, step->undone ? "done" : "undone")

@@ -623,5 +623,29 @@ TEST_F(HostileSet, SetParamAndSetConfigRefuseValuesOutOfBounds) {
   EXPECT_EQ(run_penmime("set info --json '" + set_ + "'").out, info_before);
 }
 
+// The history is the file's as much as its rows are: a step whose recorded
+// values the set may not hold is refused when undone, and the set stays as
+// it was (undo once wrote a parameter of 1e300 and exited 0, after which
+// every command refused the set).
+TEST_F(HostileSet, AnUndoThatWouldBringBackValuesTheSetMayNotHold) {
+  const std::string set = "'" + set_ + "'";
+  ASSERT_EQ(run_penmime("set param " + set + " walk speed 1").exit_code, 0);
+  // The update's way back: the parameter row as it was (example_id, name,
+  // value, source), then its key.
+  corrupt(
+      "UPDATE history_value SET value = 1e300 WHERE col = 2 AND change_id = (SELECT max(id) "
+      "FROM history_change)");
+  const std::string before = test::file_contents(set_);
+  const test::CommandResult r = run_penmime("set undo " + set);
+  test::expect_refused(
+      r, set_ + ": the set is damaged: its history holds what the set may not: a parameter of ",
+      "set undo");
+  EXPECT_NE(r.err.find("a parameter value must be a number from -10000 to 10000"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(test::file_contents(set_) == before) << "the set changed";
+  EXPECT_EQ(run_penmime("set info " + set).exit_code, 0);
+}
+
 }  // namespace
 }  // namespace penmime

@@ -219,6 +219,27 @@ std::string animation_problem(const json& doc) {
   return "";
 }
 
+// A Draco primitive's bufferView and attribute ids, as integers tinygltf
+// keeps whole (a larger one wrapped round: 2^32 + 3 read bufferView 3).
+std::string draco_problem(const json& doc, const json& primitive, const std::string& where) {
+  const auto extensions = primitive.find("extensions");
+  if (extensions == primitive.end() || !extensions->is_object()) return "";
+  const auto draco = extensions->find("KHR_draco_mesh_compression");
+  if (draco == extensions->end() || !draco->is_object()) return "";
+  const std::string at = where + ".extensions.KHR_draco_mesh_compression";
+  if (const auto view = draco->find("bufferView"); view != draco->end())
+    if (std::string problem = integer_problem(doc, at + ".bufferView", *view, "bufferViews");
+        !problem.empty())
+      return problem;
+  const auto attributes = draco->find("attributes");
+  if (attributes == draco->end() || !attributes->is_object()) return "";
+  for (const auto& [name, id] : attributes->items())
+    if (std::string problem = integer_problem(doc, at + ".attributes." + name, id, nullptr);
+        !problem.empty())
+      return problem;
+  return "";
+}
+
 // A primitive's attributes and indices name accessors.
 std::string mesh_problem(const json& doc) {
   const auto meshes = doc.find("meshes");
@@ -236,6 +257,8 @@ std::string mesh_problem(const json& doc) {
         if (std::string problem = integer_problem(doc, where + ".indices", *i, "accessors");
             !problem.empty())
           return problem;
+      if (std::string problem = draco_problem(doc, primitive, where); !problem.empty())
+        return problem;
       const auto attributes = primitive.find("attributes");
       if (attributes == primitive.end() || !attributes->is_object()) continue;
       for (const auto& [name, index] : attributes->items())

@@ -376,6 +376,27 @@ TEST_F(GltfJson, DamagedDracoDataIsRefusedWithItsPrimitive) {
                  "expected an object with a bufferView and attributes");
 }
 
+// tinygltf keeps a Draco extension's bufferView and attribute ids in int, as
+// it does indices: 2^32 + 3 read bufferView 3 and the file imported.
+TEST_F(GltfJson, DracoIdsBeyondInt32AreRefused) {
+  const std::string path = test::shared_data("gltf/CesiumMan-draco/CesiumMan.gltf");
+  if (!fs::exists(path)) GTEST_SKIP() << path;
+  const nlohmann::json original = nlohmann::json::parse(test::file_contents(path));
+  fs::copy_file(fs::path(path).parent_path() / "0.bin", dir_ / "0.bin");
+  const std::string draco = "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression";
+  for (const char* property : {"bufferView", "attributes.POSITION"})
+    for (const uint64_t value : {4294967296ull + 4, 2147483648ull}) {
+      nlohmann::json doc = original;
+      nlohmann::json& extension =
+          doc["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"];
+      (property == std::string("bufferView") ? extension["bufferView"]
+                                             : extension["attributes"]["POSITION"]) = value;
+      std::ofstream(dir_ / "wrapped.gltf") << doc.dump();
+      expect_refused(run_penmime("inspect " + in_quotes((dir_ / "wrapped.gltf").string())),
+                     draco + "." + property + ": expected an integer from 0 to 2147483647");
+    }
+}
+
 // nlohmann-json's exception text never reaches the user (M1).
 TEST_F(GltfJson, MalformedJsonSaysWhereItBreaks) {
   const std::string good = test::file_contents(test::fixture("cubic_rotation.gltf"));

@@ -138,7 +138,11 @@ std::optional<ReplayedStep> replay(MotionSetDb& set, const std::optional<History
     change_back(db, *c, layout_of(db, c->table, layouts));
     tables.insert(c->table);
   }
-  // The history is the file's too: the rows it brings back are checked as
+  db.prepare("UPDATE history SET state = ? WHERE id = ?")
+      .bind(1, step->undone ? "done" : "undone")
+      .bind(2, step->id)
+      .run();
+  // The history is the file's too: the rows it brought back are checked as
   // an open checks the set's, before the replay is committed.
   try {
     check_set_integrity(set);
@@ -148,10 +152,6 @@ std::optional<ReplayedStep> replay(MotionSetDb& set, const std::optional<History
     if (what.starts_with(damaged)) what.erase(0, damaged.size());
     throw DatabaseError(damaged + "its history holds what the set may not: " + what);
   }
-  db.prepare("UPDATE history SET state = ? WHERE id = ?")
-      .bind(1, step->undone ? "done" : "undone")
-      .bind(2, step->id)
-      .run();
   transaction.commit();
   ReplayedStep out{*step, {tables.begin(), tables.end()}};
   out.step.undone = !step->undone;

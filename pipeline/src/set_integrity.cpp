@@ -71,6 +71,10 @@ void check_row_links(MotionSetDb& set) {
       {"SELECT CAST(b.clip_id AS TEXT) FROM borrowed b LEFT JOIN clip c ON c.id = b.clip_id "
        "WHERE c.id IS NULL",
        "(a clip id) is recorded as borrowed but has no clip row"},
+      // A step records only inside its edit's transaction: one left recording
+      // would take the next edit's changes and refuse every undo.
+      {"SELECT CAST(id AS TEXT) FROM history WHERE state = 'recording'",
+       "(a history step) is still recording, with no edit under way"},
   };
   for (const auto& [sql, what] : orphans)
     if (const std::string found = first_found(set, sql); !found.empty())

@@ -647,5 +647,13 @@ TEST_F(HostileSet, AnUndoThatWouldBringBackValuesTheSetMayNotHold) {
   EXPECT_EQ(run_penmime("set info " + set).exit_code, 0);
 }
 
+// A step records only inside its edit's transaction. One the file leaves
+// recording took the next `set config`'s changes (exit 0) and refused every
+// undo after it ("an edit is under way").
+TEST_F(HostileSet, AHistoryStepLeftRecording) {
+  corrupt("UPDATE history SET state = 'recording' WHERE id = 1");
+  expect_open_refused("'1' (a history step) is still recording, with no edit under way");
+}
+
 }  // namespace
 }  // namespace penmime

@@ -330,6 +330,11 @@ AddReport add_to_set(MotionSetDb& set, const AddRequest& request, const Progress
     const std::vector<FrameRange> ranges = example_ranges(request, c, contacts[i]);
     for (size_t k = 0; k < ranges.size(); ++k) {
       const FrameRange& r = ranges[k];
+      // The schema's CHECK would refuse it later, in SQLite's words.
+      if (r.last <= r.first)
+        throw SetEditError(c.source_path + ": clip '" + c.clip.name + "' has " +
+                           std::to_string(c.clip.frame_count) +
+                           " frame(s); an example needs at least 2");
       const bool whole = r.first == 0 && r.last == c.clip.frame_count - 1;
       const std::string name = example_name(request, c.clip.name, r, k, ranges.size(), whole);
       if (const std::string problem = name_problem(name); !problem.empty())

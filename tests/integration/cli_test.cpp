@@ -157,5 +157,30 @@ TEST(Cli, JointMapsAreReadLikeEveryInput) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Found by the adversarial pass of 25 December: an example of a one-frame
+// clip broke the schema's CHECK (last_frame > first_frame), and `set add`
+// said "query failed: a value breaks the set's rules (the set may be
+// damaged)" of a set that was not.
+TEST(Cli, AnExampleOfAOneFrameClipIsRefusedInPenmimesWords) {
+  namespace fs = std::filesystem;
+  const fs::path dir = test::fresh_test_dir("one-frame");
+  const std::string bvh = test::file_contents(test::fixture("stick_figure.bvh"));
+  const size_t frames = bvh.find("Frames: 5");
+  ASSERT_NE(frames, std::string::npos);
+  const size_t first_frame = bvh.find('\n', bvh.find("Frame Time:")) + 1;
+  std::string one = bvh.substr(0, bvh.find('\n', first_frame) + 1);
+  one.replace(frames, 9, "Frames: 1");
+  test::write_text(dir / "one.bvh", one);
+  const std::string set = test::in_quotes(dir / "s.pmset.sqlite");
+  ASSERT_EQ(run_penmime("set new " + set + " --name s").exit_code, 0);
+  const std::string before = test::file_contents(dir / "s.pmset.sqlite");
+  const auto r = run_penmime("set add " + set + " " + test::in_quotes(dir / "one.bvh") +
+                             " --units 0.01 --module standing");
+  test::expect_refused(r, "one.bvh: clip 'one' has 1 frame(s); an example needs at least 2");
+  EXPECT_EQ(r.err.find("damaged"), std::string::npos) << r.err;
+  EXPECT_TRUE(test::file_contents(dir / "s.pmset.sqlite") == before);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace penmime

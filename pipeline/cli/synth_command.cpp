@@ -36,6 +36,12 @@ void write_clips_whole(const std::vector<std::pair<std::string, const Clip*>>& f
       temp.moved_into_place();
       return;
     }
+    // A rename fails on a folder of a clip's name: found before the first
+    // one, so that the folder gets every clip or none.
+    for (const auto& [file, clip] : files)
+      if (fs::is_directory(fs::symlink_status(target / file)))
+        throw FileWriteError(folder + ": cannot write the clips: " + file +
+                             " there is a folder (nothing was written)");
     for (const auto& [file, clip] : files) fs::rename(temp.path() + "/" + file, target / file);
   } catch (const fs::filesystem_error& e) {
     throw FileWriteError(folder + ": cannot write the clips: " + e.code().message());

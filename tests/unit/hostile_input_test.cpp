@@ -5,6 +5,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -634,6 +635,23 @@ TEST_F(HostileInput, SynthRefusesAFileAsItsFolder) {
   write_text(dir_ / "file", "x");
   expect_refused(run_penmime("synth -o " + in_quotes(dir_ / "file")), "is not a folder");
   EXPECT_EQ(test::file_contents(dir_ / "file"), "x");
+}
+
+// A folder of a clip's name in the output folder once failed its rename
+// after the clips before it in the list had been moved in.
+TEST_F(HostileInput, SynthIntoAFolderHoldingAFolderOfAClipsNameWritesNothing) {
+  fs::create_directories(dir_ / "out" / "walk.bvh");
+  write_text(dir_ / "out" / "mine.txt", "x");
+  expect_refused(run_penmime("synth -o " + in_quotes(dir_ / "out")),
+                 "walk.bvh there is a folder (nothing was written)");
+  std::vector<std::string> names;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir_ / "out"))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"mine.txt", "walk.bvh"}));
+  EXPECT_TRUE(fs::is_empty(dir_ / "out" / "walk.bvh"));
+  for (const fs::directory_entry& e : fs::directory_iterator(dir_))
+    EXPECT_FALSE(e.path().filename().string().starts_with(".penmime-")) << e.path();
 }
 
 }  // namespace

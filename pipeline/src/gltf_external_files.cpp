@@ -1,5 +1,6 @@
 #include "gltf_external_files.h"
 
+#include "penmime/input_limits.h"
 #include "penmime/pipeline/json_input.h"
 
 #include <algorithm>
@@ -120,6 +121,7 @@ ExternalFiles::ExternalFiles(const nlohmann::json& doc, const std::string& gltf_
                                                  ? fs::path(".")
                                                  : fs::path(gltf_path).parent_path());
   const nlohmann::json& buffers = doc["buffers"];
+  uint64_t external_bytes = 0;
   for (size_t i = 0; i < buffers.size(); ++i) {
     const nlohmann::json& b = buffers[i];
     if (!b.is_object() || !b.contains("uri") || !b["uri"].is_string()) continue;
@@ -139,6 +141,13 @@ ExternalFiles::ExternalFiles(const nlohmann::json& doc, const std::string& gltf_
     uint64_t byte_length = 0;
     if (b.contains("byteLength") && b["byteLength"].is_number_unsigned())
       byte_length = b["byteLength"].get<uint64_t>();
+    // Each is read whole, and several may name one file: together they are
+    // held to the limit of any file read whole.
+    external_bytes += byte_length;
+    if (external_bytes > kMaxInputBytes)
+      refuse("buffers: the external buffers up to buffer " + std::to_string(i) + " hold " +
+             std::to_string(external_bytes) + " bytes, more than the limit of " +
+             std::to_string(kMaxInputBytes) + " (1 GiB)");
     files_.push_back({target, byte_length});
   }
 }

@@ -180,6 +180,24 @@ TEST(GltfFileAccess, RefusesABufferFileOfTheWrongSize) {
   EXPECT_NE(message.find("byteLength"), std::string::npos) << message;
 }
 
+// Each buffer file is read whole, and many buffers may name one file: a
+// 2 GB file named once took 2.3 GB and 70 s, five times would take 10 GB.
+// Together they are held to the limit of any file read whole (1 GiB).
+TEST(GltfFileAccess, RefusesExternalBuffersOverTheInputLimitTogether) {
+  Layout l;
+  std::string json = gltf_json("data.bin");
+  const std::string one = R"({"byteLength":600000000,"uri":"data.bin"})";
+  const size_t end = json.find("}]", json.find("\"buffers\""));
+  ASSERT_NE(end, std::string::npos);
+  json.insert(end + 1, "," + one + "," + one);
+  const fs::path path = l.model / "many.gltf";
+  write(path, json);
+  EXPECT_EQ(refusal(path.string()), path.string() +
+                                        ": buffers: the external buffers up to buffer 2 hold "
+                                        "1200000032 bytes, more than the limit of 1073741824 "
+                                        "(1 GiB)");
+}
+
 TEST(GltfFileAccess, RefusesDeeplyNestedJson) {
   Layout l;
   const std::string deep = std::string(100000, '[') + std::string(100000, ']');

@@ -147,6 +147,18 @@ void attach_rigid(const tinygltf::Model& model, const std::vector<int>& parent,
                   : ancestors_transform(model, parent, node, joint_node) * node_local(model, node);
 }
 
+// Vertices of a glTF's meshes, every node that uses a mesh counted (a mesh
+// used by 10,000 nodes is read 10,000 times): about 1.3 GB of geometry
+// (README and SECURITY.md "Limits").
+constexpr size_t kMaxMeshVertices = 10'000'000;
+
+// `vertices` of all the meshes read so far, `where` the one that reached it.
+void check_vertex_total(size_t vertices, const std::string& where) {
+  if (vertices > kMaxMeshVertices)
+    fail(where + ": the meshes of the nodes hold more than the limit of " +
+         std::to_string(kMaxMeshVertices) + " vertices together (a mesh counts once per node)");
+}
+
 std::string primitive_name(const tinygltf::Model& model, int mesh, size_t primitive) {
   const tinygltf::Mesh& m = model.meshes[mesh];
   const std::string name = m.name.empty() ? "mesh" + std::to_string(mesh) : m.name;
@@ -157,7 +169,19 @@ std::string primitive_name(const tinygltf::Model& model, int mesh, size_t primit
 // The triangle primitives of every mesh node (points and lines are not drawn).
 std::vector<MeshPrimitive> read_meshes(const tinygltf::Model& model, const std::vector<int>& parent,
                                        const SkeletonLayout& layout) {
+  // Before a byte is read, by the counts the POSITION accessors declare (a
+  // Draco one's is a hint), then by the vertices read.
+  size_t declared = 0;
+  for (const tinygltf::Node& n : model.nodes)
+    if (n.mesh >= 0 && size_t(n.mesh) < model.meshes.size())
+      for (const tinygltf::Primitive& primitive : model.meshes[n.mesh].primitives)
+        if (const int position = attribute(primitive, "POSITION");
+            primitive.mode == TINYGLTF_MODE_TRIANGLES && position >= 0 &&
+            size_t(position) < model.accessors.size())
+          declared += size_t(model.accessors[position].count);
+  check_vertex_total(declared, "meshes");
   std::vector<MeshPrimitive> out;
+  size_t vertices = 0;
   for (size_t node = 0; node < model.nodes.size(); ++node) {
     const tinygltf::Node& n = model.nodes[node];
     if (n.mesh < 0) continue;
@@ -177,6 +201,8 @@ std::vector<MeshPrimitive> read_meshes(const tinygltf::Model& model, const std::
           "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(p);
       const PrimitiveArrays arrays{model, primitives[p], decode_draco(model, primitives[p], where)};
       MeshPrimitive mesh = read_geometry(arrays, where);
+      vertices += mesh.positions.size();
+      check_vertex_total(vertices, where);
       mesh.name = primitive_name(model, n.mesh, p);
       if (skin_map && attribute(primitives[p], "JOINTS_0") >= 0)
         read_skinning(arrays, *skin_map, where, mesh);

@@ -398,6 +398,24 @@ TEST_F(GltfJson, DracoIdsBeyondInt32AreRefused) {
     }
 }
 
+// A mesh is read once for every node that uses it: 2,000 nodes using
+// CesiumMan's took 960 MB and 11 s from 170 KB, 10,000 with a larger mesh
+// would take any amount. The vertices of all nodes' meshes are limited,
+// checked by the counts the accessors declare before they are read.
+TEST_F(GltfJson, MeshesUsedByManyNodesAreHeldToTheVertexLimit) {
+  nlohmann::json doc =
+      nlohmann::json::parse(test::file_contents(test::fixture("skinned_mesh.gltf")));
+  const int position = doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  doc["accessors"][position]["count"] = 2000000;  // never read: refused before
+  for (int k = 0; k < 5; ++k)
+    doc["nodes"].push_back({{"name", "copy" + std::to_string(k)}, {"mesh", 0}});
+  const fs::path path = dir_ / "copies.gltf";
+  write_text(path, doc.dump());
+  expect_refused(run_penmime("inspect " + in_quotes(path)),
+                 "copies.gltf: meshes: the meshes of the nodes hold more than the limit of "
+                 "10000000 vertices together");
+}
+
 // nlohmann-json's exception text never reaches the user (M1).
 TEST_F(GltfJson, MalformedJsonSaysWhereItBreaks) {
   const std::string good = test::file_contents(test::fixture("cubic_rotation.gltf"));

@@ -5,6 +5,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -376,6 +377,45 @@ TEST_F(GltfJson, DamagedDracoDataIsRefusedWithItsPrimitive) {
                  "expected an object with a bufferView and attributes");
 }
 
+// tinygltf keeps a Draco extension's bufferView and attribute ids in int, as
+// it does indices: 2^32 + 3 read bufferView 3 and the file imported.
+TEST_F(GltfJson, DracoIdsBeyondInt32AreRefused) {
+  const std::string path = test::shared_data("gltf/CesiumMan-draco/CesiumMan.gltf");
+  if (!fs::exists(path)) GTEST_SKIP() << path;
+  const nlohmann::json original = nlohmann::json::parse(test::file_contents(path));
+  fs::copy_file(fs::path(path).parent_path() / "0.bin", dir_ / "0.bin");
+  const std::string draco = "meshes[0].primitives[0].extensions.KHR_draco_mesh_compression";
+  for (const char* property : {"bufferView", "attributes.POSITION"})
+    for (const uint64_t value : {4294967296ull + 4, 2147483648ull}) {
+      nlohmann::json doc = original;
+      nlohmann::json& extension =
+          doc["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"];
+      (property == std::string("bufferView") ? extension["bufferView"]
+                                             : extension["attributes"]["POSITION"]) = value;
+      std::ofstream(dir_ / "wrapped.gltf") << doc.dump();
+      expect_refused(run_penmime("inspect " + in_quotes((dir_ / "wrapped.gltf").string())),
+                     draco + "." + property + ": expected an integer from 0 to 2147483647");
+    }
+}
+
+// A mesh is read once for every node that uses it: 2,000 nodes using
+// CesiumMan's took 960 MB and 11 s from 170 KB, 10,000 with a larger mesh
+// would take any amount. The vertices of all nodes' meshes are limited,
+// checked by the counts the accessors declare before they are read.
+TEST_F(GltfJson, MeshesUsedByManyNodesAreHeldToTheVertexLimit) {
+  nlohmann::json doc =
+      nlohmann::json::parse(test::file_contents(test::fixture("skinned_mesh.gltf")));
+  const int position = doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  doc["accessors"][position]["count"] = 2000000;  // never read: refused before
+  for (int k = 0; k < 5; ++k)
+    doc["nodes"].push_back({{"name", "copy" + std::to_string(k)}, {"mesh", 0}});
+  const fs::path path = dir_ / "copies.gltf";
+  write_text(path, doc.dump());
+  expect_refused(run_penmime("inspect " + in_quotes(path)),
+                 "copies.gltf: meshes: the meshes of the nodes hold more than the limit of "
+                 "10000000 vertices together");
+}
+
 // nlohmann-json's exception text never reaches the user (M1).
 TEST_F(GltfJson, MalformedJsonSaysWhereItBreaks) {
   const std::string good = test::file_contents(test::fixture("cubic_rotation.gltf"));
@@ -613,6 +653,23 @@ TEST_F(HostileInput, SynthRefusesAFileAsItsFolder) {
   write_text(dir_ / "file", "x");
   expect_refused(run_penmime("synth -o " + in_quotes(dir_ / "file")), "is not a folder");
   EXPECT_EQ(test::file_contents(dir_ / "file"), "x");
+}
+
+// A folder of a clip's name in the output folder once failed its rename
+// after the clips before it in the list had been moved in.
+TEST_F(HostileInput, SynthIntoAFolderHoldingAFolderOfAClipsNameWritesNothing) {
+  fs::create_directories(dir_ / "out" / "walk.bvh");
+  write_text(dir_ / "out" / "mine.txt", "x");
+  expect_refused(run_penmime("synth -o " + in_quotes(dir_ / "out")),
+                 "walk.bvh there is a folder (nothing was written)");
+  std::vector<std::string> names;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir_ / "out"))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"mine.txt", "walk.bvh"}));
+  EXPECT_TRUE(fs::is_empty(dir_ / "out" / "walk.bvh"));
+  for (const fs::directory_entry& e : fs::directory_iterator(dir_))
+    EXPECT_FALSE(e.path().filename().string().starts_with(".penmime-")) << e.path();
 }
 
 }  // namespace

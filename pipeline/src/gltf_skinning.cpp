@@ -147,11 +147,6 @@ void attach_rigid(const tinygltf::Model& model, const std::vector<int>& parent,
                   : ancestors_transform(model, parent, node, joint_node) * node_local(model, node);
 }
 
-// Vertices of a glTF's meshes, every node that uses a mesh counted (a mesh
-// used by 10,000 nodes is read 10,000 times): about 1.3 GB of geometry
-// (README and SECURITY.md "Limits").
-constexpr size_t kMaxMeshVertices = 10'000'000;
-
 // `vertices` of all the meshes read so far, `where` the one that reached it.
 void check_vertex_total(size_t vertices, const std::string& where) {
   if (vertices > kMaxMeshVertices)

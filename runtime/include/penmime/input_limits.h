@@ -18,6 +18,9 @@ inline constexpr int kMaxHierarchyDepth = 1000;  // joints from the root to the 
 inline constexpr int kMaxFrames = 10'000'000;    // frames of a clip (46 h at 60 fps)
 inline constexpr double kMaxClipSamples = 5e7;   // frames x joints of a clip (1.4 GB of poses)
 inline constexpr size_t kMaxInputBytes = size_t{1} << 30;  // any file read whole (1 GiB)
+// Vertices of a glTF's meshes, every node that uses a mesh counted (a mesh
+// used by 10,000 nodes is read 10,000 times): about 1.3 GB of geometry.
+inline constexpr size_t kMaxMeshVertices = 10'000'000;
 // Seconds per frame: 10 kHz to one frame in 10 s. Within them, every time
 // derived from frames (keyframes, contacts, durations) is finite and distinct
 // in float, and so is every frame index derived from a time.

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <bit>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -123,18 +124,43 @@ T named(std::optional<T> value, const std::string& text, const std::string& path
   return *value;
 }
 
-// Each table's shape: STRICT or not, then every column's name, declared
-// type, NOT NULL and key position. A file edited through writable_schema (a
-// table made non-STRICT, a column retyped, renamed or gone) lets values of
-// any type in, or fails later with SQLite's own words.
+// SQL without its comments and with each run of white space made one space:
+// what SQLite runs of a CREATE statement, not how it was laid out.
+std::string normalised_sql(const std::string& sql) {
+  std::string out;
+  for (size_t k = 0; k < sql.size(); ++k) {
+    if (sql.compare(k, 2, "--") == 0) {
+      k = sql.find('\n', k);
+      if (k == std::string::npos) break;
+    } else if (sql.compare(k, 2, "/*") == 0) {
+      k = sql.find("*/", k + 2);
+      if (k == std::string::npos) break;
+      ++k;
+      continue;
+    }
+    const bool space = std::isspace(static_cast<unsigned char>(sql[k]));
+    if (space && (out.empty() || out.back() == ' ')) continue;
+    out += space ? ' ' : sql[k];
+  }
+  if (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+// Each table's shape: STRICT or not, every column's name, declared type,
+// NOT NULL and key position, and its CREATE statement (its CHECK and
+// DEFAULT expressions). A file edited through writable_schema (a table made
+// non-STRICT, a column retyped, renamed or gone) lets values of any type in,
+// or fails later with SQLite's own words; a CHECK of its own runs on every
+// write (one allocating a gigabyte a row).
 std::map<std::string, std::string> table_shapes(Database& db) {
   std::map<std::string, std::string> out;
   Statement s = db.prepare(
       "SELECT t.name, t.strict || ': ' || (SELECT group_concat(c, ', ') FROM (SELECT name || ' ' "
       "|| type || ' ' || \"notnull\" || ' ' || pk AS c FROM pragma_table_xinfo(t.name) ORDER BY "
-      "cid)) FROM pragma_table_list t WHERE t.schema = 'main' AND t.type = 'table' AND t.name "
-      "NOT LIKE 'sqlite_%'");
-  while (s.step()) out[s.text(0)] = s.text(1);
+      "cid)), (SELECT sql FROM sqlite_master m WHERE m.type = 'table' AND m.name = t.name) FROM "
+      "pragma_table_list t WHERE t.schema = 'main' AND t.type = 'table' AND t.name NOT LIKE "
+      "'sqlite_%'");
+  while (s.step()) out[s.text(0)] = s.text(1) + "\n" + normalised_sql(s.text(2));
   return out;
 }
 
@@ -174,7 +200,8 @@ void check_tables(Database& db, const SchemaShape& schema) {
     if (it == found.end()) damaged(db.path(), "its table '" + table + "' is missing");
     if (it->second != shape)
       damaged(db.path(), "its table '" + table +
-                             "' differs from the schema's (STRICT, its columns or their types)");
+                             "' differs from the schema's (STRICT, its columns, their types or "
+                             "constraints)");
   }
 }
 

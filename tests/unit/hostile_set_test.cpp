@@ -282,7 +282,8 @@ TEST_F(HostileSet, RowsTheSchemaOrTheLimitsForbid) {
 }
 
 // Through writable_schema a table loses STRICT (and then holds '43abc' as a
-// frame count), or a column is renamed: the tables must be the schema's.
+// frame count), a column is renamed, or a table gains a CHECK or DEFAULT of
+// its own: the tables must be the schema's.
 TEST_F(HostileSet, TablesThatAreNotTheSchemas) {
   const struct {
     const char* sql;
@@ -293,6 +294,14 @@ TEST_F(HostileSet, TablesThatAreNotTheSchemas) {
        "its table 'clip' differs from the schema's"},
       {"ALTER TABLE clip RENAME COLUMN frames TO f", "its table 'clip' differs from the schema's"},
       {"DROP TABLE borrowed", "its table 'borrowed' is missing"},
+      // A CHECK of the file's own runs on every write (adversarial pass 6: one
+      // of randomblob(9e8) took 2.85 GB per `set config`).
+      {"PRAGMA writable_schema = ON; UPDATE sqlite_master SET sql = replace(sql, 'value REAL NOT "
+       "NULL', 'value REAL NOT NULL CHECK (length(randomblob(16)) = 16)') WHERE name = 'config'",
+       "its table 'config' differs from the schema's"},
+      {"PRAGMA writable_schema = ON; UPDATE sqlite_master SET sql = replace(sql, 'value REAL NOT "
+       "NULL', 'value REAL NOT NULL DEFAULT (randomblob(16))') WHERE name = 'config'",
+       "its table 'config' differs from the schema's"},
   };
   for (const auto& [sql, part] : cases) {
     SCOPED_TRACE(sql);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "penmime/pipeline/error_line.h"
 #include "penmime/pipeline/set_borrow.h"
 #include "penmime/pipeline/set_edits.h"
 #include "penmime/pipeline/set_history.h"
@@ -469,7 +470,7 @@ void add_history(CLI::App& set_cmd, CommandBody& body) {
         return 0;
       }
       for (const HistoryStep& s : steps)
-        std::printf("%6lld  %s%s\n", static_cast<long long>(s.id), s.name.c_str(),
+        std::printf("%6lld  %s%s\n", static_cast<long long>(s.id), escaped_controls(s.name).c_str(),
                     s.undone ? "  (undone)" : "");
       return 0;
     };

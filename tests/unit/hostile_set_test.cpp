@@ -664,5 +664,16 @@ TEST_F(HostileSet, AHistoryStepLeftRecording) {
   expect_open_refused("'1' (a history step) is still recording, with no edit under way");
 }
 
+// A step's name comes from the file: `set history` prints its control
+// characters escaped, so a file cannot drive the terminal (pass 6, finding 10).
+TEST_F(HostileSet, HistoryNamesPrintWithTheirControlCharactersEscaped) {
+  corrupt(
+      "UPDATE history SET name = 'import' || char(27) || '[2J' || char(10) || 'x' WHERE id = 1");
+  const test::CommandResult r = run_penmime("set history '" + set_ + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("import\\x1b[2J\\x0ax"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace penmime

@@ -22,6 +22,14 @@ std::string_view trimmed(std::string_view s) {
   return s;
 }
 
+// A field as an error line quotes it: a NUL written \x00, since the line
+// travels as a C string (an exception's what()) and would end there.
+std::string shown(std::string_view field) {
+  std::string out;
+  for (char c : field) out += c == '\0' ? std::string("\\x00") : std::string(1, c);
+  return out;
+}
+
 // One sample from a data line, or the reason it is not one.
 std::string parse_sample(std::string_view line, double previous_t, PenSample& out) {
   std::array<double, kColumns> v{};
@@ -34,12 +42,12 @@ std::string parse_sample(std::string_view line, double previous_t, PenSample& ou
     static constexpr const char* kNames[] = {"t",      "x",      "y",       "pressure",
                                              "tilt_x", "tilt_y", "buttons", "in_range"};
     if (field.empty() || ec != std::errc() || end != field.data() + field.size())
-      return std::string(kNames[column]) + " is not a number: '" + std::string(field) + "'";
+      return std::string(kNames[column]) + " is not a number: '" + shown(field) + "'";
     if (!std::isfinite(v[column]))
-      return std::string(kNames[column]) + " is not finite: '" + std::string(field) + "'";
+      return std::string(kNames[column]) + " is not finite: '" + shown(field) + "'";
     // Every column but t is stored as a float, where it must stay finite.
     if (column > 0 && std::abs(v[column]) > std::numeric_limits<float>::max())
-      return std::string(kNames[column]) + " is out of range: '" + std::string(field) + "'";
+      return std::string(kNames[column]) + " is out of range: '" + shown(field) + "'";
     ++column;
     if (comma == std::string_view::npos) break;
     line.remove_prefix(comma + 1);

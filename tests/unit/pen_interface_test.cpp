@@ -264,6 +264,11 @@ TEST(PenTrace, MalformedLinesNameFileAndLine) {
       {head + "0,1,2,0,0,0,0,1,9\n", "x.pen.csv:3: more than 8 columns"},
       {head + "0,one,2,0,0,0,0,1\n", "x.pen.csv:3: x is not a number: 'one'"},
       {head + "0,nan,2,0,0,0,0,1\n", "x.pen.csv:3: x is not finite: 'nan'"},
+      // A NUL is shown, not where the line ends (adversarial pass 6).
+      {head + std::string("0,1,1,0,0\0"
+                          "0,0,0,1\n",
+                          18),
+       "x.pen.csv:3: tilt_x is not a number: '0\\x000'"},
       // Found by fuzz_pen_trace: finite as a double, infinite as the float it is stored in.
       {head + "0,1e39,2,0,0,0,0,1\n", "x.pen.csv:3: x is out of range: '1e39'"},
       {head + "0,1,2,1.5,0,0,0,1\n", "x.pen.csv:3: pressure must be 0..1"},

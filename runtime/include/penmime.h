@@ -63,9 +63,10 @@ pm_status pm_figure_get_state(const pm_figure* figure, pm_figure_state* out);
 
 /* The pen mode (DESIGN §7): relative, the default, moves the figure with the
  * pen's motion; absolute sends it to the floor point under the pen's tip.
- * The pen's barrel button toggles it too. */
-typedef enum pm_pen_mode { PM_PEN_RELATIVE = 0, PM_PEN_ABSOLUTE = 1 } pm_pen_mode;
-pm_status pm_figure_set_pen_mode(pm_figure* figure, pm_pen_mode mode);
+ * The pen's barrel button toggles it too. `mode` is one of these (an int, so
+ * that any other value a C caller passes is refused, not undefined). */
+enum { PM_PEN_RELATIVE = 0, PM_PEN_ABSOLUTE = 1 };
+pm_status pm_figure_set_pen_mode(pm_figure* figure, int32_t mode);
 /* 1: ignore the small tilt and light pressure new users make unawares (the
  * intent filter); 0: off. The package's config `intent_filter` by default. */
 pm_status pm_figure_set_intent_filter(pm_figure* figure, int32_t on);

@@ -150,7 +150,7 @@ pm_status pm_figure_get_state(const pm_figure* figure, pm_figure_state* out) {
   return PM_OK;
 }
 
-pm_status pm_figure_set_pen_mode(pm_figure* figure, pm_pen_mode mode) {
+pm_status pm_figure_set_pen_mode(pm_figure* figure, int32_t mode) {
   if (!figure || (mode != PM_PEN_RELATIVE && mode != PM_PEN_ABSOLUTE)) return PM_INVALID_ARGUMENT;
   figure->figure.set_pen_mode(mode == PM_PEN_ABSOLUTE ? penmime::PenMode::absolute
                                                       : penmime::PenMode::relative);

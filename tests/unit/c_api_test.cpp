@@ -60,7 +60,7 @@ std::vector<pm_pen_sample> held_pen(float x, float y, double seconds, double tip
 
 TEST_F(CApiFigure, RefusesBadArguments) {
   EXPECT_EQ(pm_figure_set_pen_mode(nullptr, PM_PEN_ABSOLUTE), PM_INVALID_ARGUMENT);
-  EXPECT_EQ(pm_figure_set_pen_mode(figure_, pm_pen_mode(7)), PM_INVALID_ARGUMENT);
+  EXPECT_EQ(pm_figure_set_pen_mode(figure_, 7), PM_INVALID_ARGUMENT);
   EXPECT_EQ(pm_figure_set_intent_filter(nullptr, 1), PM_INVALID_ARGUMENT);
   EXPECT_EQ(pm_figure_set_intent_filter(figure_, 2), PM_INVALID_ARGUMENT);
 }

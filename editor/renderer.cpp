@@ -322,8 +322,7 @@ void Renderer::upload_mesh(const std::shared_ptr<const SkinnedMesh>& mesh) {
   uploaded_mesh_ = mesh;
 }
 
-bool Renderer::draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& view_projection,
-                         const Program& program) {
+bool Renderer::upload_skinning(const FigureDrawing& figure) {
   const std::shared_ptr<const SkinnedMesh>& mesh = figure.mesh;
   if (!mesh || figure.world.size() != mesh->inverse_binds.size()) return false;
   if (mesh != uploaded_mesh_) upload_mesh(mesh);
@@ -332,6 +331,10 @@ bool Renderer::draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& vie
   glBindBuffer(GL_TEXTURE_BUFFER, skin_.matrices);
   glBufferSubData(GL_TEXTURE_BUFFER, 0, joint_matrices_.size() * sizeof(Eigen::Matrix4f),
                   joint_matrices_.data());
+  return true;
+}
+
+void Renderer::draw_mesh(const Eigen::Matrix4f& view_projection, const Program& program) {
   glUseProgram(program.id);
   glUniformMatrix4fv(program.view_projection, 1, GL_FALSE, view_projection.data());
   glUniform3fv(program.color, 1, kMeshColor.data());
@@ -343,7 +346,6 @@ bool Renderer::draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& vie
   glBindTexture(GL_TEXTURE_BUFFER, 0);
   ++stats_.draw_calls;
   stats_.triangles += skin_.index_count / 3;
-  return true;
 }
 
 void Renderer::add_skeleton(const FigureDrawing& figure, bool feet_only) {
@@ -414,7 +416,8 @@ void Renderer::draw_queued() {
     glUseProgram(p->id);
     glUniform3fv(p->eye, 1, eye.data());
   }
-  const bool mesh_drawn = draw_mesh(figure, view_projection, mesh_program_);
+  const bool mesh_drawn = upload_skinning(figure);
+  if (mesh_drawn) draw_mesh(view_projection, mesh_program_);
   instances_.clear();
   add_skeleton(figure, mesh_drawn);
   glBindBuffer(GL_ARRAY_BUFFER, instance_buffer_);
@@ -447,7 +450,7 @@ void Renderer::draw_queued() {
   glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
   glDepthMask(GL_FALSE);
   const Eigen::Matrix4f shadow = view_projection * floor_shadow();
-  draw_mesh(figure, shadow, mesh_shadow_program_);
+  if (mesh_drawn) draw_mesh(shadow, mesh_shadow_program_);
   draw_capsules(capsule_shadow_program_, shadow, fine);
   glDepthMask(GL_TRUE);
   glDisable(GL_STENCIL_TEST);

@@ -66,8 +66,11 @@ class Renderer {
     int x = 0, y = 0, width = 0, height = 0;
   };
   void add_skeleton(const FigureDrawing& figure, bool feet_only);
-  bool draw_mesh(const FigureDrawing& figure, const Eigen::Matrix4f& view_projection,
-                 const Program& program);
+  // The figure's joint matrices into the mesh's texture buffer, once a frame;
+  // false when it has no mesh that fits its skeleton.
+  bool upload_skinning(const FigureDrawing& figure);
+  // The uploaded mesh, with `program` (lit, or the shadow's).
+  void draw_mesh(const Eigen::Matrix4f& view_projection, const Program& program);
   // The instances_ added, with `program` (lit, or the shadow's).
   void draw_capsules(const Program& program, const Eigen::Matrix4f& view_projection, bool fine);
   void upload_mesh(const std::shared_ptr<const SkinnedMesh>& mesh);

@@ -50,14 +50,6 @@ void source_status(EditorState& state) {
   }
 }
 
-// The trim as the status line says it: "0.50-2.00 s".
-std::string trim_text(const FrameRange& trim) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.2f-%.2f s", trim.first / kPerformanceFps,
-                trim.last / kPerformanceFps);
-  return text;
-}
-
 // `path` as the user typed it, with a refusal in the status line when empty.
 bool export_path(EditorState& state, const char* path, const char* what) {
   if (path[0]) return true;
@@ -79,7 +71,7 @@ void export_motion(EditorState& state) {
       write_bvh(motion, path);  // to a temporary name, then renamed
     else
       write_glb(motion, path);
-    state.status = "wrote " + path + " (" + trim_text(p.preview.trim()) + ": " +
+    state.status = "wrote " + path + " (" + trim_seconds(p.preview.trim()) + ": " +
                    std::to_string(motion.frame_count) + " frames at 60 fps)";
   } catch (const std::exception& e) {
     state.status = "export motion: " + path + ": " + e.what();
@@ -92,7 +84,7 @@ void export_trace(EditorState& state) {
   try {
     const std::vector<PenSample> trace = trim_trace(p.preview.performance(), p.preview.trim());
     write_file_atomically(p.trace_path, format_pen_trace(trace));
-    state.status = "wrote " + std::string(p.trace_path) + " (" + trim_text(p.preview.trim()) +
+    state.status = "wrote " + std::string(p.trace_path) + " (" + trim_seconds(p.preview.trim()) +
                    ": " + std::to_string(trace.size()) + " samples)";
   } catch (const std::exception& e) {
     state.status = std::string("save trace: ") + e.what();

@@ -17,28 +17,32 @@ namespace {
 constexpr float kTrackHeight = 24, kMarkerWidth = 10, kButtonWidth = 18;
 constexpr ImU32 kTrimColor = IM_COL32(240, 200, 80, 255);
 
+// The trim with its first (`in`) or last frame moved to `frame`; the other
+// end stays put, and the trim keeps at least one frame.
+FrameRange moved_end(FrameRange trim, bool in, int frame) {
+  if (in)
+    trim.first = std::min(frame, trim.last - 1);
+  else
+    trim.last = std::max(frame, trim.first + 1);
+  return trim;
+}
+
 // A trim marker: a bracket with an invisible button over it that drags its
 // end of the trim, the figure showing the frame it is dragged to.
 void trim_marker(EditorState& state, const FrameAxis& axis, float top, bool in) {
   PenPreview& preview = state.preview.preview;
-  FrameRange trim = preview.trim();
-  const float x = axis.x(in ? trim.first : trim.last);
+  const auto marked = [&] { return in ? preview.trim().first : preview.trim().last; };
+  const float x = axis.x(marked());
   ImGui::SetCursorScreenPos(ImVec2(x - kMarkerWidth / 2, top));
   ImGui::InvisibleButton(in ? "in" : "out", ImVec2(kMarkerWidth, kTrackHeight));
   name_item(state.widgets, in ? "Pen/in marker" : "Pen/out marker");
   if (ImGui::IsItemActive() && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 1)) {
-    const int frame = int(std::lround(axis.frame(ImGui::GetIO().MousePos.x)));
-    // The other marker stays put: the trim keeps at least one frame.
-    if (in)
-      trim.first = std::min(frame, trim.last - 1);
-    else
-      trim.last = std::max(frame, trim.first + 1);
-    preview.set_trim(trim);
-    scrub_to(state, in ? preview.trim().first : preview.trim().last);
+    preview.set_trim(
+        moved_end(preview.trim(), in, int(std::lround(axis.frame(ImGui::GetIO().MousePos.x)))));
+    scrub_to(state, marked());
   }
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("%s %.2f s\ndrag to trim", in ? "in" : "out",
-                      (in ? trim.first : trim.last) / kPerformanceFps);
+    ImGui::SetTooltip("%s %.2f s\ndrag to trim", in ? "in" : "out", marked() / kPerformanceFps);
   ImDrawList* draw = ImGui::GetWindowDrawList();
   const float tick = in ? 5 : -5, bottom = top + kTrackHeight;
   draw->AddLine(ImVec2(x, top), ImVec2(x, bottom), kTrimColor, 2);
@@ -64,13 +68,7 @@ void set_at_playhead(EditorState& state, bool in) {
   PreviewState& p = state.preview;
   ImGui::BeginDisabled(p.source != PenSource::replay);  // no playhead otherwise
   if (ImGui::Button(in ? "[" : "]", ImVec2(kButtonWidth, kTrackHeight))) {
-    FrameRange trim = p.preview.trim();
-    const int playhead = int(std::lround(replay_frame(p)));
-    if (in)
-      trim.first = std::min(playhead, trim.last - 1);
-    else
-      trim.last = std::max(playhead, trim.first + 1);
-    p.preview.set_trim(trim);
+    p.preview.set_trim(moved_end(p.preview.trim(), in, int(std::lround(replay_frame(p)))));
   }
   name_item(state.widgets, in ? "Pen/Set in" : "Pen/Set out");
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
@@ -80,18 +78,24 @@ void set_at_playhead(EditorState& state, bool in) {
 
 // The trim as numbers, inside the bar: one row for the whole track.
 void trim_text(ImDrawList* draw, const FrameAxis& axis, float top, FrameRange trim) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.2f-%.2f s, %d frames", trim.first / kPerformanceFps,
-                trim.last / kPerformanceFps, trim.last - trim.first + 1);
-  const ImVec2 size = ImGui::CalcTextSize(text);
+  const std::string text =
+      trim_seconds(trim) + ", " + std::to_string(trim.last - trim.first + 1) + " frames";
+  const ImVec2 size = ImGui::CalcTextSize(text.c_str());
   const ImVec2 at(axis.x0 + std::max((axis.width - size.x) / 2, 0.0f),
                   top + (kTrackHeight - size.y) / 2);
   draw->PushClipRect(ImVec2(axis.x0, top), ImVec2(axis.x0 + axis.width, top + kTrackHeight), true);
-  draw->AddText(at, IM_COL32(235, 235, 235, 255), text);
+  draw->AddText(at, IM_COL32(235, 235, 235, 255), text.c_str());
   draw->PopClipRect();
 }
 
 }  // namespace
+
+std::string trim_seconds(const FrameRange& trim) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f-%.2f s", trim.first / kPerformanceFps,
+                trim.last / kPerformanceFps);
+  return text;
+}
 
 void performance_track(EditorState& state) {
   PreviewState& p = state.preview;

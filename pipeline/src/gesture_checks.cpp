@@ -126,6 +126,11 @@ class Timeline {
         out.push_back(e.time);
     return out;
   }
+  // No take-off and no jump module, from the start to after the last frame.
+  bool never_jumped() const {
+    return takeoffs(0, last().t + 1).empty() &&
+           !entered_any([](ModuleKind m) { return is_jump(m); });
+  }
   // Character-frame travel over the kStillWindow before t.
   double recent_travel(double t) const {
     return (at(t).ground - at(t - kStillWindow).ground).norm();
@@ -167,7 +172,7 @@ bool is_held(Family f) {
 struct Judge {
   const GestureInstance& g;
   const Timeline& line;
-  const Timeline& untilted;  // the trace's intended_only
+  const Timeline& intended;  // the run of the trace's intended_only
   const Timeline& still;     // the figure standing as long, no pen: its own sway
   GestureOutcome out;
 
@@ -329,9 +334,7 @@ struct Judge {
         break;
       }
       case Family::slow_press: {
-        require(line.takeoffs(0, line.last().t + 1).empty() &&
-                    !line.entered_any([](ModuleKind m) { return is_jump(m); }),
-                "jumped on a slow press");
+        require(line.never_jumped(), "jumped on a slow press");
         const double depth = line.spread(g.event_end - 0.2, g.event_end,
                                          [&](const FigureState& f) { return ducked(f); })
                                  .mean;
@@ -366,7 +369,7 @@ struct Judge {
         const double lean =
             line.spread(from, to,
                         [&](const FigureState& f) {
-                          return side * (f.lean_right - untilted.at(f.t).lean_right);
+                          return side * (f.lean_right - intended.at(f.t).lean_right);
                         })
                 .mean;
         require(lean >= 3, "did not lean while walking");
@@ -376,19 +379,17 @@ struct Judge {
         const double from = g.event, to = g.event_end + 0.5;
         out.lean = line.spread(from, to,
                                [&](const FigureState& f) {
-                                 const FigureState& u = untilted.at(f.t);
+                                 const FigureState& u = intended.at(f.t);
                                  return std::hypot(f.lean_forward - u.lean_forward,
                                                    f.lean_right - u.lean_right);
                                })
                        .high;
         out.drop = line.spread(from, to,
                                [&](const FigureState& f) {
-                                 return untilted.at(f.t).pelvis.y() - f.pelvis.y();
+                                 return intended.at(f.t).pelvis.y() - f.pelvis.y();
                                })
                        .high;
-        require(line.takeoffs(0, line.last().t + 1).empty() &&
-                    !line.entered_any([](ModuleKind m) { return is_jump(m); }),
-                "jumped on a light touch");
+        require(line.never_jumped(), "jumped on a light touch");
         require(out.lean <= kUnintendedLean, "leaned with the unintended tilt");
         require(out.drop <= kUnintendedDrop, "ducked under the light pressure");
         break;
@@ -471,11 +472,11 @@ GestureOutcome judge_gesture(const MotionSet& set, const GestureInstance& gestur
   if (run.frames.empty()) return {false, "no frames", NAN};
   const bool against_intended =
       gesture.family == Family::lean_walk || gesture.family == Family::unintended_walk;
-  const GestureRun untilted_run = against_intended ? run_gesture(set, intended_only(gesture)) : run;
+  const GestureRun intended_run = against_intended ? run_gesture(set, intended_only(gesture)) : run;
   const bool ducks = is_held(gesture.family) || gesture.family == Family::slow_press;
   const GestureRun still_run = ducks ? run_gesture(set, {}, run.frames.back().t) : run;
-  const Timeline line(run), untilted(untilted_run), still(still_run);
-  Judge j{gesture, line, untilted, still, {}};
+  const Timeline line(run), intended(intended_run), still(still_run);
+  Judge j{gesture, line, intended, still, {}};
   j.judge();
   return j.out;
 }
